@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .designs import mode_numbers_text
+from .study.text import mode_numbers_text
 
 __all__ = ["glue", "mode_numbers_text", "side_by_side"]
 

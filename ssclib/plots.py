@@ -28,7 +28,7 @@ def draw_lab_schematic(params, ax=None, pairs=None, extra_sensors=None):
     (default :data:`ssclib.lab.EXTRA_SENSORS`) are marked. Lengths come from
     :data:`ssclib.lab.GEOMETRY` (beam length, element count, crosspiece length).
     """
-    from .lab import EXTRA_SENSORS, GEOMETRY, PAIRS
+    from .model.lab import EXTRA_SENSORS, GEOMETRY, PAIRS
 
     pairs = PAIRS if pairs is None else tuple(pairs)
     extra_sensors = EXTRA_SENSORS if extra_sensors is None else tuple(extra_sensors)
@@ -83,7 +83,7 @@ def plot_mode_shapes(structure, n_modes=6, axes=None, omega_paper=None):
     Each mode is scaled to a maximum translation of 1; the crosspiece DOF is drawn as a marker
     at its clamp height, offset to the right.
     """
-    from .lab import GEOMETRY
+    from .model.lab import GEOMETRY
 
     modes = structure.modes()
     n_nodes = GEOMETRY["n_elements"] + 1
@@ -224,7 +224,7 @@ def plot_dfrf_pairs(rows, probe_index=1, axes=None, fmax=30.0):
     """Fig. 5 layout: one row per law, simulated measurement (left) beside theory (right).
 
     ``rows`` maps a law's label to an object with ``f`` (Hz), ``H`` (measured, ``(n_freq,
-    n_probes)``) and ``theory`` (same shape), e.g. :class:`ssclib.designs.VlabMeasurement`.
+    n_probes)``) and ``theory`` (same shape), e.g. :class:`ssclib.study.VlabMeasurement`.
     Magnitudes in in./lb on a logarithmic axis; ``probe_index`` selects the probe (1: grid
     point 6). Returns the axes array.
     """

@@ -57,7 +57,7 @@ __all__ = [
 TABLES: OrderedDict[str, Callable[[], object]] = OrderedDict()
 
 #: Modules whose import registers tables, imported by :func:`load_all` in this order.
-REGISTERING_MODULES: list[str] = ["ssclib.tables"]
+REGISTERING_MODULES: list[str] = ["ssclib.cli.contract"]
 
 
 class TableError(RuntimeError):

@@ -8,6 +8,7 @@ import pytest
 import scipy.linalg as sla
 import scipy.signal as sig
 
+from ssclib.core import TIME_UNIT_CS, Structure, plant
 from ssclib.digital import (
     PC1000,
     AliasingWarning,
@@ -25,8 +26,6 @@ from ssclib.digital import (
     zoh,
     zoh_with_delay,
 )
-from ssclib.plant import TIME_UNIT_CS, plant
-from ssclib.structure import Structure
 
 DT = 1e-3
 
@@ -251,7 +250,7 @@ def test_from_rate_gain_holds_only_minus_D():
 
 def test_lqg_emulator_against_dlsim(small_plant):
     A, B, C, F, K = _lqg(small_plant)
-    pc = PC1000.from_lqg(A, B, C, F, K, DT)
+    pc = PC1000.from_lqg((A, B, C), F, K, DT)
     F11, F12, F21, F22 = pc.used_blocks()
     assert pc.n_states == A.shape[0] and not F11.any() and np.array_equal(F12, -F)
     rng = np.random.default_rng(3)
@@ -275,8 +274,8 @@ def test_lqg_emulator_against_dlsim(small_plant):
 
 def test_lqg_series_and_expm_and_time_unit(small_plant):
     A, B, C, F, K = _lqg(small_plant)
-    a = PC1000.from_lqg(A, B, C, F, K, DT, method="series")
-    b = PC1000.from_lqg(A, B, C, F, K, DT, method="expm")
+    a = PC1000.from_lqg((A, B, C), F, K, DT, method="series")
+    b = PC1000.from_lqg((A, B, C), F, K, DT, method="expm")
     assert np.allclose(a.matrix, b.matrix, rtol=1e-11, atol=1e-14)
     # the same controller expressed in the design unit cs (S = diag(tu I, I) on the state)
     tu = TIME_UNIT_CS
@@ -284,7 +283,7 @@ def test_lqg_series_and_expm_and_time_unit(small_plant):
     n = small_plant.n_dof
     S = np.diag(np.r_[np.full(n, tu), np.ones(n)])
     Fc, Kc = F @ np.linalg.inv(S), S @ K
-    c = PC1000.from_lqg(pcs.A, pcs.B, pcs.C, Fc, Kc, DT, time_unit=tu)
+    c = PC1000.from_lqg(pcs, Fc, Kc, DT)
     Y = np.random.default_rng(4).standard_normal((40, C.shape[0]))
     assert np.allclose(c.run(Y), a.run(Y), rtol=1e-10, atol=1e-12)
     assert np.allclose(np.sort_complex(c.continuous_poles()), np.sort_complex(a.continuous_poles()))
@@ -292,7 +291,7 @@ def test_lqg_series_and_expm_and_time_unit(small_plant):
 
 def test_csv_round_trip(tmp_path, small_plant):
     A, B, C, F, K = _lqg(small_plant)
-    pc = PC1000.from_lqg(A, B, C, F, K, DT)
+    pc = PC1000.from_lqg((A, B, C), F, K, DT)
     path = tmp_path / "pc.csv"
     pc.to_csv(path)
     text = path.read_text().splitlines()
@@ -304,7 +303,7 @@ def test_csv_round_trip(tmp_path, small_plant):
 
 def test_controller_poles_match_continuous_design(small_plant):
     A, B, C, F, K = _lqg(small_plant)
-    pc = PC1000.from_lqg(A, B, C, F, K, DT)
+    pc = PC1000.from_lqg((A, B, C), F, K, DT)
     At = pc.info["A_tilde"]
     chk = pole_check(np.linalg.eigvals(At), pc.discrete_poles(), DT)
     assert chk.agree(3) and chk.min_digits > 9
@@ -347,14 +346,14 @@ def test_map_to_s_aliasing():
 
 def test_sampled_loop_matches_discrete_design(small_plant):
     A, B, C, F, K = _lqg(small_plant)
-    pc = PC1000.from_lqg(A, B, C, F, K, DT)
-    loop = sampled_closed_loop(A, B, C, pc, DT)
+    pc = PC1000.from_lqg((A, B, C), F, K, DT)
+    loop = sampled_closed_loop((A, B, C), pc, DT)
     Ad, Bd = zoh(A, B, DT)
     F11, F12, F21, F22 = pc.used_blocks()
     expected = np.block([[Ad + Bd @ F11 @ C, Bd @ F12], [F21 @ C, F22]])
     assert np.allclose(loop.Phi_cl, expected, rtol=1e-13, atol=1e-15)
     # the same from the used blocks instead of the emulator
-    assert np.allclose(sampled_closed_loop(A, B, C, pc.used_blocks(), DT).Phi_cl, loop.Phi_cl)
+    assert np.allclose(sampled_closed_loop((A, B, C), pc.used_blocks(), DT).Phi_cl, loop.Phi_cl)
     # close to the continuous loop of Eq. (21) at 1000 samples/s
     AE = np.block([[A, -B @ F], [K @ C, A - K @ C - B @ F]])
     sE = np.linalg.eigvals(AE)
@@ -371,12 +370,12 @@ def test_sampled_rate_feedback_loop_approaches_continuous(small_plant):
     D = np.diag([0.3, 0.2])
     pc = PC1000.from_rate_gain(D, 2000.0)
     sc = np.linalg.eigvals(A - B @ D @ C)
-    r = closed_loop_roots_s(sampled_closed_loop(A, B, C, pc, pc.dt).Phi_cl, pc.dt)
+    r = closed_loop_roots_s(sampled_closed_loop((A, B, C), pc, pc.dt).Phi_cl, pc.dt)
     chk = pole_check(sc, np.exp(r * pc.dt), pc.dt)
     assert chk.min_digits > 1.5
     # a delay of 1.35 dt adds two past outputs per channel (m = 1 and a fraction) and moves the
     # structural roots only slightly at 2000 samples/s; the extra roots are fast (|z| < 0.5)
-    loop_d = sampled_closed_loop(A, B, C, pc, pc.dt, delay=1.35 * pc.dt)
+    loop_d = sampled_closed_loop((A, B, C), pc, pc.dt, delay=1.35 * pc.dt)
     assert loop_d.Phi_cl.shape[0] == A.shape[0] + 2 * B.shape[1]
     z = np.linalg.eigvals(loop_d.Phi_cl)
     slow = z[np.abs(z) > 0.5]
@@ -393,7 +392,7 @@ def test_sampled_loop_with_filters_delay_gains_against_fine_simulation(small_pla
     A_, B_, C_, F, K = _lqg(small_plant)
     rate = 250.0
     dt = 1 / rate
-    pc = PC1000.from_lqg(A_, B_, C_, F, K, dt, method="expm")
+    pc = PC1000.from_lqg((A_, B_, C_), F, K, dt, method="expm")
     ny, nu, n = C.shape[0], B.shape[1], A.shape[0]
     sf = first_order_lowpass(60.0, ny)
     of = first_order_lowpass(200.0, nu)
@@ -403,7 +402,7 @@ def test_sampled_loop_with_filters_delay_gains_against_fine_simulation(small_pla
     ctrl = (F11, np.diag(1 / ga) @ F12, F21 / gs, F22)
     pc2 = PC1000.from_blocks(*ctrl, rate)
     delay = 1.35 * dt
-    loop = sampled_closed_loop(A, B, C, pc2, dt, delay=delay, sensor_filter=sf, output_filter=of,
+    loop = sampled_closed_loop((A, B, C), pc2, dt, delay=delay, sensor_filter=sf, output_filter=of,
                                sensor_gain=gs, actuator_gain=ga)
     # fine simulation with an independently assembled continuous system z = [x; xs; xo]
     As, Bs, Cs, _ = sf
@@ -463,19 +462,19 @@ def test_bad_inputs(small_plant):
     A = -np.eye(n) + 0.01 * rng.standard_normal((n, n))
     B, C = rng.standard_normal((n, 3)), rng.standard_normal((3, n))
     with pytest.raises(ValueError, match="32"):
-        PC1000.from_lqg(A, B, C, np.zeros((3, n)), np.zeros((n, 3)), DT)
+        PC1000.from_lqg((A, B, C), np.zeros((3, n)), np.zeros((n, 3)), DT)
     A, B, C, F, K = _lqg(small_plant)
     with pytest.raises(ValueError, match="2 to 2000"):
-        PC1000.from_lqg(A, B, C, F, K, 1 / 2500)
+        PC1000.from_lqg((A, B, C), F, K, 1 / 2500)
     with pytest.raises(ValueError, match="method"):
-        PC1000.from_lqg(A, B, C, F, K, DT, method="tustin")
+        PC1000.from_lqg((A, B, C), F, K, DT, method="tustin")
     bad = A.copy()
     bad[0, 0] = np.nan
     with pytest.raises(ValueError, match="NaN"):
-        PC1000.from_lqg(bad, B, C, F, K, DT)
+        PC1000.from_lqg((bad, B, C), F, K, DT)
     with pytest.raises(ValueError, match="B_R must be"):
-        PC1000.from_lqg(A, B[:-1], C, F, K, DT)
-    pc = PC1000.from_lqg(A, B, C, F, K, DT)
+        PC1000.from_lqg((A, B[:-1], C), F, K, DT)
+    pc = PC1000.from_lqg((A, B, C), F, K, DT)
     with pytest.raises(ValueError, match="channels"):
         pc.step(np.ones(5))
     with pytest.raises(ValueError, match="NaN"):
@@ -483,9 +482,9 @@ def test_bad_inputs(small_plant):
     with pytest.raises(ValueError, match="delay"):
         zoh_with_delay(A, B, DT, -1e-3)
     with pytest.raises(ValueError, match="samples every"):
-        sampled_closed_loop(A, B, C, pc, 2 * DT)
+        sampled_closed_loop((A, B, C), pc, 2 * DT)
     with pytest.raises(ValueError, match="sensors"):
-        sampled_closed_loop(A, B, C[:1], pc, DT)
+        sampled_closed_loop((A, B, C[:1]), pc, DT)
     with pytest.raises(ValueError, match="positive"):
         zoh(A, B, 0.0)
     with pytest.raises(ValueError, match="48"):

@@ -1,4 +1,4 @@
-"""Tests of ssclib.drf: direct rate feedback loop, guarantee, gradients, MFDRF and LQDRF."""
+"""Tests of ssclib.control (ratefb, sensitivity, drfproblem, drf) and ssclib.optim: direct rate feedback loop, guarantee, gradients, MFDRF and LQDRF."""
 
 from __future__ import annotations
 
@@ -8,13 +8,23 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
-from ssclib import drf
-from ssclib.performance import mode_shape_initial_conditions
-from ssclib.plant import TIME_UNIT_CS, plant
-from ssclib.structure import Structure
+from ssclib import control, optim
+from ssclib.control import DRFOptions, drfproblem, sensitivity
+from ssclib.control import drf as control_drf
+from ssclib.control.performance import (
+    mode_shape_initial_conditions,
+    rate_feedback_index_and_gradient,
+)
+from ssclib.core import TIME_UNIT_CS, Structure, plant
 
 # --------------------------------------------------------------------------------------------
 # small structures
+
+
+def lq_indices(p, D, Q, R, x0, q):
+    """``(J, dJ/dD, dJ/dq)`` of the rate feedback index as flat arrays (one per initial condition)."""
+    ix = rate_feedback_index_and_gradient(p, D, Q, R, x0, q)
+    return np.ravel(ix.J), ix.dJ_dD, np.ravel(ix.dJ_dq)
 
 
 def chain(n=6, seed=0, zeta=0.005, grounded=True):
@@ -57,40 +67,40 @@ def some_gain(rng, n, symmetric=True):
 def test_closed_loop_matrix_is_eq31_and_unit_consistent(chain6):
     s, md, p = chain6
     D = some_gain(np.random.default_rng(1), 3)
-    A_cl = drf.closed_loop_matrix(p, D)
+    A_cl = control.closed_loop_matrix(p, D)
     np.testing.assert_allclose(A_cl, p.A - p.B @ D @ p.C)
     # the same physical gain in the cs plant: eigenvalues scale by the time unit
     pc = p.in_time_unit(TIME_UNIT_CS)
     lam_s = np.sort_complex(np.linalg.eigvals(A_cl))
-    lam_cs = np.sort_complex(np.linalg.eigvals(drf.closed_loop_matrix(pc, D)))
+    lam_cs = np.sort_complex(np.linalg.eigvals(control.closed_loop_matrix(pc, D)))
     np.testing.assert_allclose(pc.per_second(lam_cs), lam_s, rtol=1e-9, atol=1e-9)
 
 
 def test_closed_loop_matrix_rejects_bad_gains(chain6):
     _, _, p = chain6
     with pytest.raises(ValueError, match="n_c x n_s"):
-        drf.closed_loop_matrix(p, np.eye(2))
+        control.closed_loop_matrix(p, np.eye(2))
     bad = np.eye(3)
     bad[0, 1] = np.nan
     with pytest.raises(ValueError, match="NaN"):
-        drf.closed_loop_matrix(p, bad)
+        control.closed_loop_matrix(p, bad)
 
 
 def test_check_positive_definite_gain():
     rng = np.random.default_rng(2)
     D = some_gain(rng, 3, symmetric=False)
-    assert drf.check_positive_definite_gain(D) is not None
+    assert control.check_positive_definite_gain(D) is not None
     with pytest.raises(ValueError, match="positive definite"):
-        drf.check_positive_definite_gain(np.diag([0.1, -0.01, 0.2]))
+        control.check_positive_definite_gain(np.diag([0.1, -0.01, 0.2]))
     with pytest.raises(ValueError, match="positive definite"):
-        drf.check_positive_definite_gain(np.array([[0.01, 0.1], [0.1, 0.01]]))
+        control.check_positive_definite_gain(np.array([[0.01, 0.1], [0.1, 0.01]]))
     with pytest.raises(ValueError, match="square"):
-        drf.check_positive_definite_gain(np.ones((2, 3)))
+        control.check_positive_definite_gain(np.ones((2, 3)))
 
 
 @pytest.mark.parametrize("symmetric", [True, False])
 def test_gain_parameterisation_round_trip_and_pullback(symmetric):
-    par = drf.GainParameterisation(3, 3, symmetric)
+    par = control.GainParameterisation(3, 3, symmetric)
     assert par.size == (6 if symmetric else 9)
     rng = np.random.default_rng(3)
     p = rng.standard_normal(par.size)
@@ -110,47 +120,47 @@ def test_gain_parameterisation_round_trip_and_pullback(symmetric):
 
 def test_gain_parameterisation_rejects():
     with pytest.raises(ValueError, match="symmetric"):
-        drf.GainParameterisation(3, 3, True).from_matrix(np.triu(np.ones((3, 3))))
+        control.GainParameterisation(3, 3, True).from_matrix(np.triu(np.ones((3, 3))))
     with pytest.raises(ValueError, match="as many sensors"):
-        drf.GainParameterisation(2, 3, True)
+        control.GainParameterisation(2, 3, True)
 
 
 def test_smooth_abs_is_c2_and_exact_outside():
     eps = 0.01
     x = np.array([-0.5, -0.02, 0.011, 0.3])
-    s, ds = drf.smooth_abs(x, eps)
+    s, ds = control.smooth_abs(x, eps)
     np.testing.assert_array_equal(s, np.abs(x))
     np.testing.assert_array_equal(ds, np.sign(x))
     h = 1e-9
     for edge in (-eps, eps):
         inside, outside = edge * (1 - h), edge * (1 + h)
-        si, dsi = drf.smooth_abs(inside, eps)
-        so, dso = drf.smooth_abs(outside, eps)
+        si, dsi = control.smooth_abs(inside, eps)
+        so, dso = control.smooth_abs(outside, eps)
         assert abs(si - so) < 1e-9 and abs(dsi - dso) < 1e-6  # C1
         # curvature from inside tends to 0, that of |x|
         k = 1e-4
-        d2 = (drf.smooth_abs(inside, eps)[1] - drf.smooth_abs(edge * (1 - k), eps)[1]) / (edge * (k - h))
+        d2 = (control.smooth_abs(inside, eps)[1] - control.smooth_abs(edge * (1 - k), eps)[1]) / (edge * (k - h))
         assert abs(d2) < 1e-2 / eps
     # derivative of the quartic against finite differences, bias at 0, bounds
     xi = np.linspace(-0.9, 0.9, 7) * eps
-    fd = (drf.smooth_abs(xi + 1e-7, eps)[0] - drf.smooth_abs(xi - 1e-7, eps)[0]) / 2e-7
-    np.testing.assert_allclose(drf.smooth_abs(xi, eps)[1], fd, atol=1e-6)
-    assert np.isclose(drf.smooth_abs(0.0, eps)[0], 3 * eps / 8)
-    si = drf.smooth_abs(xi, eps)[0]
+    fd = (control.smooth_abs(xi + 1e-7, eps)[0] - control.smooth_abs(xi - 1e-7, eps)[0]) / 2e-7
+    np.testing.assert_allclose(control.smooth_abs(xi, eps)[1], fd, atol=1e-6)
+    assert np.isclose(control.smooth_abs(0.0, eps)[0], 3 * eps / 8)
+    si = control.smooth_abs(xi, eps)[0]
     assert np.all(si >= np.abs(xi)) and np.all(si - np.abs(xi) <= 3 * eps / 8 + 1e-15)
 
 
 def test_min_eigenvalue_gradient():
     rng = np.random.default_rng(4)
     D = some_gain(rng, 3, symmetric=False)
-    lam, G = drf.min_eigenvalue_and_gradient(D)
+    lam, G = control.min_eigenvalue_and_gradient(D)
     assert np.isclose(lam, np.linalg.eigvalsh(0.5 * (D + D.T))[0])
     h = 1e-7
     for i in range(3):
         for j in range(3):
             E = np.zeros((3, 3))
             E[i, j] = h
-            fd = (drf.min_eigenvalue_and_gradient(D + E)[0] - drf.min_eigenvalue_and_gradient(D - E)[0]) / (2 * h)
+            fd = (control.min_eigenvalue_and_gradient(D + E)[0] - control.min_eigenvalue_and_gradient(D - E)[0]) / (2 * h)
             assert abs(fd - G[i, j]) < 1e-7
 
 
@@ -165,7 +175,7 @@ def test_damping_gradient_matches_finite_differences(chain6, time_unit, symmetri
     p = p.in_time_unit(time_unit)
     D = some_gain(np.random.default_rng(5), 3, symmetric)
     modes = range(5)
-    zeta, dz = drf.damping_and_gradient(p, D, md.Phi, modes, M=s.M)
+    zeta, dz = control.damping_and_gradient(p, D, md.Phi, modes, M=s.M)
     assert zeta.shape == (5,) and dz.shape == (5, 3, 3)
     h = 1e-7
     fd = np.zeros_like(dz)
@@ -173,19 +183,19 @@ def test_damping_gradient_matches_finite_differences(chain6, time_unit, symmetri
         for j in range(3):
             E = np.zeros((3, 3))
             E[i, j] = h
-            zp = drf.damping_and_gradient(p, D + E, md.Phi, modes, M=s.M)[0]
-            zm = drf.damping_and_gradient(p, D - E, md.Phi, modes, M=s.M)[0]
+            zp = control.damping_and_gradient(p, D + E, md.Phi, modes, M=s.M)[0]
+            zm = control.damping_and_gradient(p, D - E, md.Phi, modes, M=s.M)[0]
             fd[:, i, j] = (zp - zm) / (2 * h)
     np.testing.assert_allclose(dz, fd, rtol=1e-5, atol=1e-6 * np.abs(dz).max())
     # damping is unit-free: same ratios in seconds and in cs
-    z_s, dz_s = drf.damping_and_gradient(p.in_time_unit(1.0), D, md.Phi, modes, M=s.M)
+    z_s, dz_s = control.damping_and_gradient(p.in_time_unit(1.0), D, md.Phi, modes, M=s.M)
     np.testing.assert_allclose(zeta, z_s, atol=1e-12)
     np.testing.assert_allclose(dz, dz_s, rtol=1e-8, atol=1e-10)
 
 
 def test_damping_at_zero_gain_is_open_loop(chain6):
     s, md, p = chain6
-    zeta, _ = drf.damping_and_gradient(p, np.zeros((3, 3)), md.Phi, range(6), M=s.M)
+    zeta, _ = control.damping_and_gradient(p, np.zeros((3, 3)), md.Phi, range(6), M=s.M)
     np.testing.assert_allclose(zeta, 0.005, atol=1e-10)
 
 
@@ -197,17 +207,17 @@ def test_lq_index_gradient_matches_finite_differences(chain6):
     x0 = mode_shape_initial_conditions(md.Phi, range(6), 3)
     D = some_gain(np.random.default_rng(6), 3)
     q = 1e-2
-    J, dJ, dq = drf.lq_indices_and_gradient(pc, D, Q, R, x0, q)
+    J, dJ, dq = lq_indices(pc, D, Q, R, x0, q)
     h = 1e-7
     for i in range(3):
         for j in range(3):
             E = np.zeros((3, 3))
             E[i, j] = h
-            fd = (drf.lq_indices_and_gradient(pc, D + E, Q, R, x0, q)[0]
-                  - drf.lq_indices_and_gradient(pc, D - E, Q, R, x0, q)[0]) / (2 * h)
+            fd = (lq_indices(pc, D + E, Q, R, x0, q)[0]
+                  - lq_indices(pc, D - E, Q, R, x0, q)[0]) / (2 * h)
             np.testing.assert_allclose(dJ[:, i, j], fd, rtol=1e-5, atol=1e-6 * np.abs(dJ).max())
     # J is affine in q with slope dJ/dq
-    J2 = drf.lq_indices_and_gradient(pc, D, Q, R, x0, 2 * q)[0]
+    J2 = lq_indices(pc, D, Q, R, x0, 2 * q)[0]
     np.testing.assert_allclose(J2 - J, q * dq, rtol=1e-8)
 
 
@@ -219,11 +229,11 @@ def test_guarantee_on_an_undamped_chain_and_its_failure_for_negative_gain():
     s = chain(zeta=0.0)
     p = plant(s, PAIRS, PAIRS)
     D = some_gain(np.random.default_rng(7), 3, symmetric=False)
-    lam = np.linalg.eigvals(drf.closed_loop_matrix(p, D))
+    lam = np.linalg.eigvals(control.closed_loop_matrix(p, D))
     assert lam.real.max() <= 1e-9 * np.abs(lam).max()
     assert lam.real.max() < 0  # every mode of this chain moves at some pair
     # an indefinite gain feeds energy in: the guarantee's condition matters
-    lam_bad = np.linalg.eigvals(drf.closed_loop_matrix(p, -D))
+    lam_bad = np.linalg.eigvals(control.closed_loop_matrix(p, -D))
     assert lam_bad.real.max() > 0
 
 
@@ -252,7 +262,7 @@ def random_structure_and_gain(draw):
 def test_guarantee_property_random_structures(case):
     s, pairs, D = case
     p = plant(s, pairs, pairs)
-    lam = np.linalg.eigvals(drf.closed_loop_matrix(p, D))
+    lam = np.linalg.eigvals(control.closed_loop_matrix(p, D))
     assert lam.real.max() <= 1e-8 * np.abs(lam).max()
 
 
@@ -263,7 +273,7 @@ def test_guarantee_property_random_structures(case):
 @pytest.fixture(scope="module")
 def mf_design(chain6):
     s, md, p = chain6
-    return drf.mfdrf(p, md.Phi, 0.03, modes=range(3), M=s.M, n_starts=6)
+    return control.mfdrf(p, md.Phi, 0.03, modes=range(3), M=s.M, options=DRFOptions(n_starts=6))
 
 
 def test_mfdrf_converges_feasible_and_optimal(chain6, mf_design):
@@ -271,11 +281,11 @@ def test_mfdrf_converges_feasible_and_optimal(chain6, mf_design):
     d = mf_design
     assert d.kind == "MFDRF" and d.D.shape == (3, 3)
     np.testing.assert_array_equal(d.D, d.D.T)
-    drf.check_positive_definite_gain(d.D)
+    control.check_positive_definite_gain(d.D)
     # constraints met, recomputed independently of the optimiser
-    zeta, _ = drf.damping_and_gradient(p, d.D, md.Phi, range(3), M=s.M)
+    zeta, _ = control.damping_and_gradient(p, d.D, md.Phi, range(3), M=s.M)
     assert np.all(zeta >= 0.03 * (1 - 1e-6))
-    s_abs, _ = drf.smooth_abs(d.D, d.info["abs_eps"])
+    s_abs, _ = control.smooth_abs(d.D, d.info["abs_eps"])
     assert s_abs.sum(1).max() <= d.objective * (1 + 1e-9)
     assert np.isclose(d.gamma, np.abs(d.D).sum(1).max())
     assert abs(d.gamma - d.objective) <= 3 * 3 * d.info["abs_eps"] / 8
@@ -293,10 +303,10 @@ def test_mfdrf_is_not_beaten_by_scaling_or_by_its_alternative_solver(chain6, mf_
     s, md, p = chain6
     d = mf_design
     # any smaller multiple of the optimal gain violates a floor
-    zeta_small, _ = drf.damping_and_gradient(p, 0.99 * d.D, md.Phi, range(3), M=s.M)
+    zeta_small, _ = control.damping_and_gradient(p, 0.99 * d.D, md.Phi, range(3), M=s.M)
     assert zeta_small.min() < 0.03
     # finite-difference gradients reach the same optimum
-    dfd = drf.mfdrf(p, md.Phi, 0.03, modes=range(3), M=s.M, n_starts=6, gradient="fd", local_samples=0)
+    dfd = control.mfdrf(p, md.Phi, 0.03, modes=range(3), M=s.M, options=DRFOptions(n_starts=6, gradient="fd", local_samples=0))
     assert abs(dfd.objective - d.objective) <= 1e-6 * d.objective
     np.testing.assert_allclose(dfd.D, d.D, atol=1e-5 * np.abs(d.D).max())
 
@@ -306,10 +316,10 @@ def test_mfdrf_single_pair_matches_a_scalar_search():
     md = s.modes()
     p = plant(s, ("w4",), ("w4",))
     floor = 0.02
-    d = drf.mfdrf(p, md.Phi, floor, modes=range(2), M=s.M, n_starts=2)
+    d = control.mfdrf(p, md.Phi, floor, modes=range(2), M=s.M, options=DRFOptions(n_starts=2))
 
     def worst(g):
-        return drf.damping_and_gradient(p, [[g]], md.Phi, range(2), M=s.M)[0].min() - floor
+        return control.damping_and_gradient(p, [[g]], md.Phi, range(2), M=s.M)[0].min() - floor
 
     g_star = brentq(worst, 1e-8, d.D[0, 0] * 1.5, xtol=1e-14)
     assert np.isclose(d.D[0, 0], g_star, rtol=1e-6)
@@ -321,14 +331,14 @@ def test_lqdrf_converges_and_q_sits_at_its_lower_bound(chain6):
     pc = p.in_time_unit(TIME_UNIT_CS)
     n2 = pc.n_states
     Q, R = np.eye(n2), 0.22 * np.eye(3)
-    d = drf.lqdrf(pc, md.Phi, 0.03, Q, R, modes=range(3), n_f=3, M=s.M, q_bounds=(1e-4, 1e2), n_starts=4)
+    d = control.lqdrf(pc, md.Phi, 0.03, Q, R, modes=range(3), x0=3, M=s.M, q_bounds=(1e-4, 1e2), options=DRFOptions(n_starts=4))
     assert d.kind == "LQDRF"
-    drf.check_positive_definite_gain(d.D)
+    control.check_positive_definite_gain(d.D)
     x0 = mode_shape_initial_conditions(md.Phi, range(6), 3)
-    J = drf.lq_indices_and_gradient(pc, d.D, Q, R, x0, d.q)[0]
+    J = lq_indices(pc, d.D, Q, R, x0, d.q)[0]
     np.testing.assert_allclose(J, d.J, rtol=1e-10)
     assert J.max() <= d.objective * (1 + 1e-9)
-    zeta, _ = drf.damping_and_gradient(pc, d.D, md.Phi, range(3), M=s.M)
+    zeta, _ = control.damping_and_gradient(pc, d.D, md.Phi, range(3), M=s.M)
     assert np.all(zeta >= 0.03 * (1 - 1e-6))
     # J increases with q, so the optimum q is the lower bound
     assert np.isclose(d.q, 1e-4, rtol=1e-8)
@@ -343,39 +353,38 @@ def test_unreachable_floor_raises_optimization_error(chain6):
     # at zeta_L = 0.99 the roots go real and their damping jumps: whether no start screens
     # feasible or the polishing of a nearly feasible one fails depends on the starts; both
     # must end in OptimizationError and no gain
-    with pytest.raises(drf.OptimizationError, match="no feasible optimum|polishing the best") as info:
-        drf.mfdrf(p, md.Phi, 0.99, modes=range(3), M=s.M, n_starts=2, maxiter=60)
+    with pytest.raises(optim.OptimizationError, match="no feasible optimum|polishing the best") as info:
+        control.mfdrf(p, md.Phi, 0.99, modes=range(3), M=s.M, options=DRFOptions(n_starts=2, maxiter=60))
     assert isinstance(info.value, RuntimeError)
 
 
 def test_design_input_errors(chain6):
     s, md, p = chain6
     with pytest.raises(ValueError, match="positive definite"):
-        drf.mfdrf(p, md.Phi, 0.03, modes=range(3), D0=-np.eye(3))
+        control.mfdrf(p, md.Phi, 0.03, modes=range(3), options=DRFOptions(start=-np.eye(3)))
     with pytest.raises(ValueError, match="colocated"):
-        drf.mfdrf(plant(s, PAIRS, ("w1", "w3", "w5")), md.Phi, 0.03)
+        control.mfdrf(plant(s, PAIRS, ("w1", "w3", "w5")), md.Phi, 0.03)
     with pytest.raises(ValueError, match="0..5"):
-        drf.mfdrf(p, md.Phi, 0.03, modes=[0, 6])
+        control.mfdrf(p, md.Phi, 0.03, modes=[0, 6])
     with pytest.raises(ValueError, match="zeta_L"):
-        drf.mfdrf(p, md.Phi, 1.5)
+        control.mfdrf(p, md.Phi, 1.5)
     with pytest.raises(ValueError, match="gradient"):
-        drf.mfdrf(p, md.Phi, 0.03, gradient="exact")
+        control.mfdrf(p, md.Phi, 0.03, options=DRFOptions(gradient="exact"))
     # non-colocated loops can still be analysed
     pn = plant(s, PAIRS, ("w1", "w3", "w5"))
-    assert drf.closed_loop_matrix(pn, np.eye(3) * 0.01).shape == (12, 12)
-    assert not drf.is_colocated(pn) and drf.is_colocated(p)
+    assert control.closed_loop_matrix(pn, np.eye(3) * 0.01).shape == (12, 12)
+    assert not control.is_colocated(pn) and control.is_colocated(p)
 
 
 def test_full_gain_variant_and_trust_constr(chain6, mf_design):
     s, md, p = chain6
-    full = drf.mfdrf(p, md.Phi, 0.03, modes=range(3), M=s.M, symmetric=False, n_starts=4, local_samples=0)
-    drf.check_positive_definite_gain(full.D)
+    full = control.mfdrf(p, md.Phi, 0.03, modes=range(3), M=s.M, options=DRFOptions(symmetric=False, n_starts=4, local_samples=0))
+    control.check_positive_definite_gain(full.D)
     # the symmetric gains are a subset of the full ones: the full optimum cannot be worse
     assert full.objective <= mf_design.objective * (1 + 1e-6)
-    zeta, _ = drf.damping_and_gradient(p, full.D, md.Phi, range(3), M=s.M)
+    zeta, _ = control.damping_and_gradient(p, full.D, md.Phi, range(3), M=s.M)
     assert np.all(zeta >= 0.03 * (1 - 1e-6))
-    tc = drf.mfdrf(p, md.Phi, 0.03, modes=range(3), M=s.M, method="trust-constr", n_starts=1,
-                   D0=mf_design.D * 1.2, tol=1e-10, local_samples=0)
+    tc = control.mfdrf(p, md.Phi, 0.03, modes=range(3), M=s.M, options=DRFOptions(method="trust-constr", n_starts=1, start=mf_design.D * 1.2, tol=1e-10, local_samples=0))
     assert abs(tc.objective - mf_design.objective) <= 1e-4 * mf_design.objective
 
 
@@ -388,25 +397,24 @@ def lq_chain(chain6):
     s, md, p = chain6
     pc = p.in_time_unit(TIME_UNIT_CS)
     Q, R = np.eye(pc.n_states), 0.22 * np.eye(3)
-    kw = dict(modes=range(3), n_f=3, M=s.M, q_bounds=(1e-4, 1e2))
-    exact = drf.lqdrf(pc, md.Phi, 0.03, Q, R, n_starts=4, local_samples=0, **kw)
+    kw = dict(modes=range(3), x0=3, M=s.M, q_bounds=(1e-4, 1e2))
+    exact = control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(n_starts=4, local_samples=0))
     return pc, md, Q, R, kw, exact
 
 
 def test_interior_penalty_path_is_feasible_and_tends_to_the_exact_optimum(lq_chain):
     pc, md, Q, R, kw, exact = lq_chain
-    d = drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty", sumt=drf.SUMTOptions(tol=1e-7),
-                  local_samples=0, **kw)
+    d = control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", sumt=optim.SUMTOptions(tol=1e-7), local_samples=0))
     assert d.method == "interior-penalty" and len(d.path) >= 3
     x0 = mode_shape_initial_conditions(md.Phi, range(6), 3)
     betas = []
     for c in d.path:
         # strictly feasible at every cycle, recomputed independently of the optimiser
-        zeta, _ = drf.damping_and_gradient(pc, c.D, md.Phi, range(3), M=pc_M(kw))
+        zeta, _ = control.damping_and_gradient(pc, c.D, md.Phi, range(3), M=pc_M(kw))
         assert np.all(zeta > 0.03)
         assert np.linalg.eigvalsh(c.D).min() > 0
         assert min(c.slack.values()) > 0
-        J = drf.lq_indices_and_gradient(pc, c.D, Q, R, x0, c.q)[0]
+        J = lq_indices(pc, c.D, Q, R, x0, c.q)[0]
         np.testing.assert_allclose(J, c.J, rtol=1e-10)
         # a feasible point cannot beat the (local) optimum; complementarity mu_j g_j = r
         assert c.beta >= exact.objective * (1 - 1e-9)
@@ -428,75 +436,72 @@ def pc_M(kw):
 def test_interior_penalty_given_r_values_and_stopping_rule(lq_chain):
     pc, md, Q, R, kw, exact = lq_chain
     rv = (1e-2, 1e-3)
-    d = drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty", sumt=drf.SUMTOptions(r_values=rv),
-                  local_samples=0, **kw)
+    d = control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", sumt=optim.SUMTOptions(r_values=rv), local_samples=0))
     assert [c.r for c in d.path] == list(rv)
     assert d.objective > exact.objective  # stopped early: an interior point above the optimum
-    with pytest.raises(drf.OptimizationError, match="stopping rule"):
-        drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty",
-                  sumt=drf.SUMTOptions(tol=0.0, max_cycles=2), local_samples=0, **kw)
+    with pytest.raises(optim.OptimizationError, match="stopping rule"):
+        control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", sumt=optim.SUMTOptions(tol=0.0, max_cycles=2), local_samples=0))
 
 
 def test_interior_penalty_rejects_an_infeasible_start_and_bad_options(lq_chain):
     pc, md, Q, R, kw, exact = lq_chain
     with pytest.raises(ValueError, match="strictly feasible"):
-        drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty", D0=1e-6 * np.eye(3), **kw)
+        control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", start=1e-6 * np.eye(3)))
     with pytest.raises(ValueError, match="positive definite"):
-        drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty", D0=-np.eye(3), **kw)
+        control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", start=-np.eye(3)))
     with pytest.raises(ValueError, match="reduction factor"):
-        drf.SUMTOptions(factor=1.5)
+        optim.SUMTOptions(factor=1.5)
     with pytest.raises(ValueError, match="decreasing"):
-        drf.SUMTOptions(r_values=(1e-3, 1e-2))
+        optim.SUMTOptions(r_values=(1e-3, 1e-2))
     with pytest.raises(ValueError, match="method"):
-        drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="newsumt", **kw)
+        control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="newsumt"))
 
 
 def test_extended_penalty_is_inverse_above_its_transition_and_smooth_across_it():
     g0 = 0.2
     g = np.array([0.3, 1.0, 5.0])
-    p, dp, d2p = drf.extended_penalty(g, g0)
+    p, dp, d2p = optim.extended_penalty(g, g0)
     np.testing.assert_allclose(p, 1 / g, rtol=1e-15)
     np.testing.assert_allclose(dp, -1 / g**2, rtol=1e-15)
     np.testing.assert_allclose(d2p, 2 / g**3, rtol=1e-15)
     # p, p', p'' continuous at g0 (C2: Newton's method sees no kink)
-    lo, hi = (drf.extended_penalty(np.array([x]), g0) for x in (g0 * (1 - 1e-9), g0 * (1 + 1e-9)))
+    lo, hi = (optim.extended_penalty(np.array([x]), g0) for x in (g0 * (1 - 1e-9), g0 * (1 + 1e-9)))
     for a, b in zip(lo, hi):
         np.testing.assert_allclose(a, b, rtol=1e-7)
     # derivatives of the quadratic branch against central differences, infeasible side included
     x = np.array([-0.5, 0.0, 0.1, 0.19])
     h = 1e-6
-    p, dp, d2p = drf.extended_penalty(x, g0)
-    pp, dpp, _ = drf.extended_penalty(x + h, g0)
-    pm, dpm, _ = drf.extended_penalty(x - h, g0)
+    p, dp, d2p = optim.extended_penalty(x, g0)
+    pp, dpp, _ = optim.extended_penalty(x + h, g0)
+    pm, dpm, _ = optim.extended_penalty(x - h, g0)
     np.testing.assert_allclose(dp, (pp - pm) / (2 * h), rtol=1e-7)
     np.testing.assert_allclose(d2p, (dpp - dpm) / (2 * h), rtol=1e-7)
     assert np.all(np.isfinite(p)) and np.all(np.diff(p) < 0)  # finite and decreasing into the region
     with pytest.raises(ValueError, match="g0"):
-        drf.extended_penalty(g, 0.0)
+        optim.extended_penalty(g, 0.0)
 
 
 def test_extended_penalty_gradient_of_the_penalty_function_matches_finite_differences(lq_chain):
     pc, md, Q, R, kw, exact = lq_chain
-    d = drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty", sumt=drf.SUMTOptions(r_values=(1e-2,)),
-                  local_samples=0, **kw)
+    d = control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", sumt=optim.SUMTOptions(r_values=(1e-2,)), local_samples=0))
     problem_D = 1.3 * np.asarray(d.D)
     x0 = mode_shape_initial_conditions(md.Phi, range(6), 3)
-    par = drf.GainParameterisation(3, 3, True)
-    beta0 = float(drf.lq_indices_and_gradient(pc, problem_D, Q, R, x0, 1e-4)[0].max())
-    pr = drf._Problem("LQDRF", pc, md.Phi, range(3), 0.03, par, 0.1, M=kw["M"], pd_floor=1e-7, abs_eps=None,
+    par = control.GainParameterisation(3, 3, True)
+    beta0 = float(lq_indices(pc, problem_D, Q, R, x0, 1e-4)[0].max())
+    pr = drfproblem._Problem("LQDRF", pc, md.Phi, range(3), 0.03, par, 0.1, M=kw["M"], pd_floor=1e-7, abs_eps=None,
                       Q=Q, R=R, x0=x0, log_q_bounds=(-4.0, 2.0), beta_scale=beta0,
                       x0_names=["a", "b", "c"])
     zf = np.concatenate([par.from_matrix(problem_D) / 0.1, [1.2]])
     tail = np.array([-4.0])
-    sl = drf._penalty_slacks(pr, np.concatenate([zf, tail]))
+    sl = control_drf._penalty_slacks(pr, np.concatenate([zf, tail]))
     for g0 in (None, 0.5 * sl.min(), 2.0 * sl.min()):  # log; extended inside; some slacks extended
-        phi, grad, H, _ = drf._barrier_eval(pr, zf, tail, 1e-3, pr.jacobian, True, g0)
+        phi, grad, H, _ = control_drf._barrier_eval(pr, zf, tail, 1e-3, pr.jacobian, True, g0)
         fd = []
         for k in range(zf.size):
             e = np.zeros_like(zf)
             e[k] = 1e-6
-            fp = drf._barrier_eval(pr, zf + e, tail, 1e-3, pr.jacobian, False, g0)[0]
-            fm = drf._barrier_eval(pr, zf - e, tail, 1e-3, pr.jacobian, False, g0)[0]
+            fp = control_drf._barrier_eval(pr, zf + e, tail, 1e-3, pr.jacobian, False, g0)[0]
+            fm = control_drf._barrier_eval(pr, zf - e, tail, 1e-3, pr.jacobian, False, g0)[0]
             fd.append((fp - fm) / 2e-6)
         np.testing.assert_allclose(grad, fd, rtol=1e-5, atol=1e-8 * np.abs(grad).max())
         assert np.all(np.linalg.eigvalsh(0.5 * (H + H.T)) >= -1e-12 * np.abs(H).max())  # Gauss-Newton part
@@ -504,8 +509,7 @@ def test_extended_penalty_gradient_of_the_penalty_function_matches_finite_differ
 
 def test_extended_interior_penalty_path_tends_to_the_exact_optimum(lq_chain):
     pc, md, Q, R, kw, exact = lq_chain
-    d = drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty",
-                  sumt=drf.SUMTOptions(penalty="extended", tol=1e-7), local_samples=0, **kw)
+    d = control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", sumt=optim.SUMTOptions(penalty="extended", tol=1e-7), local_samples=0))
     betas = []
     for c in d.path:
         assert c.extended == 0 and c.g0 > 0 and min(c.slack.values()) > 0  # inside, in the 1/g region
@@ -520,17 +524,15 @@ def test_extended_interior_penalty_path_tends_to_the_exact_optimum(lq_chain):
     np.testing.assert_allclose(d.D, exact.D, atol=3e-3 * np.abs(exact.D).max())
     # at the same r the inverse penalty keeps the path further inside than the log barrier
     r = d.path[1].r
-    lg = drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty", sumt=drf.SUMTOptions(r_values=(r,)),
-                   local_samples=0, **kw)
-    ex1 = drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty",
-                    sumt=drf.SUMTOptions(penalty="extended", r_values=(r,)), local_samples=0, **kw)
+    lg = control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", sumt=optim.SUMTOptions(r_values=(r,)), local_samples=0))
+    ex1 = control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", sumt=optim.SUMTOptions(penalty="extended", r_values=(r,)), local_samples=0))
     assert ex1.objective > lg.objective > exact.objective
     with pytest.raises(ValueError, match="penalty"):
-        drf.SUMTOptions(penalty="inverse")
+        optim.SUMTOptions(penalty="inverse")
     with pytest.raises(ValueError, match="extension"):
-        drf.SUMTOptions(penalty="extended", extension=0.0)
+        optim.SUMTOptions(penalty="extended", extension=0.0)
     with pytest.raises(ValueError, match="start slacks"):
-        drf.SUMTOptions(penalty="extended").schedule(5)
+        optim.SUMTOptions(penalty="extended").schedule(5)
 
 
 # --------------------------------------------------------------------------------------------
@@ -545,8 +547,7 @@ def test_design_and_cycle_arrays_are_read_only(mf_design, lq_chain):
                 getattr(d, name)[...] = 0.0
     with pytest.raises(ValueError, match="read-only"):
         exact.J[0] = 0.0
-    d = drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty", sumt=drf.SUMTOptions(r_values=(1e-2,)),
-                  local_samples=0, **kw)
+    d = control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", sumt=optim.SUMTOptions(r_values=(1e-2,)), local_samples=0))
     with pytest.raises(ValueError, match="read-only"):
         d.info["start_D"][0, 0] = 0.0
     for name in ("D", "zeta", "J"):
@@ -554,38 +555,36 @@ def test_design_and_cycle_arrays_are_read_only(mf_design, lq_chain):
             getattr(d.path[0], name)[0] = 0.0
     # the design holds a copy: changing the caller's array later does not change it
     D = np.array(exact.D)
-    copy = drf.DRFDesign(**{**exact.__dict__, "D": D})
+    copy = control.DRFDesign(**{**exact.__dict__, "D": D})
     D[0, 0] += 1.0
     np.testing.assert_array_equal(copy.D, exact.D)
 
 
 @pytest.mark.parametrize("time_unit", [1.0, TIME_UNIT_CS])
 def test_mode_association_uses_the_open_loop_frequencies_of_the_tables(chain6, time_unit):
-    from ssclib.modes import track_modes
+    from ssclib.core.tracking import track_modes
 
     s, md, p = chain6
     pt = p.in_time_unit(time_unit)
     # from the plant, in its time unit: the structure's frequencies times the unit
-    np.testing.assert_allclose(drf._open_loop_frequencies(pt, md.Phi, s.M), md.omega * time_unit, rtol=1e-10)
-    assert drf._open_loop_frequencies(pt, md.Phi, None) is None
+    np.testing.assert_allclose(sensitivity._open_loop_frequencies(pt, md.Phi, s.M), md.omega * time_unit, rtol=1e-10)
+    assert sensitivity._open_loop_frequencies(pt, md.Phi, None) is None
     # a gain strong enough for the two weightings of the modal energy to differ
-    D = 40.0 * drf.diagonal_gain_estimate(p, md.Phi, range(3), 0.03, M=s.M)
-    ref = track_modes(drf.closed_loop_matrix(pt, D), md.Phi, M=s.M, omega_open=md.omega * time_unit)
-    tr = drf.tracked_roots(pt, D, md.Phi, M=s.M)
+    D = 40.0 * control.diagonal_gain_estimate(p, md.Phi, range(3), 0.03, M=s.M)
+    ref = track_modes(control.closed_loop_matrix(pt, D), md.Phi, M=s.M, omega_open=md.omega * time_unit)
+    tr = control.tracked_roots(pt, D, md.Phi, M=s.M)
     np.testing.assert_array_equal(tr.index, ref.index)
-    zeta, _ = drf.damping_and_gradient(pt, D, md.Phi, range(6), M=s.M)
+    zeta, _ = control.damping_and_gradient(pt, D, md.Phi, range(6), M=s.M)
     np.testing.assert_allclose(zeta, ref.zeta, rtol=1e-12)
 
 
 def test_interior_penalty_raises_when_its_last_inner_minimisation_is_unresolved(lq_chain):
     pc, md, Q, R, kw, exact = lq_chain
-    d = drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty", sumt=drf.SUMTOptions(r_values=(1e-2, 1e-3)),
-                  local_samples=0, **kw)
+    d = control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", sumt=optim.SUMTOptions(r_values=(1e-2, 1e-3)), local_samples=0))
     assert all(c.converged for c in d.path)
     assert all(c.decrement <= max(1e-9 * c.r, 1e-12) for c in d.path)
-    with pytest.raises(drf.OptimizationError, match="not resolved"):
-        drf.lqdrf(pc, md.Phi, 0.03, Q, R, method="interior-penalty",
-                  sumt=drf.SUMTOptions(r_values=(1e-2,), inner_maxiter=2), local_samples=0, **kw)
+    with pytest.raises(optim.OptimizationError, match="not resolved"):
+        control.lqdrf(pc, md.Phi, 0.03, Q, R, **kw, options=DRFOptions(method="interior-penalty", sumt=optim.SUMTOptions(r_values=(1e-2,), inner_maxiter=2), local_samples=0))
 
 
 def test_diagonal_estimate_records_its_fallback(chain6, mf_design, monkeypatch):
@@ -595,12 +594,12 @@ def test_diagonal_estimate_records_its_fallback(chain6, mf_design, monkeypatch):
     class Failed:
         status, message, x = 4, "numerical difficulties", None
 
-    monkeypatch.setattr(drf, "linprog", lambda *a, **k: Failed())
-    fb = drf.diagonal_gain_estimate(p, md.Phi, range(3), 0.03, M=s.M)
+    monkeypatch.setattr(drfproblem, "linprog", lambda *a, **k: Failed())
+    fb = control.diagonal_gain_estimate(p, md.Phi, range(3), 0.03, M=s.M)
     # the documented heuristic: one equal gain for the largest first-order shortfall
-    z0, dz = drf.damping_and_gradient(p, np.zeros((3, 3)), md.Phi, range(3), M=s.M)
+    z0, dz = control.damping_and_gradient(p, np.zeros((3, 3)), md.Phi, range(3), M=s.M)
     G = np.stack([np.diag(g) for g in dz])
     np.testing.assert_allclose(fb, np.max((0.03 - z0) / G.sum(1)) * np.eye(3), rtol=1e-12)
-    d = drf.mfdrf(p, md.Phi, 0.03, modes=range(3), M=s.M, n_starts=2, local_samples=0)
+    d = control.mfdrf(p, md.Phi, 0.03, modes=range(3), M=s.M, options=DRFOptions(n_starts=2, local_samples=0))
     assert d.info["diagonal_estimate"].startswith("fallback") and "numerical difficulties" in d.info["diagonal_estimate"]
     assert "starting estimate: fallback" in d.summary()

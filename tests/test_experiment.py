@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import scipy.signal as ss
 
+from ssclib.core import TIME_UNIT_CS, Structure, plant
 from ssclib.experiment import (
     band_limited_noise,
     frf_discrete,
@@ -15,9 +16,6 @@ from ssclib.experiment import (
     samples_for_resolution,
     simulate_discrete,
 )
-from ssclib.plant import TIME_UNIT_CS, plant
-from ssclib.structure import Structure
-
 
 # ---------------------------------------------------------------- small known systems
 
@@ -100,13 +98,13 @@ def test_frf_theory_matches_python_control_and_scipy():
     B2 = np.hstack([B, np.vstack([[1.0], [0.0], [0.0], [0.0]])])
     D2 = np.array([[0.0, 0.1], [0.2, 0.0]])
     f = np.linspace(0.1, 10.0, 500)
-    H = frf_theory(A, B2, C2, D2, f)
+    H = frf_theory((A, B2, C2, D2), f)
     assert H.shape == (500, 2, 2)
     resp = control.frequency_response(control.ss(A, B2, C2, D2), 2 * np.pi * f)
     np.testing.assert_allclose(H, np.moveaxis(resp.complex, -1, 0), rtol=1e-9, atol=1e-12)
     _, h = ss.freqresp((A, B2[:, :1], C2[:1], D2[:1, :1]), w=2 * np.pi * f)
     np.testing.assert_allclose(H[:, 0, 0], h, rtol=1e-9)
-    np.testing.assert_allclose(frf_theory(A, B2, C2, D2, f, method="solve"), H, rtol=1e-9)
+    np.testing.assert_allclose(frf_theory((A, B2, C2, D2), f, method="solve"), H, rtol=1e-9)
 
 
 def test_frf_theory_defective_matrix_uses_direct_solve():
@@ -114,11 +112,11 @@ def test_frf_theory_defective_matrix_uses_direct_solve():
     B = np.array([[0.0], [0.0], [1.0]])
     C = np.array([[1.0, 0.0, 0.0]])
     f = np.linspace(0.0, 2.0, 50)
-    H = frf_theory(A, B, C, None, f)
+    H = frf_theory((A, B, C), f)
     s = 2j * np.pi * f
     np.testing.assert_allclose(H[:, 0, 0], 1.0 / (s + 1.0) ** 3, rtol=1e-10)
     with pytest.raises(ValueError, match="diagonalizable"):
-        frf_theory(A, B, C, None, f, method="eig")
+        frf_theory((A, B, C), f, method="eig")
 
 
 def test_frf_theory_time_unit_of_a_plant_in_centiseconds():
@@ -127,19 +125,19 @@ def test_frf_theory_time_unit_of_a_plant_in_centiseconds():
     p_s = plant(s, ["w2"], ["w2"])
     p_cs = plant(s, ["w2"], ["w2"], time_unit=TIME_UNIT_CS)
     f = np.linspace(0.2, 10.0, 300)
-    H_s = frf_theory(p_s.A, p_s.B, p_s.displacement_rows(["w1"]), None, f)
-    H_cs = frf_theory(p_cs.A, p_cs.B, p_cs.displacement_rows(["w1"]), None, f, time_unit=TIME_UNIT_CS)
+    H_s = frf_theory((p_s.A, p_s.B, p_s.displacement_rows(["w1"])), f)
+    H_cs = frf_theory((p_cs.A, p_cs.B, p_cs.displacement_rows(["w1"])), f, time_unit=TIME_UNIT_CS)
     np.testing.assert_allclose(H_cs, H_s, rtol=1e-10)
     # Without the time unit the same matrices describe a 100x slower system: a different FRF.
-    assert np.abs(frf_theory(p_cs.A, p_cs.B, p_cs.displacement_rows(["w1"]), None, f) - H_s).max() > 1e-3
+    assert np.abs(frf_theory((p_cs.A, p_cs.B, p_cs.displacement_rows(["w1"])), f) - H_s).max() > 1e-3
 
 
 def test_discrete_frf_approaches_continuous_with_zoh_half_sample_delay():
     A, B, C, D = two_dof()
     fs = 5000.0
     f = np.linspace(0.1, 10.0, 200)
-    Hd = frf_discrete(*zoh(A, B, C, D, fs), f, fs)[:, 0, 0]
-    Hc = frf_theory(A, B, C, D, f)[:, 0, 0] * np.exp(-1j * np.pi * f / fs)
+    Hd = frf_discrete(zoh(A, B, C, D, fs), f, fs)[:, 0, 0]
+    Hc = frf_theory((A, B, C, D), f)[:, 0, 0] * np.exp(-1j * np.pi * f / fs)
     assert np.abs(Hd - Hc).max() < 1e-5 * np.abs(Hc).max()
 
 
@@ -163,11 +161,11 @@ def test_h1_recovers_a_lightly_damped_two_dof_system():
     A, B, C, D = two_dof()
     sysd = zoh(A, B, C, D, FS)
     u = np.random.default_rng(5).standard_normal(120000)
-    y = simulate_discrete(*sysd, u)
+    y = simulate_discrete(sysd, u)
     f, H, coh = frf_h1(u, y[:, 0], FS, nperseg=4000)  # 0.05 Hz, 59 averages
     _, coh_scipy = ss.coherence(u, y[:, 0], fs=FS, nperseg=4000)
     np.testing.assert_allclose(coh, coh_scipy, atol=1e-12)
-    exact = frf_discrete(*sysd, f, FS)[:, 0, 0]
+    exact = frf_discrete(sysd, f, FS)[:, 0, 0]
     good = (coh > 0.99) & (f > 0.3) & (f < 20.0)
     assert good.sum() > 0.8 * ((f > 0.3) & (f < 20.0)).sum()
     assert np.abs(np.abs(H[good]) / np.abs(exact[good]) - 1).max() < 0.03
@@ -190,11 +188,11 @@ def test_single_record_is_exact_for_periodic_excitation_in_steady_state():
     sysd = zoh(A, B, C, D, FS)
     n = 2000  # one period = 10 s; resolution 0.1 Hz
     x = band_limited_noise(n, FS, 0.5, 30.0, 1.0, seed=11)
-    y = simulate_discrete(*sysd, np.tile(x, 12))[-n:]  # after 110 s the transient is < 1e-12
+    y = simulate_discrete(sysd, np.tile(x, 12))[-n:]  # after 110 s the transient is < 1e-12
     f, H = frf_single_record(x, y[:, 0], FS)
     assert f[1] == pytest.approx(FS / n)
     band = (f >= 0.5) & (f <= 30.0)
-    exact = frf_discrete(*sysd, f[band], FS)[:, 0, 0]
+    exact = frf_discrete(sysd, f[band], FS)[:, 0, 0]
     np.testing.assert_allclose(H[band], exact, rtol=1e-8)
     assert np.all(np.isnan(H[~band]))
 
@@ -203,10 +201,10 @@ def test_single_record_leaks_for_a_non_periodic_record():
     A, B, C, D = two_dof()
     sysd = zoh(A, B, C, D, FS)
     x = band_limited_noise(2000, FS, 0.5, 30.0, 1.0, seed=11, kind="random")
-    y = simulate_discrete(*sysd, x)
+    y = simulate_discrete(sysd, x)
     f, H = frf_single_record(x, y[:, 0], FS)
     band = (f >= 1.0) & (f <= 20.0)
-    exact = frf_discrete(*sysd, f[band], FS)[:, 0, 0]
+    exact = frf_discrete(sysd, f[band], FS)[:, 0, 0]
     assert np.abs(H[band] / exact - 1).max() > 0.1
 
 
@@ -220,12 +218,11 @@ def test_simulate_matches_dlsim(method):
     u = rng.standard_normal((1003, 2))  # not a multiple of the block length
     x0 = rng.standard_normal(12)
     _, y_ref, x_ref = ss.dlsim((Ad, Bd, Cd, Dd, 1.0), u, x0=x0)
-    y, x = simulate_discrete(Ad, Bd, Cd, Dd, u, x0=x0, return_states=True, method=method,
-                             block=16, segment=100)
+    y, x = simulate_discrete((Ad, Bd, Cd, Dd), u, x0=x0, return_states=True, method=method, block=16, segment=100)
     scale = np.abs(y_ref).max()
     assert np.abs(y - y_ref).max() < 1e-9 * scale
     assert np.abs(x - x_ref).max() < 1e-9 * np.abs(x_ref).max()
-    y1 = simulate_discrete(Ad, Bd, Cd, Dd, u, x0=x0, method=method)
+    y1 = simulate_discrete((Ad, Bd, Cd, Dd), u, x0=x0, method=method)
     assert np.abs(y1 - y_ref).max() < 1e-9 * scale
 
 
@@ -234,7 +231,7 @@ def test_simulate_lightly_damped_zoh_loop_matches_dlsim():
     sysd = zoh(A, B, C, D, 2000.0)
     u = band_limited_noise(20000, 2000.0, 0.0, 50.0, 1.0, seed=0, kind="random")
     _, y_ref, _ = ss.dlsim(sysd + (1 / 2000.0,), u)
-    y = simulate_discrete(*sysd, u)
+    y = simulate_discrete(sysd, u)
     assert np.abs(y - y_ref).max() < 1e-9 * np.abs(y_ref).max()
 
 
@@ -245,19 +242,19 @@ def test_simulate_non_diagonalizable_delay_chain():
     Cd = np.array([[0.0, 0.0, 1.0]])
     u = np.random.default_rng(1).standard_normal(500)
     _, y_ref, _ = ss.dlsim((Ad, Bd, Cd, np.zeros((1, 1)), 1.0), u)
-    np.testing.assert_allclose(simulate_discrete(Ad, Bd, Cd, None, u), y_ref, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(simulate_discrete((Ad, Bd, Cd), u), y_ref, rtol=1e-12, atol=1e-14)
     with pytest.raises(ValueError, match="diagonalizable"):
-        simulate_discrete(Ad, Bd, Cd, None, u, method="modal")
+        simulate_discrete((Ad, Bd, Cd), u, method="modal")
 
 
 def test_simulate_progress_reporting(capsys):
     Ad, Bd, Cd, Dd = random_stable_discrete(4, 1, 1, seed=0)
     u = np.ones(1000)
     seen = []
-    simulate_discrete(Ad, Bd, Cd, Dd, u, progress=seen.append)
+    simulate_discrete((Ad, Bd, Cd, Dd), u, progress=seen.append)
     assert 8 <= len(seen) <= 12
     assert np.all(np.diff(seen) > 0) and seen[-1] == 1.0
-    simulate_discrete(Ad, Bd, Cd, Dd, u, progress=True)
+    simulate_discrete((Ad, Bd, Cd, Dd), u, progress=True)
     lines = capsys.readouterr().out.strip().splitlines()
     assert 8 <= len(lines) <= 12 and lines[-1].endswith("100 %")
 
@@ -284,8 +281,8 @@ def test_peak_features_on_analytic_frfs():
     A, B, C, D = two_dof(m=m, k=kk, c=(0.01, 0.005))
     C_drive = np.array([[0.0, 0.0, 0.0, 1.0]])
     ff = np.arange(0.5, 8.0, 0.05)
-    Hd = frf_theory(A, B, C_drive, None, ff)[:, 0, 0]
-    Hx = frf_theory(A, B, C, None, ff)[:, 0, 0]
+    Hd = frf_theory((A, B, C_drive), ff)[:, 0, 0]
+    Hx = frf_theory((A, B, C), ff)[:, 0, 0]
     f_anti = np.sqrt((kk[0] + kk[1]) / m[0]) / (2 * np.pi)
     feats = peak_features(ff, Hd, [("first peak", 1.0, 3.0, "max"), ("anti", 3.0, 5.0, "min")])
     assert [ft.name for ft in feats] == ["first peak", "anti"]
@@ -329,27 +326,27 @@ def test_bad_input_gives_clear_errors():
     with pytest.raises(ValueError, match="zero"):
         frf_single_record(np.zeros(100), np.ones(100), FS)
     with pytest.raises(ValueError, match="square"):
-        frf_theory(A[:3], B, C, D, [1.0])
+        frf_theory((A[:3], B, C, D), [1.0])
     with pytest.raises(ValueError, match="B must have 4 rows"):
-        frf_theory(A, B[:3], C, D, [1.0])
+        frf_theory((A, B[:3], C, D), [1.0])
     with pytest.raises(ValueError, match="D must be"):
-        frf_theory(A, B, C, np.zeros((2, 2)), [1.0])
+        frf_theory((A, B, C, np.zeros((2, 2))), [1.0])
     with pytest.raises(ValueError, match="NaN"):
-        frf_theory(A, B, C, D, [1.0, np.nan])
+        frf_theory((A, B, C, D), [1.0, np.nan])
     with pytest.raises(ValueError, match="time_unit"):
-        frf_theory(A, B, C, D, [1.0], time_unit=0.0)
+        frf_theory((A, B, C, D), [1.0], time_unit=0.0)
     with pytest.raises(ValueError, match="eigenvalue"):
-        frf_theory(np.zeros((1, 1)), [[1.0]], [[1.0]], None, [0.0])
+        frf_theory((np.zeros((1, 1)), [[1.0]], [[1.0]]), [0.0])
     sysd = zoh(A, B, C, D, FS)
     with pytest.raises(ValueError, match=r"\(N, 1\)"):
-        simulate_discrete(*sysd, np.zeros((100, 2)))
+        simulate_discrete(sysd, np.zeros((100, 2)))
     with pytest.raises(ValueError, match="x0 must have 4"):
-        simulate_discrete(*sysd, np.zeros(100), x0=np.zeros(3))
+        simulate_discrete(sysd, np.zeros(100), x0=np.zeros(3))
     with pytest.raises(ValueError, match="NaN"):
-        simulate_discrete(*sysd, np.full(100, np.nan))
+        simulate_discrete(sysd, np.full(100, np.nan))
     with pytest.raises(ValueError, match="method"):
-        simulate_discrete(*sysd, np.zeros(100), method="rk4")
+        simulate_discrete(sysd, np.zeros(100), method="rk4")
     with pytest.raises(ValueError, match="unstable"):
-        simulate_discrete([[1e6]], [[1.0]], [[1.0]], None, np.ones(200))
+        simulate_discrete(([[1e6]], [[1.0]], [[1.0]]), np.ones(200))
     with pytest.raises(ValueError, match="progress"):
-        simulate_discrete(*sysd, np.zeros(100), progress="yes")
+        simulate_discrete(sysd, np.zeros(100), progress="yes")

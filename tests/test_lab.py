@@ -1,4 +1,4 @@
-"""Tests of ssclib.lab: the reconstructed 19-DOF laboratory structure and its fit.
+"""Tests of ssclib.model.lab and ssclib.calibration: the reconstructed 19-DOF laboratory structure and its fit.
 
 The published evidence comes from ssclib.paper (Table 4 open-loop roots, Table 1 DRF gains);
 nothing published is typed in here.
@@ -11,27 +11,29 @@ from importlib import resources
 import numpy as np
 import pytest
 import scipy.linalg as sla
-
-from ssclib import paper
-from ssclib import lab
-from ssclib.lab import (
-    HIGHER_MODE_DAMPING_TABLE3,
-    PAIRS,
+from ssclib.calibration import (
     PARAMETER_BOUNDS,
-    REDUCED_DOF,
-    LabParameters,
     bounds_report,
-    build_lab_structure,
-    damped_lab_structure,
     drf_modal_roots,
     fit_lab_parameters,
     fit_report,
     fit_residuals,
+)
+from ssclib.calibration import fit
+from ssclib.model import lab
+from ssclib.model.lab import (
+    HIGHER_MODE_DAMPING_TABLE3,
+    PAIRS,
+    REDUCED_DOF,
+    LabParameters,
+    build_lab_structure,
+    damped_lab_structure,
     lab_damping_ratios,
     lab_parameters,
     lab_structure,
 )
-from ssclib.plant import plant
+from ssclib.core import plant
+from ssclib.model import paper
 
 N_DOF = paper.value("n")
 N_R = paper.value("n_R")
@@ -255,7 +257,7 @@ def test_drf_modal_roots_default_to_the_modelled_modes(s):
 @pytest.mark.parametrize("bad", [np.nan, np.inf])
 def test_fit_residuals_reject_non_finite_model_values(monkeypatch, bad):
     rows = [("frequency 7-19", "omega 7", 10.0, 11.0), ("DRF root", "MFDRF RP 1", -1.0, bad)]
-    monkeypatch.setattr(lab, "_labelled_model_values", lambda p, data: rows)
+    monkeypatch.setattr(fit, "_labelled_model_values", lambda p, data: rows)
     v = np.log(lab_parameters().to_vector())
     with pytest.raises(ValueError, match="'MFDRF RP 1' is (nan|inf)"):
         fit_residuals(v, data={})

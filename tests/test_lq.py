@@ -5,9 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from ssclib.fe import Assembler
-from ssclib.lq import (
-    dynamic_feedback_loop,
+from ssclib.control.lq import (
     kalman_alpha_shift,
     lqg_full_matrices,
     lqg_full_x0,
@@ -17,10 +15,20 @@ from ssclib.lq import (
     reduced_lqg_x0,
     select_control_weight,
 )
-from ssclib.modes import track_modes
-from ssclib.performance import mode_shape_initial_conditions, quadratic_form, quadratic_index
-from ssclib.plant import plant, reduced_plant
-from ssclib.structure import Structure, reduce_model
+from ssclib.control.performance import (
+    mode_shape_initial_conditions,
+    quadratic_form,
+    quadratic_index,
+)
+from ssclib.core import (
+    Assembler,
+    Structure,
+    feedback,
+    plant,
+    reduce_model,
+    reduced_plant,
+)
+from ssclib.core.tracking import track_modes
 
 
 def chain(n=3, k=100.0):
@@ -44,7 +52,7 @@ def p3():
 
 def test_lqr_scalar_closed_form():
     a, b, q, r = 1.0, 2.0, 3.0, 0.5
-    res = lqr([[a]], [[b]], [[q]], [[r]])
+    res = lqr(([[a]], [[b]]), [[q]], [[r]])
     S = (a + np.sqrt(a**2 + b**2 * q / r)) * r / b**2
     np.testing.assert_allclose(res.S, [[S]], rtol=1e-12)
     np.testing.assert_allclose(res.F, [[b * S / r]], rtol=1e-12)
@@ -61,7 +69,7 @@ def oscillator_lqr_zeta(w, r):
 def test_lqr_oscillator_closed_form_damping():
     w, r = 1.5, 0.3
     A = np.array([[0.0, -(w**2)], [1.0, 0.0]])
-    res = lqr(A, [[1.0], [0.0]], np.eye(2), [[r]])
+    res = lqr((A, [[1.0], [0.0]]), np.eye(2), [[r]])
     tr = track_modes(A - np.array([[1.0], [0.0]]) @ res.F, np.eye(1))
     assert tr.zeta[0] == pytest.approx(oscillator_lqr_zeta(w, r), rel=1e-10)
 
@@ -69,7 +77,7 @@ def test_lqr_oscillator_closed_form_damping():
 def test_lqr_matches_python_control(p3):
     s, p = p3
     Q, R = np.eye(6), 0.22 * np.eye(2)
-    res = lqr(p.A, p.B, Q, R)
+    res = lqr(p, Q, R)
     K, S, E = control.lqr(p.A, p.B, Q, R, method="scipy")
     np.testing.assert_allclose(res.F, K, rtol=1e-8, atol=1e-12)
     np.testing.assert_allclose(res.S, S, rtol=1e-8, atol=1e-12)
@@ -80,29 +88,29 @@ def test_lqr_matches_python_control(p3):
 def test_lqr_bad_input_is_reported(p3):
     s, p = p3
     with pytest.raises(ValueError, match="not stabilizable"):
-        lqr(np.diag([1.0, -1.0]), [[0.0], [1.0]], np.eye(2), [[1.0]])
+        lqr((np.diag([1.0, -1.0]), [[0.0], [1.0]]), np.eye(2), [[1.0]])
     with pytest.raises(ValueError, match="does not see"):
         # undamped oscillator with zero weight
-        lqr([[0.0, -1.0], [1.0, 0.0]], [[1.0], [0.0]], np.zeros((2, 2)), [[1.0]])
+        lqr(([[0.0, -1.0], [1.0, 0.0]], [[1.0], [0.0]]), np.zeros((2, 2)), [[1.0]])
     with pytest.raises(ValueError, match="positive definite"):
-        lqr(p.A, p.B, np.eye(6), np.diag([1.0, 0.0]))
+        lqr(p, np.eye(6), np.diag([1.0, 0.0]))
     Q = np.eye(6)
     Q[0, 1] = 1e-3
     with pytest.raises(ValueError, match="symmetric"):
-        lqr(p.A, p.B, Q, np.eye(2))
+        lqr(p, Q, np.eye(2))
     with pytest.raises(ValueError, match="B must be"):
-        lqr(p.A, p.B[:4], np.eye(6), np.eye(2))
+        lqr((p.A, p.B[:4]), np.eye(6), np.eye(2))
 
 
 def test_kalman_matches_python_control_without_and_with_shift(p3):
     s, p = p3
     W, V = np.eye(6), 0.05 * np.eye(2)
-    res = kalman_alpha_shift(p.A, p.C, W, V, alpha=0.0)
+    res = kalman_alpha_shift(p, W, V, alpha=0.0)
     L, P, E = control.lqe(p.A, np.eye(6), p.C, W, V, method="scipy")
     np.testing.assert_allclose(res.K, L, rtol=1e-8, atol=1e-12)
     np.testing.assert_allclose(res.Pe, P, rtol=1e-8, atol=1e-12)
     alpha = 0.3
-    sh = kalman_alpha_shift(p.A, p.C, W, V, alpha=alpha)
+    sh = kalman_alpha_shift(p, W, V, alpha=alpha)
     L2, P2, E2 = control.lqe(p.A + alpha * np.eye(6), np.eye(6), p.C, W, V, method="scipy")
     np.testing.assert_allclose(sh.K, L2, rtol=1e-8, atol=1e-12)
     np.testing.assert_allclose(np.sort_complex(sh.poles), np.sort_complex(E2 - alpha), rtol=1e-8)
@@ -111,7 +119,7 @@ def test_kalman_matches_python_control_without_and_with_shift(p3):
 @pytest.mark.parametrize("alpha", [0.0, 0.1, 0.5, 2.0])
 def test_every_filter_pole_is_left_of_minus_alpha(p3, alpha):
     s, p = p3
-    res = kalman_alpha_shift(p.A, p.C, np.eye(6), np.eye(2), alpha)
+    res = kalman_alpha_shift(p, np.eye(6), np.eye(2), alpha)
     assert res.poles.real.max() < -alpha
     np.testing.assert_allclose(np.sort_complex(res.poles), np.sort_complex(np.linalg.eigvals(p.A - res.K @ p.C)))
 
@@ -119,13 +127,13 @@ def test_every_filter_pole_is_left_of_minus_alpha(p3, alpha):
 def test_kalman_bad_input(p3):
     s, p = p3
     with pytest.raises(ValueError, match="alpha"):
-        kalman_alpha_shift(p.A, p.C, np.eye(6), np.eye(2), -0.1)
+        kalman_alpha_shift(p, np.eye(6), np.eye(2), -0.1)
     with pytest.raises(ValueError, match="positive definite"):
-        kalman_alpha_shift(p.A, p.C, np.eye(6), np.zeros((2, 2)), 0.1)
+        kalman_alpha_shift(p, np.eye(6), np.zeros((2, 2)), 0.1)
     with pytest.raises(ValueError, match="semidefinite"):
-        kalman_alpha_shift(p.A, p.C, -np.eye(6), np.eye(2), 0.1)
+        kalman_alpha_shift(p, -np.eye(6), np.eye(2), 0.1)
     with pytest.raises(ValueError, match="not stabilizable"):
-        kalman_alpha_shift(p.A, np.zeros((2, 6)), np.eye(6), np.eye(2), 0.1)
+        kalman_alpha_shift((p.A, p.B, np.zeros((2, 6))), np.eye(6), np.eye(2), 0.1)
 
 
 def simulate_lqg_cost(A, B, C, F, K, Q, R, x0, T):
@@ -148,9 +156,9 @@ def simulate_lqg_cost(A, B, C, F, K, Q, R, x0, T):
 def test_full_lqg_index_equals_the_simulated_cost(p3):
     s, p = p3
     Q, R = np.eye(6), 0.22 * np.eye(2)
-    reg = lqr(p.A, p.B, Q, R)
-    kf = kalman_alpha_shift(p.A, p.C, np.eye(6), 0.1 * np.eye(2), alpha=0.2)
-    A_bar, Q_bar = lqg_full_matrices(p.A, p.B, p.C, reg.F, kf.K, Q, R)
+    reg = lqr(p, Q, R)
+    kf = kalman_alpha_shift(p, np.eye(6), 0.1 * np.eye(2), alpha=0.2)
+    A_bar, Q_bar = lqg_full_matrices(p, reg.F, kf.K, Q, R)
     x0 = mode_shape_initial_conditions(s.modes().Phi, range(3), 1)[:, 0]
     J = quadratic_index(A_bar, Q_bar, lqg_full_x0(x0))
     decay = -np.linalg.eigvals(A_bar).real.max()
@@ -161,7 +169,7 @@ def test_full_lqg_index_equals_the_simulated_cost(p3):
     np.testing.assert_allclose(J_perfect, quadratic_form(reg.S, x0), rtol=1e-8)
     assert J > J_perfect
     # Eq. (21) with the full model as the "reduced" one is the same loop in [x; xhat]
-    A_E, Q_E = reduced_lqg_matrices(p.A, p.B, p.C, p.A, p.B, p.C, reg.F, kf.K, Q, R)
+    A_E, Q_E = reduced_lqg_matrices(p, p, reg.F, kf.K, Q, R)
     J_E = quadratic_index(A_E, Q_E, reduced_lqg_x0(x0, 6))
     np.testing.assert_allclose(J_E, J, rtol=1e-8)
 
@@ -171,33 +179,35 @@ def test_reduced_controller_on_the_reduced_plant_is_the_designed_loop():
     red = reduce_model(s, ["w2", "w4"], [0.02, 0.02])
     pr = reduced_plant(red, ["w2", "w4"], ["w2", "w4"], time_unit=0.1)
     Q, R = np.eye(4), 0.22 * np.eye(2)
-    reg = lqr(pr.A, pr.B, Q, R)
-    kf = kalman_alpha_shift(pr.A, pr.C, np.eye(4), 0.1 * np.eye(2), alpha=0.5)
-    A_E, Q_E = reduced_lqg_matrices(pr.A, pr.B, pr.C, pr.A, pr.B, pr.C, reg.F, kf.K, Q, R)
+    reg = lqr(pr, Q, R)
+    kf = kalman_alpha_shift(pr, np.eye(4), 0.1 * np.eye(2), alpha=0.5)
+    A_E, Q_E = reduced_lqg_matrices(pr, pr, reg.F, kf.K, Q, R)
     union = np.concatenate([reg.poles, kf.poles])
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(A_E)), np.sort_complex(union), rtol=1e-8, atol=1e-10)
     # on the full plant, the controller sees the full sensors C (not C_R) and the loop grows
     pf = plant(s, ["w2", "w4"], ["w2", "w4"], time_unit=0.1)
-    A_E, Q_E = reduced_lqg_matrices(pf.A, pf.B, pf.C, pr.A, pr.B, pr.C, reg.F, kf.K, np.eye(8), R)
+    A_E, Q_E = reduced_lqg_matrices(pf, pr, reg.F, kf.K, np.eye(8), R)
     assert A_E.shape == (12, 12) and Q_E.shape == (12, 12)
     np.testing.assert_array_equal(A_E[8:, :8], kf.K @ pf.C)
     np.testing.assert_array_equal(A_E[:8, 8:], -pf.B @ reg.F)
     x0 = reduced_lqg_x0(np.ones((8, 3)), 4)
     assert x0.shape == (12, 3) and np.all(x0[8:] == 0)
     with pytest.raises(ValueError, match="sensors"):
-        reduced_lqg_matrices(pf.A, pf.B, pf.C[:1], pr.A, pr.B, pr.C, reg.F, kf.K, np.eye(8), R)
+        reduced_lqg_matrices((pf.A, pf.B, pf.C[:1]), pr, reg.F, kf.K, np.eye(8), R)
 
 
-def test_dynamic_feedback_loop_matches_python_control(p3):
+def test_observer_controller_loop_matches_python_control(p3):
     s, p = p3
-    reg = lqr(p.A, p.B, np.eye(6), np.eye(2))
-    kf = kalman_alpha_shift(p.A, p.C, np.eye(6), np.eye(2), 0.1)
-    A_c, B_c, C_c = observer_controller(p.A, p.B, p.C, reg.F, kf.K)
-    A_cl = dynamic_feedback_loop(p.A, p.B, p.C, A_c, B_c, C_c)
+    reg = lqr(p, np.eye(6), np.eye(2))
+    kf = kalman_alpha_shift(p, np.eye(6), np.eye(2), 0.1)
+    ctrl = observer_controller(p, reg.F, kf.K)
+    A_cl = feedback(p, ctrl).A
     G = control.ss(p.A, p.B, p.C, 0)
-    Kc = control.ss(A_c, B_c, C_c, 0)
-    loop = control.feedback(G, -Kc, sign=-1)  # u = +C_c xc, positive feedback of the controller
+    Kc = control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D)
+    loop = control.feedback(G, Kc, sign=-1)  # u = -(C_c xc): negative feedback, as ssclib's
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(A_cl)), np.sort_complex(loop.poles()), rtol=1e-8)
+    # a python-control StateSpace as the controller closes the same loop
+    np.testing.assert_array_equal(feedback(p, Kc).A, A_cl)
 
 
 def test_select_control_weight_on_an_oscillator_with_closed_form_damping():
@@ -206,7 +216,7 @@ def test_select_control_weight_on_an_oscillator_with_closed_form_damping():
     B = np.array([[1.0], [0.0]])
 
     def design(r):
-        F = lqr(A, B, np.eye(2), [[r]]).F
+        F = lqr((A, B), np.eye(2), [[r]]).F
         return track_modes(A - B @ F, np.eye(1)).zeta
 
     r_true = 0.37
@@ -236,8 +246,8 @@ def test_select_control_weight_reports_bracket_failures():
 def test_results_are_read_only(p3):
     s, p = p3
     n = p.A.shape[0]
-    reg = lqr(p.A, p.B, np.eye(n), np.eye(p.B.shape[1]))
-    kal = kalman_alpha_shift(p.A, p.C, np.eye(n), np.eye(p.C.shape[0]), alpha=0.1)
+    reg = lqr(p, np.eye(n), np.eye(p.B.shape[1]))
+    kal = kalman_alpha_shift(p, np.eye(n), np.eye(p.C.shape[0]), alpha=0.1)
     for res, names in ((reg, ("F", "S", "poles")), (kal, ("K", "Pe", "poles"))):
         for name in names:
             arr = getattr(res, name)
@@ -250,8 +260,8 @@ def test_matrix_shapes_are_checked_with_clear_messages(p3):
     s, p = p3
     n = p.A.shape[0]
     with pytest.raises(ValueError, match=f"B must be {n} x any"):
-        lqr(p.A, p.B[:-1], np.eye(n), np.eye(p.B.shape[1]))
+        lqr((p.A, p.B[:-1]), np.eye(n), np.eye(p.B.shape[1]))
     with pytest.raises(ValueError, match=f"C must be any x {n}"):
-        kalman_alpha_shift(p.A, p.C[:, :-1], np.eye(n), np.eye(p.C.shape[0]))
+        kalman_alpha_shift((p.A, p.B, p.C[:, :-1]), np.eye(n), np.eye(p.C.shape[0]))
     with pytest.raises(ValueError, match="B must be real"):
-        lqr(p.A, p.B * (1 + 1j), np.eye(n), np.eye(p.B.shape[1]))
+        lqr((p.A, p.B * (1 + 1j)), np.eye(n), np.eye(p.B.shape[1]))

@@ -12,8 +12,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ssclib import paper
-from ssclib._checks import check_positive_definite
+from ssclib.core._checks import check_positive_definite
+from ssclib.model import paper
 
 # --- consistency checks on a raw data dictionary -------------------------------------------------
 

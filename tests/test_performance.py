@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from ssclib.performance import (
+from ssclib.control.performance import (
     UnstableLoopError,
     check_stable,
     lyapunov_cost_matrix,
@@ -16,8 +16,7 @@ from ssclib.performance import (
     rate_feedback_loop,
     strain_energy_weight,
 )
-from ssclib.plant import plant
-from ssclib.structure import Structure
+from ssclib.core import Structure, plant
 
 
 def two_dof(zeta=0.1):
@@ -57,7 +56,7 @@ def test_rate_feedback_index_matches_the_simulated_loop():
     D = np.array([[0.3, 0.1], [0.1, 0.2]])
     Q, R = np.eye(4), 0.22 * np.eye(2)
     x0 = mode_shape_initial_conditions(s.modes().Phi, [0, 1], 2)
-    res = rate_feedback_index_and_gradient(p.A, p.B, p.C, D, Q, R, x0, q=0.5)
+    res = rate_feedback_index_and_gradient(p, D, Q, R, x0, q=0.5)
     A_cl = p.A - p.B @ D @ p.C
     F = D @ p.C
     Qcl = 0.5 * Q + F.T @ R @ F  # x^T Q x q + u^T R u with u = -D C x
@@ -89,7 +88,7 @@ def test_unstable_and_undamped_loops_raise():
         lyapunov_cost_matrix(plant(s, ["w1"], ["w1"]).A, np.eye(4))  # undamped
     with pytest.raises(UnstableLoopError):
         # negative rate gain pumps energy in
-        rate_feedback_index_and_gradient(p.A, p.B, p.C, -np.eye(2), np.eye(4), np.eye(2), np.ones(4))
+        rate_feedback_index_and_gradient(p, -np.eye(2), np.eye(4), np.eye(2), np.ones(4))
     lam = check_stable(p.A)
     assert lam.real.max() < 0
 
@@ -111,9 +110,9 @@ def test_bad_weights_and_inputs_raise():
     with pytest.raises(ValueError, match="initial conditions"):
         quadratic_index(p.A, np.eye(4), np.ones(3))
     with pytest.raises(ValueError, match="D must be"):
-        rate_feedback_index_and_gradient(p.A, p.B, p.C, np.eye(3), np.eye(4), np.eye(2), np.ones(4))
+        rate_feedback_index_and_gradient(p, np.eye(3), np.eye(4), np.eye(2), np.ones(4))
     with pytest.raises(ValueError, match="q must be"):
-        rate_feedback_index_and_gradient(p.A, p.B, p.C, np.eye(2), np.eye(4), np.eye(2), np.ones(4), q=-1)
+        rate_feedback_index_and_gradient(p, np.eye(2), np.eye(4), np.eye(2), np.ones(4), q=-1)
 
 
 def test_gradient_matches_central_finite_differences():
@@ -127,22 +126,22 @@ def test_gradient_matches_central_finite_differences():
     R = np.array([[0.22, 0.01], [0.01, 0.3]])
     x0 = rng.normal(size=(4, 2))
     q = 0.7
-    res = rate_feedback_index_and_gradient(p.A, B, C, D, Q, R, x0, q=q)
+    res = rate_feedback_index_and_gradient((p.A, B, C), D, Q, R, x0, q=q)
     h = 1e-6
     for i in range(2):
         for j in range(2):
             E = np.zeros_like(D)
             E[i, j] = h
-            Jp = rate_feedback_index_and_gradient(p.A, B, C, D + E, Q, R, x0, q=q).J
-            Jm = rate_feedback_index_and_gradient(p.A, B, C, D - E, Q, R, x0, q=q).J
+            Jp = rate_feedback_index_and_gradient((p.A, B, C), D + E, Q, R, x0, q=q).J
+            Jm = rate_feedback_index_and_gradient((p.A, B, C), D - E, Q, R, x0, q=q).J
             np.testing.assert_allclose(res.dJ_dD[:, i, j], (Jp - Jm) / (2 * h), rtol=1e-6, atol=1e-8)
-    Jp = rate_feedback_index_and_gradient(p.A, B, C, D, Q, R, x0, q=q + h).J
-    Jm = rate_feedback_index_and_gradient(p.A, B, C, D, Q, R, x0, q=q - h).J
+    Jp = rate_feedback_index_and_gradient((p.A, B, C), D, Q, R, x0, q=q + h).J
+    Jm = rate_feedback_index_and_gradient((p.A, B, C), D, Q, R, x0, q=q - h).J
     np.testing.assert_allclose(res.dJ_dq, (Jp - Jm) / (2 * h), rtol=1e-6)
     # J is linear in q: J = q dJ/dq + (effort part)
     effort = quadratic_index(res.A_cl, (D @ C).T @ R @ (D @ C), x0)
     np.testing.assert_allclose(res.J, q * res.dJ_dq + effort, rtol=1e-10)
-    single = rate_feedback_index_and_gradient(p.A, B, C, D, Q, R, x0[:, 0], q=q)
+    single = rate_feedback_index_and_gradient((p.A, B, C), D, Q, R, x0[:, 0], q=q)
     assert single.dJ_dD.shape == (2, 2) and isinstance(single.J, float)
     np.testing.assert_allclose(single.dJ_dD, res.dJ_dD[0], rtol=1e-12)
 
@@ -178,19 +177,19 @@ def test_rate_feedback_loop_and_index_agree_with_the_gradient_version():
     D = np.array([[0.3, 0.1], [0.1, 0.2]])
     Q, R = np.eye(4), 0.22 * np.eye(2)
     x0 = mode_shape_initial_conditions(s.modes().Phi, [0, 1], 2)
-    A_cl, Q_cl = rate_feedback_loop(p.A, p.B, p.C, D, Q, R, q=0.5)
+    A_cl, Q_cl = rate_feedback_loop(p, D, Q, R, q=0.5)
     F = D @ p.C
     np.testing.assert_allclose(A_cl, p.A - p.B @ F, rtol=0, atol=1e-14)
     np.testing.assert_allclose(Q_cl, 0.5 * Q + F.T @ R @ F, rtol=0, atol=1e-14)
-    full = rate_feedback_index_and_gradient(p.A, p.B, p.C, D, Q, R, x0, q=0.5)
-    np.testing.assert_allclose(rate_feedback_index(p.A, p.B, p.C, D, Q, R, x0, q=0.5), full.J, rtol=1e-12)
-    np.testing.assert_allclose(rate_feedback_index(p.A, p.B, p.C, D, Q, R, x0, q=0.5),
+    full = rate_feedback_index_and_gradient(p, D, Q, R, x0, q=0.5)
+    np.testing.assert_allclose(rate_feedback_index(p, D, Q, R, x0, q=0.5), full.J, rtol=1e-12)
+    np.testing.assert_allclose(rate_feedback_index(p, D, Q, R, x0, q=0.5),
                                quadratic_index(A_cl, Q_cl, x0), rtol=1e-12)
-    assert isinstance(rate_feedback_index(p.A, p.B, p.C, D, Q, R, x0[:, 0]), float)
+    assert isinstance(rate_feedback_index(p, D, Q, R, x0[:, 0]), float)
     with pytest.raises(ValueError, match="q must be"):
-        rate_feedback_loop(p.A, p.B, p.C, D, Q, R, q=-1.0)
+        rate_feedback_loop(p, D, Q, R, q=-1.0)
     with pytest.raises(UnstableLoopError):
-        rate_feedback_index(p.A, p.B, p.C, -10.0 * D, Q, R, x0)
+        rate_feedback_index(p, -10.0 * D, Q, R, x0)
 
 
 def test_time_unit_scaling_of_the_index_as_the_module_docstring_states():
@@ -208,7 +207,11 @@ def test_time_unit_scaling_of_the_index_as_the_module_docstring_states():
     R0, R = np.zeros((2, 2)), 0.22 * np.eye(2)
 
     def J(pl, Q, Rw):
-        return rate_feedback_index(pl.A, pl.B, pl.C, pl.rate_gain(D), Q, Rw, x0)
+        return rate_feedback_index(pl, D, Q, Rw, x0)  # a Plant converts D (lb-s/in.) itself
+
+    # the same as passing the matrices with the gain converted by hand
+    np.testing.assert_array_equal(J(pc, np.eye(4), R),
+                                  rate_feedback_index((pc.A, pc.B, pc.C), pc.rate_gain(D), np.eye(4), R, x0))
 
     np.testing.assert_allclose(J(pc, Qq, R0), J(p, Qq, R0) / tu, rtol=1e-8)
     np.testing.assert_allclose(J(pc, strain_energy_weight(s.K), R0), J(p, strain_energy_weight(s.K), R0) / tu,

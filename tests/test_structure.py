@@ -1,20 +1,20 @@
-"""Tests of ssclib.structure: modes, modal damping (Eq. 1) and the reduced model (Eqs. 6-8)."""
+"""Tests of ssclib.core.structure and ssclib.core.reduction: modes, modal damping (Eq. 1) and the reduced model (Eqs. 6-8)."""
 
 import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from ssclib.fe import Assembler, string_element
-from ssclib.lab import REDUCED_DOF, lab_damping_ratios, lab_structure
-from ssclib.plant import first_order
-from ssclib.structure import Structure, modal_damping_matrix, reduce_model
+from ssclib.core import (
+    Assembler,
+    Structure,
+    first_order,
+    modal_damping_matrix,
+    reduce_model,
+    string_element,
+)
+from ssclib.model.lab import REDUCED_DOF, lab_damping_ratios, lab_structure
 
-from models import cantilever as _cantilever
-
-
-def cantilever(spring=1.5, **kw):
-    """Cantilever beam with a tip mass and a grounded spring at mid-span (tests/models.py)."""
-    return _cantilever(spring=spring, **kw)
+SPRING = 1.5  # the grounded spring at mid-span of the test beam
 
 
 def free_chain():
@@ -30,8 +30,8 @@ def free_chain():
 
 
 @pytest.fixture(scope="module")
-def beam():
-    return cantilever()
+def beam(cantilever):
+    return cantilever(spring=SPRING)
 
 
 @pytest.fixture(scope="module")
@@ -278,8 +278,8 @@ def test_reduced_model_bad_input(lab):
 # --------------------------------------------------------------------------------------------
 
 
-def test_structure_matrices_are_read_only_copies():
-    base = cantilever()
+def test_structure_matrices_are_read_only_copies(beam):
+    base = beam
     M, K = np.array(base.M), np.array(base.K)
     s = Structure(M, K, base.dof_labels, C=0.01 * K)
     for name in ("M", "K", "C"):

@@ -3,6 +3,10 @@
 import numpy as np
 import pytest
 
+import ssclib
+import ssclib.study.digital
+import ssclib.study.drf
+from ssclib.core import plant
 from ssclib.digital import PC1000
 from ssclib.experiment import (
     SignalChain,
@@ -13,27 +17,24 @@ from ssclib.experiment import (
     frf_theory,
     virtual_lab,
 )
-from ssclib.plant import plant
-
-from models import cantilever
 
 
-def _beam(n_el=4, zeta=0.02):
+def _beam(cantilever, n_el=4, zeta=0.02):
     """Cantilever of n_el 10-in. elements (w1..wn, t1..tn; the root is fixed), modal damping."""
     s = cantilever(n_el, L=10.0 * n_el, EI=2.0e4, rho=3.0e-3, tip_mass=0.0)
     return s.with_modal_damping(np.full(2 * n_el, zeta))
 
 
-def _paper_chain(**changes):
-    """The paper's signal chain (gain 6 and its calibration, RC filters, 1.35 dt delay)."""
-    from ssclib.designs import lab_chain
-
-    return lab_chain(**changes)
+@pytest.fixture(scope="module")
+def paper_chain(study):
+    """The paper's signal chain (gain 6 and its calibration, RC filters, 1.35 dt delay):
+    ``paper_chain(**changes)``."""
+    return study.vlab.chain
 
 
 @pytest.fixture(scope="module")
-def system():
-    s = _beam()
+def system(cantilever):
+    s = _beam(cantilever)
     p = plant(s, ["w2", "w4"], ["w2", "w4"])
     Cd = p.displacement_rows(["w1", "w3"])
     D = np.diag([0.02, 0.03])
@@ -42,7 +43,7 @@ def system():
 
 def _continuous_dfrf(p, Cd, D, f):
     A = p.A - p.B @ D @ p.C
-    return frf_theory(A, p.B[:, [1]], Cd, None, f)[:, :, 0]
+    return frf_theory((A, p.B[:, [1]], Cd), f)[:, :, 0]
 
 
 def test_ideal_lab_matches_continuous_theory(system):
@@ -50,7 +51,7 @@ def test_ideal_lab_matches_continuous_theory(system):
     _, p, Cd, D = system
     dt = 1e-4
     ctrl = (-D, np.zeros((2, 0)), np.zeros((0, 2)), np.zeros((0, 0)))
-    lab = virtual_lab(p.A, p.B, p.C, Cd, ctrl, dt, 1, chain=SignalChain.ideal())
+    lab = virtual_lab((p.A, p.B, p.C), Cd, ctrl, dt, 1, chain=SignalChain.ideal())
     assert lab.is_stable()
     f = np.linspace(0.5, 60.0, 400)
     H_c = _continuous_dfrf(p, Cd, D, f)
@@ -61,20 +62,20 @@ def test_ideal_lab_matches_continuous_theory(system):
     assert np.max(frf_error(Hm, _continuous_dfrf(p, Cd, D, fm))) < 0.02
 
 
-def test_delay_and_filters_shift_the_lab_from_theory(system):
+def test_delay_and_filters_shift_the_lab_from_theory(system, paper_chain):
     """The chain (1.35 dt delay, RC filters) changes the exact DFRF measurably at 2000 samples/s."""
     _, p, Cd, D = system
     pc = PC1000.from_rate_gain(D, 2000.0)
-    ideal = virtual_lab(p.A, p.B, p.C, Cd, pc, pc.dt, 1, chain=SignalChain.ideal())
-    real = virtual_lab(p.A, p.B, p.C, Cd, pc, pc.dt, 1, chain=_paper_chain(sensor_filter_hz=50.0))
+    ideal = virtual_lab((p.A, p.B, p.C), Cd, pc, pc.dt, 1, chain=SignalChain.ideal())
+    real = virtual_lab((p.A, p.B, p.C), Cd, pc, pc.dt, 1, chain=paper_chain(sensor_filter_hz=50.0))
     f = np.linspace(1.0, 60.0, 100)
     assert np.max(frf_error(real.frf(f), ideal.frf(f))) > 1e-3
 
 
-def test_same_seed_same_record(system):
+def test_same_seed_same_record(system, paper_chain):
     _, p, Cd, D = system
     pc = PC1000.from_rate_gain(D, 2000.0)
-    lab = virtual_lab(p.A, p.B, p.C, Cd, pc, pc.dt, 1, chain=_paper_chain())
+    lab = virtual_lab((p.A, p.B, p.C), Cd, pc, pc.dt, 1, chain=paper_chain())
     a = dfrf_single_period(lab, 1.0, (0.5, 40.0), 0.1, seed=7, probe_noise_rms=1e-4)
     b = dfrf_single_period(lab, 1.0, (0.5, 40.0), 0.1, seed=7, probe_noise_rms=1e-4)
     c = dfrf_single_period(lab, 1.0, (0.5, 40.0), 0.1, seed=8, probe_noise_rms=1e-4)
@@ -83,20 +84,20 @@ def test_same_seed_same_record(system):
     assert not np.array_equal(a[2].probes, c[2].probes)
 
 
-def test_periodic_state_is_periodic(system):
+def test_periodic_state_is_periodic(system, paper_chain):
     _, p, Cd, D = system
     pc = PC1000.from_rate_gain(D, 2000.0)
-    lab = virtual_lab(p.A, p.B, p.C, Cd, pc, pc.dt, 1, chain=_paper_chain())
+    lab = virtual_lab((p.A, p.B, p.C), Cd, pc, pc.dt, 1, chain=paper_chain())
     e = band_limited_noise(2000, lab.fs, 0.5, 40.0, 1.0, seed=1)
     one = lab.run(e, x0="periodic").probes
     two = lab.run(np.tile(e, 2), x0=lab.periodic_state(e)).probes
     np.testing.assert_allclose(two[e.size:], one, rtol=1e-7, atol=1e-12 * np.abs(one).max())
 
 
-def test_h1_estimate_in_the_lab_recovers_exact_dfrf(system):
+def test_h1_estimate_in_the_lab_recovers_exact_dfrf(system, paper_chain):
     _, p, Cd, D = system
     pc = PC1000.from_rate_gain(D, 2000.0)
-    lab = virtual_lab(p.A, p.B, p.C, Cd, pc, pc.dt, 1, chain=_paper_chain())
+    lab = virtual_lab((p.A, p.B, p.C), Cd, pc, pc.dt, 1, chain=paper_chain())
     f, H, coh, _ = dfrf_h1_averaged(lab, 0.25, (2.0, 40.0), 1.0, seed=2, n_averages=16)
     exact = lab.frf(f)
     good = coh[:, 0] > 0.99
@@ -107,30 +108,27 @@ def test_h1_estimate_in_the_lab_recovers_exact_dfrf(system):
 def test_miscalibrated_chain_changes_loop_gain(system):
     _, p, Cd, D = system
     pc = PC1000.from_rate_gain(D, 2000.0)
-    cal = virtual_lab(p.A, p.B, p.C, Cd, pc, pc.dt, 1, chain=SignalChain.ideal())
+    cal = virtual_lab((p.A, p.B, p.C), Cd, pc, pc.dt, 1, chain=SignalChain.ideal())
     # a sensor amplifier of gain 6 without its 1/6 calibration: six times the rate gain
     gain = 6.0
-    mis = virtual_lab(p.A, p.B, p.C, Cd, pc, pc.dt, 1,
-                      chain=SignalChain.ideal()._replace(sensor_amplifier=gain))
-    six = virtual_lab(p.A, p.B, p.C, Cd, PC1000.from_rate_gain(gain * D, 2000.0), pc.dt, 1,
-                      chain=SignalChain.ideal())
+    mis = virtual_lab((p.A, p.B, p.C), Cd, pc, pc.dt, 1, chain=SignalChain.ideal()._replace(sensor_amplifier=gain))
+    six = virtual_lab((p.A, p.B, p.C), Cd, PC1000.from_rate_gain(gain * D, 2000.0), pc.dt, 1, chain=SignalChain.ideal())
     f = np.linspace(1.0, 40.0, 50)
     np.testing.assert_allclose(mis.frf(f), six.frf(f), rtol=1e-9)
     assert np.max(frf_error(mis.frf(f), cal.frf(f))) > 0.1
 
 
-def test_bad_input(system):
+def test_bad_input(system, paper_chain):
     _, p, Cd, D = system
     pc = PC1000.from_rate_gain(D, 2000.0)
     with pytest.raises(ValueError, match="excitation_input"):
-        virtual_lab(p.A, p.B, p.C, Cd, pc, pc.dt, 5)
+        virtual_lab((p.A, p.B, p.C), Cd, pc, pc.dt, 5)
     with pytest.raises(ValueError, match="excitation_entry"):
-        virtual_lab(p.A, p.B, p.C, Cd, pc, pc.dt, 0, chain=SignalChain(excitation_entry="x"))
-    lab = virtual_lab(p.A, p.B, p.C, Cd, pc, pc.dt, 0, chain=_paper_chain())
+        virtual_lab((p.A, p.B, p.C), Cd, pc, pc.dt, 0, chain=SignalChain(excitation_entry="x"))
+    lab = virtual_lab((p.A, p.B, p.C), Cd, pc, pc.dt, 0, chain=paper_chain())
     with pytest.raises(ValueError, match="seed"):
         lab.run(np.ones(10), probe_noise_rms=1e-3)
-    unstable = virtual_lab(p.A, p.B, p.C, Cd, PC1000.from_rate_gain(-5 * D, 2000.0), pc.dt, 0,
-                           chain=_paper_chain())
+    unstable = virtual_lab((p.A, p.B, p.C), Cd, PC1000.from_rate_gain(-5 * D, 2000.0), pc.dt, 0, chain=paper_chain())
     with pytest.raises(ValueError, match="unstable"):
         unstable.periodic_state(np.ones(100))
 
@@ -153,28 +151,25 @@ THEORY_AIM = 1.1
 
 
 @pytest.fixture(scope="module")
-def fig5_features():
-    from ssclib import designs, paper
+def fig5_features(study):
+    from ssclib.model import paper
 
-    comp = designs.feature_comparison("MFDRF", "w6", "single", drf_source="model").set_index("feature")
+    comp = study.vlab.feature_comparison("MFDRF", "w6", "single", drf_source="model").set_index("feature")
     quoted = paper.fig5().pivot(index="feature", columns="quantity", values="paper")
     return comp, quoted
 
 
-def test_drf_source_selects_the_gain_of_the_theory():
+def test_drf_source_selects_the_gain_of_the_theory(study):
     """The published Table 1 gain and the model's optimum give different DFRFs; the model's
     theory is that of its own gain."""
-    from ssclib import designs
-
     f = np.linspace(1.0, 25.0, 60)
-    H_model = designs.dfrf_theory("MFDRF", f)  # the chapter's default source
-    H_paper = designs.dfrf_theory("MFDRF", f, drf_source="paper")
+    H_model = study.vlab.dfrf_theory("MFDRF", f)  # the chapter's default source
+    H_paper = study.vlab.dfrf_theory("MFDRF", f, drf_source="paper")
     assert np.max(frf_error(H_paper, H_model)) > 1e-3
-    p = designs.lab_models(designs.VLAB_HIGHER_MODE_DAMPING).full
-    A = p.A - p.B @ p.rate_gain(designs.drf_gain("MFDRF", "model")) @ p.C
-    k = list(designs.PAIRS).index(designs.VLAB_EXCITATION)
-    H_own = frf_theory(A, p.B[:, [k]], p.displacement_rows(designs.VLAB_PROBES), None, f,
-                       time_unit=designs.TIME_UNIT_CS)[:, :, 0]
+    p = study.models(study.scenario.vlab_higher_mode_damping).full
+    A = p.A - p.B @ p.rate_gain(study.drf.gain("MFDRF", "model")) @ p.C
+    k = list(ssclib.model.lab.PAIRS).index(study.scenario.vlab_excitation)
+    H_own = frf_theory((A, p.B[:, [k]], p.displacement_rows(study.scenario.vlab_probes)), f, time_unit=ssclib.core.TIME_UNIT_CS)[:, :, 0]
     np.testing.assert_allclose(H_model, H_own, rtol=1e-10)
 
 
@@ -194,45 +189,41 @@ def test_fig5_theory_magnitudes_against_the_paper(fig5_features):
     assert (ratio <= THEORY_AIM).all(), ratio.to_dict()
 
 
-def test_fig5_measurement_within_15_percent_of_theory(fig5_features):
+def test_fig5_measurement_within_15_percent_of_theory(study, fig5_features):
     comp, _ = fig5_features
     err = (comp["measured |H|"] / comp["theory |H|"] - 1).abs()
     assert (err <= MEASUREMENT_TOL).all(), err.to_dict()
     # each measured peak lies within a bin of the lab's exact one (the broad, noisy minimum of
     # the antiresonance is located less sharply)
-    from ssclib import designs
-
     peaks = comp[comp["kind"] == "max"]
-    assert ((peaks["measured f"] - peaks["lab exact f"]).abs() <= designs.VLAB_RESOLUTION_HZ).all()
+    assert ((peaks["measured f"] - peaks["lab exact f"]).abs() <= study.scenario.vlab_resolution_hz).all()
 
 
-def test_fig5_table_and_criteria_agree_with_the_features(fig5_features):
-    from ssclib import designs, paper
+def test_fig5_table_and_criteria_agree_with_the_features(study, fig5_features):
+    from ssclib.model import paper
 
     comp, quoted = fig5_features
-    t = designs.fig5_table().set_index(["feature", "quantity"])
+    t = study.vlab.fig5_table().set_index(["feature", "quantity"])
     pub = paper.fig5().set_index(["feature", "quantity"])
     np.testing.assert_array_equal(t.loc[pub.index, "paper"], pub["paper"])
     for f in comp.index:
         assert t.loc[(f, "frequency"), "model"] == comp.loc[f, "theory f"]
         assert t.loc[(f, "experiment magnitude"), "model"] == comp.loc[f, "measured |H|"]
-    crit = designs.fig5_criteria()
+    crit = study.vlab.fig5_criteria()
     assert crit["pass"].all()
     # the criteria of the library are no looser than the acceptance above
-    assert designs.FIG5_FREQUENCY_TOL <= FREQUENCY_TOL and designs.FIG5_MEASUREMENT_TOL <= MEASUREMENT_TOL
-    assert all(designs.FIG5_THEORY_TOL[f] <= v for f, v in THEORY_RATIO.items())
+    assert study.scenario.fig5_frequency_tol <= FREQUENCY_TOL and study.scenario.fig5_measurement_tol <= MEASUREMENT_TOL
+    assert all(dict(study.scenario.fig5_theory_tol)[f] <= v for f, v in THEORY_RATIO.items())
 
 
-def test_virtual_lab_damping_stabilizes_every_law():
+def test_virtual_lab_damping_stabilizes_every_law(study):
     """The spillover answer: the lab's higher-mode damping exceeds every stability threshold,
     and the digital LQG loop needs more than the continuous one."""
-    from ssclib import designs
-
-    z_c = designs.stabilizing_higher_mode_damping("LQG")
-    z_d = {d: designs.stabilizing_higher_mode_damping_digital(d, drf_source=designs.VLAB_DRF_SOURCE)
-           for d in designs.DIGITAL_DESIGNS}
+    z_c = study.lq.stabilizing_higher_mode_damping("LQG")
+    z_d = {d: study.digital.stabilizing_higher_mode_damping(d, drf_source=study.scenario.vlab_drf_source)
+           for d in ssclib.study.DIGITAL_DESIGNS}
     assert 0 < z_c < z_d["LQG"]
     assert max(z_d["MFDRF"], z_d["LQDRF"]) < z_d["LQG"]
-    assert designs.VLAB_HIGHER_MODE_DAMPING > max(z_d.values())
-    for d in designs.VLAB_DESIGNS:
-        assert designs.vlab(d).is_stable()
+    assert study.scenario.vlab_higher_mode_damping > max(z_d.values())
+    for d in ssclib.study.VLAB_DESIGNS:
+        assert study.vlab.lab(d).is_stable()

@@ -1,0 +1,714 @@
+"""The scaled direct rate feedback design problem shared by MFDRF and LQDRF (Eqs. 27-28, 33-35).
+
+Variables ``z`` (the free gain entries scaled to O(1), the objective ``gamma`` or ``beta``, and for
+LQDRF ``log10 q``) and constraints ``g(z) >= 0`` scaled to O(1): damping ``zeta_j / zeta_L - 1``
+(Eqs. 28, 34), ``D > 0`` through ``(lambda_min(sym D) - eps_pd) / d_scale``, MFDRF rows
+``gamma - sum_j s(d_ij)`` (Eqs. 27-28), LQDRF indices ``beta - J_i`` (Eqs. 33-35). This module
+holds the problem (``_Problem``), its deterministic starting gains (the first-order diagonal
+estimate :func:`diagonal_gain_estimate` and its coupling sign patterns), the result type
+:class:`DRFDesign` with the evidence that it is a local optimum, and the options of the designs
+(:class:`DRFOptions`). The designs themselves are :func:`ssclib.control.drf.mfdrf` and
+:func:`ssclib.control.drf.lqdrf`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import linprog
+
+from ..core._checks import check_finite, check_positive, readonly
+from ..core.statespace import Plant
+from ..optim.multistart import MultistartResult, OptimizationError, optimum_evidence
+from ..optim.sumt import SUMTOptions
+from .performance import (
+    UnstableLoopError,
+    rate_feedback_index,
+    rate_feedback_index_and_gradient,
+)
+from .ratefb import (
+    GainParameterisation,
+    check_gain_shape,
+    check_positive_definite_gain,
+    is_colocated,
+    min_eigenvalue_and_gradient,
+    smooth_abs,
+)
+from .sensitivity import (
+    _check_modes,
+    _check_phi,
+    _damping_plant_units,
+    _open_loop_frequencies,
+    damping_and_gradient,
+    tracked_roots,
+)
+
+__all__ = [
+    "DRFOptions",
+    "diagonal_gain_estimate",
+    "DRFDesign",
+]
+
+#: Solution methods of the designs (``'interior-penalty'``: LQDRF only).
+METHODS = ("SLSQP", "trust-constr", "interior-penalty")
+GRADIENTS = ("analytic", "fd")
+
+
+def _check_count(value, name, minimum):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or int(value) < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}.")
+    return int(value)
+
+
+def _check_tolerance(value, name, allow_zero=False):
+    if isinstance(value, bool):
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}.")
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}.") from None
+    if not np.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
+        raise ValueError(f"{name} must be a finite number {'>= 0' if allow_zero else '> 0'}, got {value!r}.")
+    return v
+
+
+@dataclass(frozen=True)
+class DRFOptions:
+    """How :func:`ssclib.control.drf.mfdrf` and :func:`ssclib.control.drf.lqdrf` solve their problem.
+
+    Every field is checked when the options are made: a bad value raises ``ValueError`` naming
+    it, before any computation.
+
+    Attributes
+    ----------
+    symmetric : bool
+        Symmetric ``D`` (default, as the paper's Table 1 gains are) or a full ``D``
+        (:class:`ssclib.control.ratefb.GainParameterisation`).
+    method : {'SLSQP', 'trust-constr', 'interior-penalty'}
+        ``'SLSQP'`` and ``'trust-constr'``: the exact (KKT) optimum from the deterministic
+        multistart. ``'interior-penalty'`` (LQDRF only): the paper's kind of sequential
+        unconstrained minimisation (:class:`ssclib.optim.sumt.SUMTOptions`), one path from a
+        strictly feasible start, stopped by the SUMT rule; ``n_starts``, ``tol``,
+        ``screen_tol``, ``maxiter`` and ``feas_tol`` are then unused.
+    gradient : {'analytic', 'fd'}
+        Exact gradients or central finite differences (for timing comparisons).
+    n_starts : int >= 1
+        Number of deterministic starts: the first-order diagonal estimate
+        (:func:`diagonal_gain_estimate`), then that estimate with couplings of every sign
+        pattern, then seeded random perturbations. Every start is screened with
+        ``screen_tol``; the best three are polished with ``tol`` after rescaling.
+    seed : int >= 0
+        Seed of the random starts and of the neighbourhood samples.
+    start : array_like, optional
+        An extra first start ``D0`` (lb-s/in.), positive definite (for the interior-penalty
+        method: strictly feasible).
+    abs_eps : float, optional
+        MFDRF: smoothing half-width of ``|d_ij|`` (Eq. 28) in lb-s/in.; default ``1e-3``
+        times the scale of the starting gains.
+    pd_floor : float, optional
+        Lower limit (lb-s/in., > 0) of the smallest eigenvalue of ``sym D``; default ``1e-6``
+        times that scale.
+    q_start : float, optional
+        LQDRF: starting ``q`` of the first two starts (default the lower bound; the random
+        starts draw ``log10 q`` uniformly within the bounds).
+    tol, screen_tol : float > 0
+        Final and screening solver tolerances (SLSQP ``ftol`` on the scaled objective).
+    maxiter : int >= 1
+        Iteration limit of each local solve.
+    feas_tol : float > 0
+        Accepted scaled constraint violation.
+    active_tol : float > 0
+        Active-set tolerance of the evidence.
+    local_samples : int >= 0
+        Number of neighbourhood samples of the evidence (0: none).
+    sumt : SUMTOptions
+        Settings of the interior-penalty method.
+    """
+
+    symmetric: bool = True
+    method: str = "SLSQP"
+    gradient: str = "analytic"
+    n_starts: int = 10
+    seed: int = 0
+    start: object = None
+    abs_eps: float | None = None
+    pd_floor: float | None = None
+    q_start: float | None = None
+    tol: float = 1e-12
+    screen_tol: float = 1e-6
+    maxiter: int = 500
+    feas_tol: float = 1e-7
+    active_tol: float = 1e-6
+    local_samples: int = 200
+    sumt: SUMTOptions = field(default_factory=SUMTOptions)
+
+    def __post_init__(self):
+        if not isinstance(self.symmetric, (bool, np.bool_)):
+            raise ValueError(f"symmetric must be True or False, got {self.symmetric!r}.")
+        if self.method not in METHODS:
+            raise ValueError(f"method must be one of {METHODS}, got {self.method!r}.")
+        if self.gradient not in GRADIENTS:
+            raise ValueError(f"gradient must be one of {GRADIENTS}, got {self.gradient!r}.")
+        _check_count(self.n_starts, "n_starts", 1)
+        _check_count(self.seed, "seed", 0)
+        _check_count(self.maxiter, "maxiter", 1)
+        _check_count(self.local_samples, "local_samples", 0)
+        for name in ("tol", "screen_tol", "feas_tol", "active_tol"):
+            _check_tolerance(getattr(self, name), name)
+        for name in ("abs_eps", "pd_floor", "q_start"):
+            if getattr(self, name) is not None:
+                _check_tolerance(getattr(self, name), name)
+        if self.start is not None:
+            object.__setattr__(self, "start", readonly(check_finite(self.start, "start (starting gain D0)")))
+        if not isinstance(self.sumt, SUMTOptions):
+            raise ValueError(f"sumt must be an ssclib.optim.sumt.SUMTOptions, got {type(self.sumt).__name__}.")
+
+
+def diagonal_gain_estimate(plant: Plant, Phi, modes, zeta_floor, *, M=None) -> np.ndarray:
+    """Diagonal gains (lb-s/in.) that meet the damping floors to first order in ``D``.
+
+    Linearises the tracked damping at ``D = 0`` (:func:`damping_and_gradient`) and solves the
+    linear program ``min max_i d_i`` subject to ``zeta_j(0) + sum_i (dzeta_j/dd_ii) d_i >=
+    zeta_L``, ``d_i >= 0``. Every ``d_i`` is then raised to at least 5 % of the largest, so
+    that the start is positive definite. Used to start the design optimisations.
+
+    The estimate is only a starting point: the designs then solve the exact (nonlinear)
+    problem and check their optimum, so the estimate need not be feasible. If the linear
+    program fails (e.g. the first-order floors cannot all be met), the estimate falls back
+    to the heuristic ``d_i = max_j need_j / sum_i (dzeta_j/dd_ii)`` for every pair (the
+    equal gain that meets the largest first-order shortfall ``need_j = zeta_L - zeta_j(0)``),
+    without an error. The designs record which of the two gave their start in
+    ``DRFDesign.info['diagonal_estimate']`` (``'linear program'`` or the fallback with the
+    solver's message) and :meth:`DRFDesign.summary` mentions a fallback.
+
+    Raises
+    ------
+    ValueError
+        If a constrained mode is neither damped nor controllable by the pairs at first order.
+    """
+    return _diagonal_estimate(plant, Phi, modes, zeta_floor, M)[0]
+
+
+def _diagonal_estimate(plant, Phi, modes, zeta_floor, M):
+    """:func:`diagonal_gain_estimate` and a note on how it was found (LP or fallback)."""
+    n_c = plant.B.shape[1]
+    D0 = np.zeros((n_c, plant.C.shape[0]))
+    z0, dz = damping_and_gradient(plant, D0, Phi, modes, M=M)
+    k = min(n_c, plant.C.shape[0])
+    Gd = np.stack([np.diag(g)[:k] for g in dz])  # (n_m, k)
+    need = zeta_floor - z0
+    for j, (nd, g) in enumerate(zip(need, Gd)):
+        if nd > 0 and np.all(g <= 0):
+            raise ValueError(
+                f"mode {np.asarray(list(modes))[j] + 1} cannot be damped by diagonal rate feedback at "
+                "first order (zero modal displacement at every pair); choose other pair locations."
+            )
+    # variables [d_1..d_k, t]: minimise t, d_i <= t, -G d <= -need
+    c = np.zeros(k + 1)
+    c[-1] = 1.0
+    A_ub = np.vstack([np.hstack([np.eye(k), -np.ones((k, 1))]), np.hstack([-Gd, np.zeros((Gd.shape[0], 1))])])
+    b_ub = np.concatenate([np.zeros(k), -need])
+    res = linprog(c, A_ub=A_ub, b_ub=b_ub, bounds=[(0, None)] * (k + 1), method="highs")
+    if res.status != 0:
+        # fallback (documented above): an equal gain for the largest first-order shortfall
+        scale = float(np.max(np.where(Gd.sum(1) > 0, need / np.maximum(Gd.sum(1), 1e-300), 0.0)))
+        d = np.full(k, max(scale, 1e-12))
+        note = f"fallback equal diagonal gain (the linear program failed: {res.message})"
+    else:
+        d = res.x[:k]
+        note = "linear program"
+    d = np.maximum(d, 0.05 * max(d.max(), 1e-12))
+    D = np.zeros_like(D0)
+    D[range(k), range(k)] = d
+    return D, note
+
+
+@dataclass(frozen=True)
+class DRFDesign:
+    """A direct rate feedback design and the evidence that it solves its problem.
+
+    Attributes
+    ----------
+    kind : {'MFDRF', 'LQDRF'}
+    D : ndarray, shape (n_c, n_s)
+        Gain matrix, lb-s/in. (Table 1 unit).
+    objective : float
+        ``gamma`` (MFDRF, lb-s/in., with the smoothed ``|.|``) or ``beta`` (LQDRF, the largest
+        index ``J_i`` in the plant's time unit).
+    q : float or None
+        LQDRF scale of ``Q`` (Eq. 35).
+    zeta : ndarray
+        Closed-loop damping ratios of the constrained (tracked) modes.
+    modes : tuple of int
+        0-based constrained modes (columns of ``Phi``).
+    roots : ndarray of complex
+        Their closed-loop roots in 1/s.
+    zeta_floor : float
+    row_forces : ndarray
+        ``f_i = sum_j |d_ij|`` of Eq. (27) (exact absolute values), lb-s/in.
+    gamma : float
+        ``max_i f_i`` (exact absolute values).
+    J : ndarray or None
+        LQDRF indices ``J_i`` at the optimum (plant time unit).
+    constraints : dict
+        Every constraint ``g >= 0`` scaled to O(1): damping ``zeta_j / zeta_L - 1``, ``D > 0``
+        ``(lambda_min - eps_pd)/d_scale``, rows ``(gamma - f_i)/d_scale``, indices
+        ``(beta - J_i)/beta_scale``, bounds of ``log10 q``.
+    active : tuple of str
+        Constraints with ``|g| <= active_tol`` at the optimum.
+    multipliers : dict
+        Non-negative Lagrange multipliers of the active constraints (least squares on the
+        stationarity condition, scaled variables).
+    max_violation : float
+        Largest ``max(0, -g)`` over the scaled constraints.
+    kkt_residual : float
+        ``|grad f - sum mu_k grad g_k| / |grad f|`` in scaled variables (analytic gradients).
+    local_improvement : float
+        Best relative decrease of the objective found among sampled feasible perturbations of
+        the optimum (``<= 0``: none better; small positive values are at the level of the
+        constraint tolerance).
+    local_feasible : int
+        How many of the ``local_samples`` sampled perturbations were feasible.
+    nit : int
+        Iterations of the winning start (plus its polishing run).
+    nfev, njev : int
+        Constraint evaluations and gradient evaluations over all starts and the polishing run
+        (with ``gradient='fd'`` each gradient adds ``2 n_var`` evaluations).
+    wall_time : float
+        Seconds spent in the optimisation (all starts and polishing), evidence excluded.
+    start : int
+        Index of the winning start.
+    starts : list of dict
+        Summary of every start (objective, success, violation, message).
+    gradient, method, message : str
+    time_unit : float
+        Plant time unit (s) of ``J``, ``beta`` and ``Q``, ``R``.
+    info : dict
+        Settings and method-specific evidence (for the interior-penalty method: the final
+        ``r``, the barrier gap bound ``m r beta_0``, the relative residual of the perturbed KKT
+        conditions ``grad f = sum (r / g_j) grad g_j`` in the scaled variables (large where the
+        barrier Hessian is stiff), the final quasi-Newton decrement of the last cycle (the
+        predicted decrease of ``phi``, the convergence measure), the smallest slack).
+    path : tuple of BarrierCycle
+        The penalty cycles of the interior-penalty method (empty for the other methods).
+
+    The arrays (``D``, ``zeta``, ``roots``, ``row_forces``, ``J`` and those in ``info``) are
+    read-only copies: a design is a result, and :mod:`ssclib.designs` caches it.
+    """
+
+    kind: str
+    D: np.ndarray
+    objective: float
+    q: float | None
+    zeta: np.ndarray
+    modes: tuple
+    roots: np.ndarray
+    zeta_floor: float
+    row_forces: np.ndarray
+    gamma: float
+    J: np.ndarray | None
+    constraints: dict
+    active: tuple
+    multipliers: dict
+    max_violation: float
+    kkt_residual: float
+    local_improvement: float
+    local_feasible: int
+    local_samples: int
+    nit: int
+    nfev: int
+    njev: int
+    wall_time: float
+    start: int
+    starts: list
+    gradient: str
+    method: str
+    message: str
+    time_unit: float
+    info: dict = field(default_factory=dict)
+    path: tuple = ()
+
+    def __post_init__(self):
+        # a design is a result (and cached by a study): its arrays are read-only copies
+        for name, arr in zip(("D", "zeta", "roots", "row_forces", "J"),
+                             readonly(self.D, self.zeta, self.roots, self.row_forces, self.J)):
+            object.__setattr__(self, name, arr)
+        object.__setattr__(self, "info", {k: readonly(v) if isinstance(v, np.ndarray) else v
+                                          for k, v in self.info.items()})
+        object.__setattr__(self, "path", tuple(self.path))
+
+    def summary(self) -> str:
+        """A few lines describing the design."""
+        lines = [
+            f"{self.kind}: objective {self.objective:.6g}"
+            + (f", q = {self.q:.3g}" if self.q is not None else "")
+            + f", gamma = max row sum |D| = {self.gamma:.5f} lb-s/in",
+            "D (lb-s/in) =\n" + np.array2string(self.D, precision=5, suppress_small=True),
+            "zeta = " + np.array2string(self.zeta, precision=4),
+            f"active: {', '.join(self.active)}",
+            f"max violation {self.max_violation:.1e}, KKT residual {self.kkt_residual:.1e}, "
+            f"local improvement {self.local_improvement:.1e} ({self.local_feasible}/{self.local_samples} "
+            "feasible samples)",
+            f"{self.nit} iterations, {self.nfev} evaluations, {self.njev} gradients, "
+            f"{self.wall_time:.3f} s ({self.gradient} gradients, {self.method}, start {self.start})",
+        ]
+        note = self.info.get("diagonal_estimate")
+        if note is not None and note != "linear program":
+            lines.append(f"starting estimate: {note}")
+        lines.append(self.fallback_summary())
+        return "\n".join(lines)
+
+    def fallback_summary(self) -> str:
+        """What the solver did besides converging: starts that failed (and why, in ``starts``),
+        starts dropped before solving because their loop was unstable, and trial points whose
+        unstable loop got a substitute index (LQDRF)."""
+        n = len(self.starts)
+        failed = int(self.info.get("failed_starts", 0))
+        dropped = int(self.info.get("dropped_starts", 0))
+        trials = int(self.info.get("unstable_trials", 0))
+        parts = []
+        if n:
+            parts.append(f"{n - failed} of {n} starts ended feasible")
+        if dropped:
+            parts.append(f"{dropped} start(s) dropped (unstable loop at the start)")
+        parts.append(f"{trials} unstable trial point(s) given a substitute index" if self.kind == "LQDRF"
+                     else "no substitute values")
+        return "; ".join(parts)
+
+
+class _Problem:
+    """Scaled design problem: variables ``z``, objective ``z[obj]``, constraints ``g(z) >= 0``."""
+
+    def __init__(self, kind, plant, Phi, modes, zeta_floor, par, d_scale, *, M, pd_floor, abs_eps,
+                 Q=None, R=None, x0=None, log_q_bounds=None, beta_scale=1.0, x0_names=None):
+        self.kind = kind
+        self.plant = plant
+        self.Phi = Phi
+        self.modes = modes
+        self.zeta_floor = zeta_floor
+        self.par = par
+        self.d_scale = d_scale
+        self.M = M
+        self.omega_open = _open_loop_frequencies(plant, Phi, M)
+        self.pd_floor = pd_floor
+        self.abs_eps = abs_eps
+        self.Q, self.R, self.x0 = Q, R, x0
+        self.log_q_bounds = log_q_bounds
+        self.beta_scale = beta_scale
+        self.P = par.size
+        self.n_var = self.P + (1 if kind == "MFDRF" else 2)
+        self.obj_index = self.P
+        names = [f"zeta mode {m + 1}" for m in modes] + ["D > 0"]
+        if kind == "MFDRF":
+            names += [f"row {a} force" for a in plant.actuators]
+        else:
+            names += [f"J {nm}" for nm in x0_names]
+        self.names = names
+        self.nfev = 0
+        self.njev = 0
+        #: Trial points (line-search evaluations without gradient) whose loop was unstable, so
+        #: their indices are infinite: each got the substitute index 1e3 beta_scale (a point the
+        #: solver must step back from); counted here and reported in ``DRFDesign.info``.
+        self.unstable_trials = 0
+        self._vcache = (None, None)
+        self._gcache = (None, None)
+        self._dzcache = (None, None)
+        self.eager = False
+
+    @property
+    def free_indices(self) -> list:
+        """Variables a neighbourhood check perturbs: the gain entries (and ``log10 q``)."""
+        return list(range(self.P)) + ([self.P + 1] if self.kind == "LQDRF" else [])
+
+    @property
+    def n_hard(self) -> int:
+        """Leading constraints a perturbed point must keep (damping floors and ``D > 0``)."""
+        return len(self.modes) + 1
+
+    # -- variables
+    def gain(self, z):
+        return self.par.to_matrix(np.asarray(z[: self.P]) * self.d_scale)
+
+    def q(self, z):
+        return 10.0 ** z[self.P + 1] if self.kind == "LQDRF" else None
+
+    def bounds(self):
+        b = [(None, None)] * self.n_var
+        if self.kind == "LQDRF":
+            b[self.P + 1] = self.log_q_bounds
+        return b
+
+    # -- evaluation
+    def _evaluate(self, z, grad):
+        z = np.asarray(z, dtype=float)
+        D = self.gain(z)
+        Dp = self.plant.rate_gain(D)
+        key = z.tobytes()
+        if self._dzcache[0] == key:
+            zeta, dz = self._dzcache[1]
+        else:
+            # with analytic gradients the left eigenvectors come at no extra cost with the
+            # eigen-decomposition: keep the damping gradient for the jacobian call that follows
+            eager = grad or self.eager
+            zeta, dz, _ = _damping_plant_units(self.plant, Dp, self.Phi, self.modes, self.M, eager,
+                                               self.omega_open)
+            if eager:
+                self._dzcache = (key, (zeta, dz))
+        g_z = zeta / self.zeta_floor - 1.0
+        lam, Glam = min_eigenvalue_and_gradient(D)
+        g_pd = np.array([(lam - self.pd_floor) / self.d_scale])
+        t = z[self.P]
+        if self.kind == "MFDRF":
+            s, ds = smooth_abs(D, self.abs_eps)
+            g_x = t - s.sum(axis=1) / self.d_scale
+        else:
+            q = 10.0 ** z[self.P + 1]
+            try:
+                if grad:
+                    ix = rate_feedback_index_and_gradient(self.plant, D, self.Q, self.R, self.x0, q)
+                    J, dJ, JQ = np.asarray(ix.J, float).ravel(), ix.dJ_dD, np.asarray(ix.dJ_dq, float).ravel()
+                else:
+                    J = _index_values(self.plant, D, self.Q, self.R, self.x0, q)
+            except UnstableLoopError:
+                if grad:
+                    raise
+                self.unstable_trials += 1
+                J = np.full(self.x0.shape[1], 1e3 * self.beta_scale * max(t, 1.0))
+            g_x = t - J / self.beta_scale
+        g = np.concatenate([g_z, g_pd, g_x])
+        if not grad:
+            return g, None
+        jac = np.zeros((g.size, self.n_var))
+        m = len(self.modes)
+        tu = self.plant.time_unit
+        jac[:m, : self.P] = self.par.pullback(dz / tu) * self.d_scale / self.zeta_floor
+        jac[m, : self.P] = self.par.pullback(Glam)
+        if self.kind == "MFDRF":
+            n_c = D.shape[0]
+            G = np.zeros((n_c, n_c, D.shape[1]))
+            G[np.arange(n_c), np.arange(n_c), :] = ds
+            jac[m + 1 :, : self.P] = -self.par.pullback(G)
+            jac[m + 1 :, self.P] = 1.0
+        else:
+            jac[m + 1 :, : self.P] = -self.par.pullback(dJ) * self.d_scale / self.beta_scale
+            jac[m + 1 :, self.P] = 1.0
+            jac[m + 1 :, self.P + 1] = -np.log(10.0) * q * JQ / self.beta_scale
+        return g, jac
+
+    def values(self, z):
+        key = np.asarray(z, float).tobytes()
+        if self._vcache[0] != key:
+            self.nfev += 1
+            self._vcache = (key, self._evaluate(z, False)[0])
+        return self._vcache[1]
+
+    def jacobian(self, z):
+        key = np.asarray(z, float).tobytes()
+        if self._gcache[0] != key:
+            self.njev += 1
+            g, jac = self._evaluate(z, True)
+            self._gcache = (key, jac)
+            self._vcache = (key, g)
+        return self._gcache[1]
+
+    def fd_jacobian(self, z, h=1e-6):
+        """Central finite differences of the scaled constraints (the ``gradient='fd'`` path)."""
+        key = np.asarray(z, float).tobytes()
+        if self._gcache[0] == key:
+            return self._gcache[1]
+        self.njev += 1
+        z = np.asarray(z, float)
+        cols = []
+        for k in range(self.n_var):
+            e = np.zeros_like(z)
+            e[k] = h
+            gp = self._evaluate(z + e, False)[0]
+            gm = self._evaluate(z - e, False)[0]
+            self.nfev += 2
+            cols.append((gp - gm) / (2 * h))
+        jac = np.column_stack(cols)
+        self._gcache = (key, jac)
+        return jac
+
+    def objective_grad(self):
+        g = np.zeros(self.n_var)
+        g[self.obj_index] = 1.0
+        return g
+
+    def bound_constraints(self, z):
+        """Bounds as named constraints ``g >= 0`` with gradients."""
+        out = []
+        if self.kind == "LQDRF":
+            lo, hi = self.log_q_bounds
+            e = np.zeros(self.n_var)
+            e[self.P + 1] = 1.0
+            out.append(("log10 q lower bound", z[self.P + 1] - lo, e))
+            out.append(("log10 q upper bound", hi - z[self.P + 1], -e))
+        return out
+
+    def true_objective(self, z):
+        """The scaled objective a gain implies (``gamma`` = max smoothed row sum, ``beta`` = max J)."""
+        g = self.values(z)
+        m = len(self.modes) + 1
+        return z[self.P] - g[m:].min()
+
+    def describe(self, z, i):
+        """Constraint ``i`` at ``z`` in natural units, for messages."""
+        name = self.names[i]
+        g = self.values(z)[i]
+        if name.startswith("zeta"):
+            return f"{name} = {(g + 1) * self.zeta_floor:.4g} (floor {self.zeta_floor:g})"
+        return f"{name} (scaled slack {g:.3g})"
+
+    @property
+    def objective_scale(self):
+        """Natural unit of the scaled objective (lb-s/in. for ``gamma``, index unit for ``beta``)."""
+        return self.d_scale if self.kind == "MFDRF" else self.beta_scale
+
+    def natural_objective(self, z):
+        """``gamma`` (lb-s/in.) or ``beta`` implied by the gain (and ``q``) in ``z``."""
+        return float(self.true_objective(z) * self.objective_scale)
+
+
+def _index_values(plant, D, Q, R, x0, q):
+    """LQ indices without gradients (one Lyapunov solve) for line-search evaluations.
+
+    ``D`` in lb-s/in.; the loop and its weight are those of
+    :func:`ssclib.control.performance.rate_feedback_index`.
+    """
+    return np.asarray(rate_feedback_index(plant, D, Q, R, x0, q), float).ravel()
+
+
+def _prepare(plant, Phi, modes, zeta_floor, symmetric, M):
+    if not isinstance(plant, Plant):
+        raise ValueError("plant must be an ssclib.plant.Plant.")
+    if not is_colocated(plant):
+        raise ValueError(
+            f"direct rate feedback designs need colocated pairs (actuators {plant.actuators} == sensors "
+            f"{plant.sensors}) for the stability guarantee of D > 0."
+        )
+    Phi = _check_phi(plant, Phi)
+    modes = _check_modes(modes, Phi.shape[1])
+    zeta_floor = check_positive(zeta_floor, "damping floor zeta_L")
+    if zeta_floor >= 1:
+        raise ValueError(f"the damping floor zeta_L must be < 1, got {zeta_floor}.")
+    par = GainParameterisation(plant.B.shape[1], plant.C.shape[0], symmetric)
+    return Phi, modes, zeta_floor, par
+
+
+def _starts_D(plant, Phi, modes, zeta_floor, par, M, n_starts, seed, D0):
+    """Deterministic starting gains (lb-s/in.).
+
+    In order: ``D0`` if given; the first-order diagonal estimate ``Dd``
+    (:func:`diagonal_gain_estimate`); ``Dd`` plus off-diagonal couplings of size
+    ``0.4 sqrt(d_i d_j)`` with every sign pattern (all of them when there are at most
+    ``n_starts - 2`` patterns, otherwise a seeded random selection), since the kinks of
+    ``|d_ij|`` separate local optima by the signs of the couplings; then seeded random
+    perturbations. Every start is made positive definite. Returns the starts, their scale and
+    the note of ``_diagonal_estimate`` (LP or fallback).
+    """
+    Dd, note = _diagonal_estimate(plant, Phi, modes, zeta_floor, M)
+    scale = float(np.abs(Dd).max())
+    rng = np.random.default_rng(seed)
+    n_starts = max(int(n_starts), 1)
+    out = []
+    if D0 is not None:
+        D0 = check_gain_shape(plant, D0)
+        check_positive_definite_gain(D0, "starting gain D0")
+        out.append(D0 if not par.symmetric else 0.5 * (D0 + D0.T))
+    out.append(Dd)
+    k = min(par.n_c, par.n_s)
+    d = np.sqrt(np.abs(np.diag(Dd)[:k]))
+    if par.symmetric:
+        off = [(i, j) for i in range(k) for j in range(i + 1, k)]
+    else:
+        off = [(i, j) for i in range(par.n_c) for j in range(par.n_s) if i != j and i < k and j < k]
+    budget = n_starts - len(out) - 1
+    if off and budget > 0:
+        n_pat = 2 ** len(off)
+        if n_pat <= budget:
+            pats = [[1 - 2 * ((m >> b) & 1) for b in range(len(off))] for m in range(n_pat)]
+        else:
+            pats = [list(rng.choice([-1, 1], size=len(off))) for _ in range(budget)]
+        for pat in pats:
+            cand = Dd.copy()
+            for sgn, (i, j) in zip(pat, off):
+                cand[i, j] = sgn * 0.4 * d[i] * d[j]
+                if par.symmetric:
+                    cand[j, i] = cand[i, j]
+            out.append(cand)
+    while len(out) < n_starts:
+        P = rng.standard_normal((par.n_c, par.n_s)) * 0.3 * scale
+        if par.symmetric:
+            P = 0.5 * (P + P.T)
+        out.append(Dd * rng.uniform(0.7, 1.6) + P)
+    starts = []
+    for cand in out[:n_starts]:
+        lam = np.linalg.eigvalsh(0.5 * (cand + cand.T)).min()
+        if lam < 0.05 * scale:
+            cand = cand + (0.05 * scale - lam) * np.eye(par.n_c)
+        starts.append(cand)
+    return starts, scale, note
+
+
+def _finish(kind, plant, problem, z, outcome: MultistartResult, options: DRFOptions, method, info,
+            problems=(), path=()) -> "DRFDesign":
+    """The :class:`DRFDesign` of the point ``z`` of ``problem``, with its evidence.
+
+    ``outcome`` carries the solver's message, the winning start, the start summaries, the wall
+    time and the counts; ``problems`` are every problem object the solve used (their unstable
+    trial points are added up in ``info['unstable_trials']``); ``info['failed_starts']`` counts
+    the starts that did not end feasible.
+    """
+    ev = optimum_evidence(problem, z, active_tol=options.active_tol, n_samples=options.local_samples,
+                          seed=options.seed)
+    if ev["max_violation"] > 10 * max(options.active_tol, 1e-7):
+        raise OptimizationError(
+            f"{kind}: the optimum returned by {method} violates its constraints by {ev['max_violation']:.3g} "
+            f"(scaled): {outcome.result.message!r}."
+        )
+    D = problem.gain(z)
+    tr = tracked_roots(plant, D, problem.Phi, M=problem.M)
+    q = problem.q(z)
+    J = None
+    if kind == "LQDRF":
+        J = _index_values(plant, D, problem.Q, problem.R, problem.x0, q)
+    rows = np.abs(D).sum(axis=1)
+    info = dict(info)
+    info["failed_starts"] = len(outcome.failed_starts)
+    info["unstable_trials"] = int(sum(pr.unstable_trials for pr in {id(x): x for x in (problem, *problems)}.values()))
+    counts = outcome.counts
+    return DRFDesign(
+        kind=kind,
+        D=D,
+        objective=problem.natural_objective(z),
+        q=q,
+        zeta=tr.zeta[problem.modes],
+        modes=tuple(int(m) for m in problem.modes),
+        roots=plant.per_second(tr.roots[problem.modes]),
+        zeta_floor=problem.zeta_floor,
+        row_forces=rows,
+        gamma=float(rows.max()),
+        J=J,
+        constraints=ev["constraints"],
+        active=ev["active"],
+        multipliers=ev["multipliers"],
+        max_violation=ev["max_violation"],
+        kkt_residual=ev["kkt_residual"],
+        local_improvement=ev["local_improvement"],
+        local_feasible=ev["local_feasible"],
+        local_samples=ev["local_samples"],
+        nit=counts["nit"],
+        nfev=counts["nfev"],
+        njev=counts["njev"],
+        wall_time=float(outcome.wall_time),
+        start=int(outcome.start),
+        starts=outcome.summaries,
+        gradient=options.gradient,
+        method=method,
+        message=str(outcome.result.message),
+        time_unit=float(plant.time_unit),
+        info=info,
+        path=path,
+    )

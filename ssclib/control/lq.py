@@ -1,0 +1,504 @@
+"""Linear quadratic regulator, alpha-shift Kalman filter and the LQG loops (Eqs. 9-24).
+
+* :func:`lqr`: ``F = R^-1 B^T S`` (Eq. 13) with ``S`` from the algebraic Riccati equation, the
+  optimum of Eq. (9) being ``x0^T S x0`` (Eq. 10).
+* :func:`kalman_alpha_shift`: the observer gain ``K`` of Eq. (11) of a Kalman filter whose poles
+  all lie left of ``-alpha`` (prescribed stability margin, "alpha shift").
+* :func:`lqg_full_matrices`: ``A_bar`` and ``Q_bar`` of Eqs. (15) and (19) in ``[x; e]``
+  coordinates, for the index of Eqs. (17)-(18) from ``[x0; x0]`` (:func:`lqg_full_x0`).
+* :func:`reduced_lqg_matrices`: ``A_E`` and ``Q_E`` of Eqs. (21) and (24): the full plant with
+  the controller designed on the reduced model, in ``[x; xhat_R]`` coordinates, for the index
+  of Eqs. (22)-(23) from ``[x0; 0]`` (:func:`reduced_lqg_x0`).
+* :func:`select_control_weight`: the scalar ``r`` of ``R = r I`` that just achieves a damping
+  ratio in the tracked modes (the paper's rule for ``R``).
+
+Every function takes the plant as a :class:`ssclib.core.statespace.Plant`, a python-control
+``StateSpace`` or a tuple ``(A, B, C)``; the loops are closed by :func:`ssclib.core.closedloop.feedback`.
+
+Units: every function is unit-agnostic; pass the plant and the weights in the design time unit
+(for the paper, the "cs" of :data:`ssclib.core.statespace.TIME_UNIT_CS`, where ``Q = I`` and
+``R = 0.22 I``). Poles come out per that time unit
+(:meth:`ssclib.core.statespace.Plant.per_second` converts them).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.optimize import brentq
+
+from ..core._checks import (
+    as_matrix,
+    as_square,
+    check_finite,
+    check_positive_definite,
+    check_positive_semidefinite,
+    readonly,
+)
+from ..core.closedloop import Controller, feedback, system_matrices
+
+__all__ = [
+    "LQRResult",
+    "KalmanResult",
+    "lqr",
+    "kalman_alpha_shift",
+    "lqg_full_matrices",
+    "lqg_full_x0",
+    "observer_controller",
+    "reduced_lqg_matrices",
+    "reduced_lqg_x0",
+    "WeightSelection",
+    "select_control_weight",
+]
+
+
+@dataclass(frozen=True)
+class LQRResult:
+    """Regulator of Eqs. (9)-(13).
+
+    Attributes
+    ----------
+    F : ndarray, shape (n_c, N)
+        Gain of ``u = -F x`` (Eq. 13).
+    S : ndarray, shape (N, N)
+        Riccati solution; ``x0^T S x0`` is the optimal index (Eq. 10).
+    poles : ndarray
+        Eigenvalues of ``A - B F`` (per time unit of ``A``).
+
+    The arrays are read-only.
+    """
+
+    F: np.ndarray
+    S: np.ndarray
+    poles: np.ndarray
+
+    def __post_init__(self):
+        for name, arr in zip(("F", "S", "poles"), readonly(self.F, self.S, self.poles)):
+            object.__setattr__(self, name, arr)
+
+
+@dataclass(frozen=True)
+class KalmanResult:
+    """Observer of Eq. (11) from the alpha-shifted filter Riccati equation.
+
+    Attributes
+    ----------
+    K : ndarray, shape (N, n_s)
+        Observer gain ``K = Pe C^T V^-1``.
+    Pe : ndarray, shape (N, N)
+        Solution of the shifted filter Riccati equation.
+    poles : ndarray
+        Eigenvalues of ``A - K C``; all have real part ``< -alpha``.
+    alpha : float
+        The prescribed stability margin.
+
+    The arrays are read-only.
+    """
+
+    K: np.ndarray
+    Pe: np.ndarray
+    poles: np.ndarray
+    alpha: float
+
+    def __post_init__(self):
+        for name, arr in zip(("K", "Pe", "poles"), readonly(self.K, self.Pe, self.poles)):
+            object.__setattr__(self, name, arr)
+
+
+def _uncontrollable_modes(A, B, tol=1e-9):
+    """Eigenvalues with Re >= 0 that fail the PBH rank test for (A, B)."""
+    N = A.shape[0]
+    bad = []
+    scale = max(np.abs(A).max(), np.abs(B).max(), 1.0)
+    for lam in np.linalg.eigvals(A):
+        if lam.real < -tol * scale:
+            continue
+        s = np.linalg.svd(np.hstack([A - lam * np.eye(N), B]), compute_uv=False)
+        if s[-1] < tol * scale * max(1, N):
+            bad.append(lam)
+    return np.array(bad)
+
+
+def _unobservable_axis_modes(A, Q, tol=1e-9):
+    """Imaginary-axis eigenvalues of A that the weight Q does not see (no stabilizing ARE
+    solution then exists)."""
+    N = A.shape[0]
+    w, U = np.linalg.eigh(Q)
+    Qh = (U * np.sqrt(np.clip(w, 0, None))) @ U.T
+    scale = max(np.abs(A).max(), np.abs(Qh).max(), 1.0)
+    bad = []
+    for lam in np.linalg.eigvals(A):
+        if abs(lam.real) > tol * scale:
+            continue
+        s = np.linalg.svd(np.vstack([A - lam * np.eye(N), Qh]), compute_uv=False)
+        if s[-1] < tol * scale * max(1, N):
+            bad.append(lam)
+    return np.array(bad)
+
+
+def _solve_are(A, B, Q, R, what):
+    """Stabilizing solution of A^T S + S A - S B R^-1 B^T S + Q = 0 with clear failures."""
+    bad = _uncontrollable_modes(A, B)
+    if bad.size:
+        raise ValueError(
+            f"{what}: not stabilizable, {bad.size} unstable or undamped mode(s) cannot be moved "
+            f"(e.g. {complex(bad[0]):.4g}); add actuators/sensors that reach them."
+        )
+    bad = _unobservable_axis_modes(A, Q)
+    if bad.size:
+        raise ValueError(
+            f"{what}: the weight does not see {bad.size} undamped mode(s) (e.g. "
+            f"{complex(bad[0]):.4g}), so no stabilizing Riccati solution exists; weight them."
+        )
+    try:
+        S = sla.solve_continuous_are(A, B, Q, R)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise ValueError(f"{what}: the Riccati equation could not be solved ({exc}).") from None
+    S = 0.5 * (S + S.T)
+    resid = A.T @ S + S @ A - S @ B @ np.linalg.solve(R, B.T @ S) + Q
+    scale = max(np.abs(S).max() * np.abs(A).max(), np.abs(Q).max(), 1e-300)
+    if not np.all(np.isfinite(S)) or np.abs(resid).max() > 1e-6 * scale:
+        raise ValueError(f"{what}: the Riccati solution is inaccurate (residual {np.abs(resid).max():.1e}).")
+    return S
+
+
+def _plant(plant, need_C=True):
+    """Validated ``(A, B, C)`` of a Plant, a python-control StateSpace or a tuple ``(A, B, C)``
+    (``(A, B)`` where ``C`` is not needed)."""
+    if not need_C and isinstance(plant, tuple) and len(plant) == 2:
+        plant = (*plant, np.zeros((0, np.shape(plant[0])[0])))
+    A, B, C = system_matrices(plant)
+    A = as_square(A, "plant A")
+    N = A.shape[0]
+    B = as_matrix(B, "plant B", N)
+    C = as_matrix(C, "plant C", None, N) if need_C else None
+    return A, B, C
+
+
+def lqr(plant, Q, R) -> LQRResult:
+    """Steady-state LQ regulator minimizing Eq. (9): ``F = R^-1 B^T S`` (Eq. 13).
+
+    Parameters
+    ----------
+    plant : Plant, control.StateSpace or tuple (A, B) / (A, B, C)
+        Plant (Eqs. 3-4) in the design time unit (its ``C`` is not used).
+    Q : (N, N) symmetric positive semidefinite
+    R : (n_c, n_c) symmetric positive definite
+        Weights of Eq. (9), in the plant's time unit.
+
+    Returns
+    -------
+    LQRResult
+        ``F``, ``S`` (``J_min = x0^T S x0``, Eq. 10) and the regulator poles.
+
+    Raises
+    ------
+    ValueError
+        Shapes, NaN, weights that are not symmetric PSD/PD, a plant that is not stabilizable or
+        undamped modes the weight does not see.
+
+    Examples
+    --------
+    A unit mass on a unit spring with ``Q = I``, ``R = 1``: the same ``F`` as
+    ``control.lqr``.
+
+    >>> import numpy as np
+    >>> A = np.array([[0.0, -1.0], [1.0, 0.0]]); B = np.array([[1.0], [0.0]])
+    >>> np.round(lqr((A, B), np.eye(2), np.eye(1)).F, 6)
+    array([[1.553774, 0.414214]])
+    """
+    A, B, _ = _plant(plant, need_C=False)
+    N = A.shape[0]
+    Q = check_positive_semidefinite(as_square(Q, "state weight Q", N), "state weight Q")
+    R = check_positive_definite(as_square(R, "control weight R", B.shape[1]), "control weight R")
+    if B.shape[1] == 0:
+        raise ValueError("LQR: the plant has no inputs (B has zero columns); add actuators.")
+    S = _solve_are(A, B, Q, R, "LQR")
+    F = np.linalg.solve(R, B.T @ S)
+    poles = np.linalg.eigvals(feedback((A, B, np.zeros((0, N))), F, state=True).A)
+    if poles.real.max() >= 0:
+        raise ValueError(f"LQR: the regulator is not stabilizing (pole {poles[np.argmax(poles.real)]:.4g}).")
+    return LQRResult(F, S, poles)
+
+
+def kalman_alpha_shift(plant, W, V, alpha: float = 0.0) -> KalmanResult:
+    """Kalman filter gain of Eq. (11) with every filter pole left of ``-alpha``.
+
+    The filter Riccati equation is solved for the shifted plant ``A + alpha I`` (the dual
+    problem: ``solve_continuous_are((A + alpha I)^T, C^T, W, V)``), ``K = Pe C^T V^-1``.
+    ``A + alpha I - K C`` is then stable, so ``A - K C`` has its poles left of ``-alpha``.
+
+    Parameters
+    ----------
+    plant : Plant, control.StateSpace or tuple (A, B, C)
+        Plant and sensors (design time unit; its ``B`` is not used).
+    W : (N, N) symmetric PSD
+        Process-noise intensity (noise ``w_1`` entering every state, Eq. 2).
+    V : (n_s, n_s) symmetric PD
+        Measurement-noise intensity.
+    alpha : float >= 0
+        Prescribed stability margin, per time unit of the plant.
+
+    Raises
+    ------
+    ValueError
+        Shapes, NaN, ``alpha`` negative or not finite, noise matrices not PSD/PD, no sensors,
+        an undetectable shifted plant.
+    """
+    A, _, C = _plant(plant)
+    N = A.shape[0]
+    if C.shape[0] == 0:
+        raise ValueError("Kalman filter: the plant has no sensors (C has zero rows); add sensors.")
+    W = check_positive_semidefinite(as_square(W, "process noise W", N), "process noise W")
+    V = check_positive_definite(as_square(V, "measurement noise V", C.shape[0]), "measurement noise V")
+    alpha = _real_scalar(alpha, "the stability margin alpha")
+    if alpha < 0:
+        raise ValueError(f"the stability margin alpha must be finite and >= 0, got {alpha!r}.")
+    As = A + alpha * np.eye(N)
+    Pe = _solve_are(As.T, C.T, W, V, f"Kalman filter (alpha = {alpha:g})")
+    K = Pe @ C.T @ np.linalg.inv(V)
+    poles = np.linalg.eigvals(A - K @ C)
+    worst = poles.real.max()
+    if worst >= -alpha:
+        raise ValueError(
+            f"Kalman filter: a pole at real part {worst:.4g} is not left of -alpha = {-alpha:.4g}."
+        )
+    return KalmanResult(K, Pe, poles, alpha)
+
+
+def _real_scalar(value, name) -> float:
+    """``value`` as a finite float, or ``ValueError`` naming it (no bool, no NaN, no array)."""
+    if isinstance(value, (bool, np.bool_)) or np.ndim(value) != 0:
+        raise ValueError(f"{name} must be a finite real number, got {value!r}.")
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a finite real number, got {value!r}.") from None
+    if not np.isfinite(v):
+        raise ValueError(f"{name} must be a finite real number, got {value!r}.")
+    return v
+
+
+def lqg_full_matrices(plant, F, K, Q, R):
+    """``A_bar`` (Eq. 15) and ``Q_bar`` (Eq. 19) of the LQG loop in ``[x; e]``, ``e = x - xhat``.
+
+    With ``u = -F xhat = -F (x - e)``: the state feedback ``[F, -F]`` of the plant augmented by
+    the estimation error, whose dynamics ``e' = (A - K C) e`` the control does not reach
+    (:func:`ssclib.core.closedloop.feedback`)::
+
+        A_bar = [[A - B F, B F], [0, A - K C]]
+        Q_bar = [[Q + F^T R F, -F^T R F], [-F^T R F, F^T R F]]
+
+    The index of Eq. (17) is ``quadratic_index(A_bar, Q_bar, lqg_full_x0(x0))``.
+
+    Parameters
+    ----------
+    plant : Plant, control.StateSpace or tuple (A, B, C)
+        The plant the filter and the regulator were designed on (design time unit).
+    F, K : ndarray
+        Regulator gain (``n_c x N``, :func:`lqr`) and observer gain (``N x n_s``,
+        :func:`kalman_alpha_shift`).
+    Q, R : ndarray
+        The weights of Eq. (9).
+    """
+    A, B, C = _plant(plant)
+    N = A.shape[0]
+    F = as_matrix(F, "regulator gain F", B.shape[1], N)
+    K = as_matrix(K, "observer gain K", N, C.shape[0])
+    Q = check_positive_semidefinite(as_square(Q, "state weight Q", N), "state weight Q")
+    R = check_positive_semidefinite(as_square(R, "control weight R", B.shape[1]), "control weight R")
+    Z = np.zeros((N, N))
+    A_aug = np.block([[A, Z], [Z, A - K @ C]])
+    B_aug = np.vstack([B, np.zeros_like(B)])
+    A_bar = feedback((A_aug, B_aug, np.zeros((0, 2 * N))), np.hstack([F, -F]), state=True).A
+    FRF = F.T @ R @ F
+    Q_bar = np.block([[Q + FRF, -FRF], [-FRF, FRF]])
+    return A_bar, 0.5 * (Q_bar + Q_bar.T)
+
+
+def lqg_full_x0(x0) -> np.ndarray:
+    """``[x0; x0]``: the augmented initial state of Eq. (17) (estimate ``xhat(0) = 0``, so
+    ``e(0) = x0``); columns of a matrix are handled one by one."""
+    x0 = check_finite(x0, "initial conditions x0")
+    return np.concatenate([x0, x0], axis=0)
+
+
+def observer_controller(reduced_plant, F_R, K_R) -> Controller:
+    """The controller of Eqs. (11)-(12) as a system: ``xc' = A_c xc + K_R y``, ``u = -F_R xc``.
+
+    ``A_c = A_R - K_R C_R - B_R F_R`` (Eq. 41's ``A~_R``); its state is the estimate
+    ``xhat_R``. Under negative feedback (:func:`ssclib.core.closedloop.feedback`) the plant input
+    is ``u = -F_R xhat_R`` (Eq. 12).
+
+    Parameters
+    ----------
+    reduced_plant : Plant, control.StateSpace or tuple (A_R, B_R, C_R)
+        The model the controller was designed on.
+    F_R, K_R : ndarray
+        Its regulator and observer gains.
+
+    Returns
+    -------
+    ssclib.core.closedloop.Controller
+        ``A = A_c``, ``B = K_R``, ``C = F_R``, ``D = 0``.
+    """
+    A_R, B_R, C_R = _plant(reduced_plant)
+    nR = A_R.shape[0]
+    F_R = as_matrix(F_R, "regulator gain F_R", B_R.shape[1], nR)
+    K_R = as_matrix(K_R, "observer gain K_R", nR, C_R.shape[0])
+    return Controller(A_R - K_R @ C_R - B_R @ F_R, K_R, F_R, np.zeros((B_R.shape[1], C_R.shape[0])))
+
+
+def reduced_lqg_matrices(plant, reduced_plant, F_R, K_R, Q, R):
+    """``A_E`` (Eq. 21) and ``Q_E`` (Eq. 24): full plant with the reduced-model LQG controller.
+
+    In ``[x; xhat_R]``::
+
+        A_E = [[A, -B F_R], [K_R C, A_R - K_R C_R - B_R F_R]]
+        Q_E = [[Q, 0], [0, F_R^T R F_R]]
+
+    ``C`` is the full plant's sensor matrix (the controller sees the real measurements) and
+    ``C_R`` the reduced model's. ``Q`` weighs the full state (``N x N``). The index of Eq. (22)
+    is ``quadratic_index(A_E, Q_E, reduced_lqg_x0(x0, A_R.shape[0]))``.
+
+    Parameters
+    ----------
+    plant : Plant, control.StateSpace or tuple (A, B, C)
+        The full plant (design time unit).
+    reduced_plant : Plant, control.StateSpace or tuple (A_R, B_R, C_R)
+        The reduced model the controller was designed on (same actuators and sensors).
+    F_R, K_R : ndarray
+        Its regulator and observer gains.
+    Q, R : ndarray
+        Weights of Eq. (9) on the full state and the control.
+    """
+    A, B, C = _plant(plant)
+    N = A.shape[0]
+    ctrl = observer_controller(reduced_plant, F_R, K_R)
+    _, B_R, C_R = _plant(reduced_plant)
+    if B_R.shape[1] != B.shape[1]:
+        raise ValueError(f"B_R has {B_R.shape[1]} actuators but B has {B.shape[1]}.")
+    if C_R.shape[0] != C.shape[0]:
+        raise ValueError(f"C_R has {C_R.shape[0]} sensors but C has {C.shape[0]}.")
+    Q = check_positive_semidefinite(as_square(Q, "state weight Q", N), "state weight Q")
+    R = check_positive_semidefinite(as_square(R, "control weight R", B.shape[1]), "control weight R")
+    A_E = feedback((A, B, C), ctrl).A
+    F_R = ctrl.C
+    nR = ctrl.A.shape[0]
+    Q_E = np.zeros((N + nR, N + nR))
+    Q_E[:N, :N] = Q
+    Q_E[N:, N:] = F_R.T @ R @ F_R
+    return A_E, 0.5 * (Q_E + Q_E.T)
+
+
+def reduced_lqg_x0(x0, n_controller_states: int) -> np.ndarray:
+    """``[x0; 0]``: the initial state of Eq. (22) (estimate ``xhat_R(0) = 0``).
+
+    Raises
+    ------
+    ValueError
+        ``n_controller_states`` is not a non-negative integer (``2.7`` is refused, not truncated).
+    """
+    x0 = check_finite(x0, "initial conditions x0")
+    n = n_controller_states
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 0:
+        raise ValueError(f"n_controller_states must be a non-negative integer, got {n_controller_states!r}.")
+    zeros = np.zeros((int(n),) + x0.shape[1:])
+    return np.concatenate([x0, zeros], axis=0)
+
+
+@dataclass(frozen=True)
+class WeightSelection:
+    """Result of :func:`select_control_weight`.
+
+    Attributes
+    ----------
+    r : float
+        The weight (``R = r I``) at which ``min(zeta) = target``.
+    zeta : ndarray
+        Damping ratios returned by the design function at ``r``.
+    target : float
+    evaluations : int
+        Number of design evaluations.
+    """
+
+    r: float
+    zeta: np.ndarray
+    target: float
+    evaluations: int
+
+    @property
+    def min_zeta(self) -> float:
+        return float(np.min(self.zeta))
+
+
+def select_control_weight(design_fn, target_zeta, r_bounds=(1e-4, 1e4), n_grid=17, xtol=1e-10) -> WeightSelection:
+    """Largest ``r`` (``R = r I``) at which the least damped tracked mode just has ``target_zeta``.
+
+    The paper's rule: "R selected to just achieve 3% damping in the first six modes". More
+    control weight ``r`` means less control and less damping, so the answer is the largest
+    ``r`` with ``min(zeta(r)) >= target``. The function scans a geometric grid of ``n_grid``
+    values from ``r_max`` down for the first one that meets the target, then refines the root of
+    ``min(zeta(r)) - target`` by ``scipy.optimize.brentq`` in ``log r`` between it and the grid
+    point above.
+
+    Parameters
+    ----------
+    design_fn : callable
+        ``r -> damping ratios`` of the tracked modes (e.g. the first ``n_m`` entries of
+        :func:`ssclib.modes.track_modes` ``.zeta`` of the designed loop). Structure independent.
+    target_zeta : float
+        Required smallest damping ratio (e.g. 0.03).
+    r_bounds : (float, float)
+        Search interval ``0 < r_min < r_max``.
+    n_grid : int
+        Grid points of the initial scan (>= 2).
+    xtol : float
+        Tolerance on ``log r``.
+
+    Raises
+    ------
+    ValueError
+        Bad bounds, a design function that returns NaN, or no bracket: the message reports the
+        smallest damping reached at both ends of the interval and which way to widen it.
+    """
+    r_lo, r_hi = (float(v) for v in r_bounds)
+    if not (np.isfinite(r_lo) and np.isfinite(r_hi) and 0 < r_lo < r_hi):
+        raise ValueError(f"r_bounds must satisfy 0 < r_min < r_max, got {r_bounds!r}.")
+    target = float(target_zeta)
+    if not np.isfinite(target):
+        raise ValueError(f"target_zeta must be finite, got {target_zeta!r}.")
+    if int(n_grid) < 2:
+        raise ValueError("n_grid must be at least 2.")
+    count = [0]
+    cache = {}
+
+    def g(logr):
+        if logr not in cache:
+            count[0] += 1
+            z = np.asarray(design_fn(float(np.exp(logr))), dtype=float).ravel()
+            if z.size == 0 or not np.all(np.isfinite(z)):
+                raise ValueError(f"design_fn returned no or non-finite damping ratios at r = {np.exp(logr):.4g}.")
+            cache[logr] = z
+        return cache[logr].min() - target
+
+    grid = np.linspace(np.log(r_hi), np.log(r_lo), int(n_grid))
+    prev = None
+    for lr in grid:
+        if g(lr) >= 0:
+            if prev is None:
+                raise ValueError(
+                    f"the target damping {target:g} is met already at r_max = {r_hi:.4g} "
+                    f"(min zeta {cache[lr].min():.4g}); increase r_max."
+                )
+            root = brentq(g, lr, prev, xtol=xtol)
+            g(root)
+            return WeightSelection(float(np.exp(root)), cache[root], target, count[0])
+        prev = lr
+    raise ValueError(
+        f"the target damping {target:g} is not reached in r in [{r_lo:.4g}, {r_hi:.4g}]: min zeta "
+        f"is {cache[grid[0]].min():.4g} at r_max and {cache[grid[-1]].min():.4g} at r_min; "
+        "decrease r_min or check that the actuators reach the modes."
+    )

@@ -1,0 +1,244 @@
+"""Direct rate feedback: the control law, its closed loop and its stability guarantee (Eqs. 25-28, 31).
+
+Colocated velocity sensors and force actuators feed back ``u = -D y`` (Eqs. 25-26), so the
+closed-loop matrix is ``A~ = A - B F_D`` with ``F_D = D C`` (Eq. 31). ``D`` is always given and
+returned in lb-s/in. (the unit of Table 1); it is converted to the plant's time unit with
+:meth:`ssclib.core.statespace.Plant.rate_gain` (``D / tu``), so the same physical gain gives the
+same physical loop whatever unit the plant is written in (:func:`closed_loop_matrix`).
+
+Stability guarantee. With colocated pairs (``plant.actuators == plant.sensors``) the feedback
+force on the structure is ``-U D U^T q'``, and the energy ``E = q'^T m q' / 2 + q^T k q / 2``
+obeys ``E' = -q'^T c q' - q'^T U D U^T q' <= 0`` whenever the symmetric part of ``D`` is
+positive definite: no mode can be destabilised (a mode whose shape vanishes at every pair keeps
+its open-loop root). :func:`check_positive_definite_gain` checks that condition; non-colocated
+plants are accepted by :func:`closed_loop_matrix` for analysis, but the guarantee does not hold
+for them and the designs refuse them (:func:`is_colocated`).
+
+Gains and their parameterisation. :class:`GainParameterisation` maps a gain matrix to its free
+entries: the ``n_c (n_c + 1) / 2`` upper-triangle entries of a symmetric ``D`` (the paper's Table 1
+gains are symmetric), or all ``n_c n_s`` entries of a full ``D``; gradients with respect to the
+matrix are pulled back to the free entries by :meth:`GainParameterisation.pullback`.
+
+Smoothed absolute value (Eq. 28). The row sums ``sum_j |d_ij|`` of Eq. (27) have a kink at
+``d_ij = 0``. As in the paper, ``|x|`` is replaced near zero by a quartic (:func:`smooth_abs`)::
+
+    s(x) = -x^4 / (8 eps^3) + 3 x^2 / (4 eps) + 3 eps / 8      for |x| < eps
+    s(x) = |x|                                                 otherwise.
+
+At ``|x| = eps`` it matches ``|x|`` in value (``eps``), slope (``+-1``) and curvature (0): it is
+C2. It overestimates ``|x|`` by at most ``3 eps / 8`` (at ``x = 0``) and is exact outside
+``(-eps, eps)``. The ``D > 0`` constraint is the smallest eigenvalue of ``sym D``
+(:func:`min_eigenvalue_and_gradient`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core._checks import check_finite, check_positive
+from ..core.closedloop import feedback
+from ..core.statespace import Plant
+
+__all__ = [
+    "is_colocated",
+    "check_gain_shape",
+    "closed_loop_matrix",
+    "check_positive_definite_gain",
+    "GainParameterisation",
+    "smooth_abs",
+    "min_eigenvalue_and_gradient",
+]
+
+
+def is_colocated(plant: Plant) -> bool:
+    """True when every actuator has its velocity sensor at the same DOF, in the same order."""
+    return tuple(plant.actuators) == tuple(plant.sensors)
+
+
+def check_gain_shape(plant: Plant, D) -> np.ndarray:
+    """Return ``D`` as a finite float matrix of shape ``(n_c, n_s)`` for ``plant``.
+
+    Raises
+    ------
+    ValueError
+        Wrong shape or non-finite entries.
+    """
+    D = check_finite(D, "rate gain D")
+    n_c, n_s = plant.B.shape[1], plant.C.shape[0]
+    if D.shape != (n_c, n_s):
+        raise ValueError(
+            f"rate gain D must be n_c x n_s = {n_c} x {n_s} (actuators {plant.actuators}, "
+            f"sensors {plant.sensors}), got shape {D.shape}."
+        )
+    return D
+
+
+def closed_loop_matrix(plant: Plant, D) -> np.ndarray:
+    """Closed-loop matrix ``A~ = A - B D C`` of direct rate feedback (Eqs. 25-26, 31).
+
+    Parameters
+    ----------
+    plant : Plant
+        Structure with force actuators and velocity sensors, in any time unit.
+    D : array_like, shape (n_c, n_s)
+        Rate gain in lb-s/in. (``u = -D y``, Eq. 25), converted to the plant's unit with
+        :meth:`ssclib.plant.Plant.rate_gain`.
+
+    Returns
+    -------
+    ndarray, shape (2n, 2n)
+        ``A - B F_D`` with ``F_D = D C`` (Eq. 31), in the plant's time unit.
+
+    Notes
+    -----
+    Any ``D`` is accepted (the designs need to evaluate trial gains). Stability is guaranteed
+    only for colocated pairs (:func:`is_colocated`) and a ``D`` with positive definite symmetric
+    part (:func:`check_positive_definite_gain`).
+    """
+    D = check_gain_shape(plant, D)
+    return _loop(plant, plant.rate_gain(D))
+
+
+def _loop(plant, Dp) -> np.ndarray:
+    """``A - B Dp C`` for a gain ``Dp`` already in the plant's time unit (Eq. 31), by
+    :func:`ssclib.core.closedloop.feedback` (the callers have validated ``Dp``)."""
+    return feedback(plant, Dp).A
+
+
+def check_positive_definite_gain(D, name: str = "rate gain D") -> np.ndarray:
+    """Return ``D`` if its symmetric part is positive definite (the stability guarantee).
+
+    Parameters
+    ----------
+    D : array_like, shape (n_c, n_c)
+        Rate gain (lb-s/in.); need not be symmetric.
+
+    Raises
+    ------
+    ValueError
+        ``D`` is not square, not finite, or ``(D + D^T) / 2`` has an eigenvalue ``<= 0``.
+    """
+    D = check_finite(D, name)
+    if D.ndim != 2 or D.shape[0] != D.shape[1]:
+        raise ValueError(f"{name} must be a square n_c x n_c matrix, got shape {D.shape}.")
+    lam = np.linalg.eigvalsh(0.5 * (D + D.T))
+    if lam.size and lam.min() <= 0:
+        raise ValueError(
+            f"{name} must be positive definite for guaranteed stability (Eq. 28, D > 0); the "
+            f"smallest eigenvalue of its symmetric part is {lam.min():.3e} lb-s/in. Use gains whose "
+            "symmetric part has only positive eigenvalues."
+        )
+    return D
+
+
+@dataclass(frozen=True)
+class GainParameterisation:
+    """Free entries of a rate gain ``D`` (lb-s/in.) as a vector, and back.
+
+    Parameters
+    ----------
+    n_c, n_s : int
+        Numbers of actuators (rows) and sensors (columns).
+    symmetric : bool
+        True: ``D = D^T`` with its upper triangle (row-major) as the ``n_c (n_c + 1) / 2`` free
+        entries (needs ``n_c == n_s``). False: all ``n_c n_s`` entries, row-major.
+    """
+
+    n_c: int
+    n_s: int
+    symmetric: bool = True
+
+    def __post_init__(self):
+        if self.n_c < 1 or self.n_s < 1:
+            raise ValueError("a rate gain needs at least one actuator and one sensor.")
+        if self.symmetric and self.n_c != self.n_s:
+            raise ValueError(
+                f"a symmetric gain needs as many sensors as actuators, got {self.n_c} x {self.n_s}."
+            )
+
+    @property
+    def _iu(self):
+        return np.triu_indices(self.n_c) if self.symmetric else np.indices((self.n_c, self.n_s)).reshape(2, -1)
+
+    @property
+    def size(self) -> int:
+        """Number of free entries."""
+        return self.n_c * (self.n_c + 1) // 2 if self.symmetric else self.n_c * self.n_s
+
+    def to_matrix(self, p) -> np.ndarray:
+        """Gain matrix ``(n_c, n_s)`` from the free entries ``p``."""
+        p = check_finite(p, "gain parameters").ravel()
+        if p.size != self.size:
+            raise ValueError(f"expected {self.size} gain parameters, got {p.size}.")
+        D = np.zeros((self.n_c, self.n_s))
+        i, j = self._iu
+        D[i, j] = p
+        if self.symmetric:
+            D[j, i] = p
+        return D
+
+    def from_matrix(self, D, rtol: float = 1e-10) -> np.ndarray:
+        """Free entries of ``D``; a symmetric parameterisation rejects an asymmetric ``D``."""
+        D = check_finite(D, "rate gain D")
+        if D.shape != (self.n_c, self.n_s):
+            raise ValueError(f"rate gain D must be {self.n_c} x {self.n_s}, got {D.shape}.")
+        if self.symmetric:
+            scale = max(np.abs(D).max(), np.finfo(float).tiny)
+            if np.abs(D - D.T).max() > rtol * scale:
+                raise ValueError("rate gain D is not symmetric; use GainParameterisation(symmetric=False).")
+        i, j = self._iu
+        return D[i, j].copy()
+
+    def pullback(self, G) -> np.ndarray:
+        """Gradient with respect to the free entries from ``G = dF/dD`` (shape ``(..., n_c, n_s)``)."""
+        G = np.asarray(G, dtype=float)
+        i, j = self._iu
+        g = G[..., i, j]
+        if self.symmetric:
+            off = i != j
+            g = g.copy()
+            g[..., off] += G[..., j[off], i[off]]
+        return g
+
+    def entry_labels(self, actuators=None, sensors=None) -> list:
+        """Names ``d[a,s]`` of the free entries (DOF labels when given, else indices)."""
+        act = list(actuators) if actuators is not None else [str(k) for k in range(self.n_c)]
+        sen = list(sensors) if sensors is not None else [str(k) for k in range(self.n_s)]
+        i, j = self._iu
+        return [f"d[{act[a]},{sen[b]}]" for a, b in zip(i, j)]
+
+
+def smooth_abs(x, eps):
+    """The paper's smoothed ``|x|`` (quartic near zero) and its derivative.
+
+    Parameters
+    ----------
+    x : array_like
+    eps : float
+        Half-width of the smoothed region (same unit as ``x``), > 0.
+
+    Returns
+    -------
+    s, ds : ndarray
+        ``s(x) = -x^4/(8 eps^3) + 3 x^2/(4 eps) + 3 eps/8`` for ``|x| < eps`` and ``|x|``
+        elsewhere (C2 at ``+-eps``; see the module docstring), and ``ds/dx``.
+    """
+    eps = check_positive(eps, "smoothing half-width eps")
+    x = np.asarray(x, dtype=float)
+    inner = np.abs(x) < eps
+    s = np.where(inner, -(x**4) / (8 * eps**3) + 3 * x**2 / (4 * eps) + 3 * eps / 8, np.abs(x))
+    ds = np.where(inner, -(x**3) / (2 * eps**3) + 3 * x / (2 * eps), np.sign(x))
+    return s, ds
+
+
+def min_eigenvalue_and_gradient(D):
+    """Smallest eigenvalue of ``(D + D^T)/2`` and its gradient ``w w^T`` with respect to ``D``.
+
+    Exact where the smallest eigenvalue is simple (``d lambda_min = w^T dD w``).
+    """
+    D = check_finite(D, "rate gain D")
+    lam, W = np.linalg.eigh(0.5 * (D + D.T))
+    w = W[:, 0]
+    return float(lam[0]), np.outer(w, w)

@@ -1,0 +1,163 @@
+"""The reduced model of Eqs. (6)-(8): a subset of physical DOF and as many lowest modes.
+
+The paper's controller is designed on a model that keeps ``n_R`` physical DOF ``q_R`` (not the
+modal amplitudes) and the lowest ``n_R`` undamped modes. :func:`reduce_model` builds
+``m_R^-1 c_R``, ``m_R^-1 k_R`` and ``m_R^-1 U_R`` from the partition ``Phi_R`` of the mass-normalized
+modal matrix; the result is exact in the retained modes at the retained DOF.
+:func:`reduced_stiffness` is the stiffness ``k_R`` consistent with it (the energy weight of
+Eq. 36 on the reduced model) and :func:`retained_stiffness` two alternatives taken from the full
+``k`` (partition, Guyan condensation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._checks import (
+    check_finite,
+    readonly,
+)
+from .structure import Structure
+
+__all__ = [
+    "ReducedModel",
+    "reduce_model",
+    "reduced_stiffness",
+    "retained_stiffness",
+]
+
+
+@dataclass(frozen=True)
+class ReducedModel:
+    """Reduced model of Eqs. (6)-(8): a subset of physical DOF and as many modes.
+
+    Attributes
+    ----------
+    dof_labels : tuple of str
+        The retained physical degrees of freedom (``q_R``).
+    MinvC, MinvK : ndarray
+        ``m_R^-1 c_R`` (Eq. 6) and ``m_R^-1 k_R`` (Eq. 7).
+    Phi_R : ndarray
+        Retained rows and columns of the mass-normalized modal matrix.
+    omega, zeta : ndarray
+        Frequencies (rad/s) and damping ratios of the retained modes.
+
+    The arrays are read-only.
+    """
+
+    dof_labels: tuple
+    MinvC: np.ndarray
+    MinvK: np.ndarray
+    Phi_R: np.ndarray
+    omega: np.ndarray
+    zeta: np.ndarray
+
+    def __post_init__(self):
+        object.__setattr__(self, "dof_labels", tuple(self.dof_labels))
+        for name, arr in zip(("MinvC", "MinvK", "Phi_R", "omega", "zeta"),
+                             readonly(self.MinvC, self.MinvK, self.Phi_R, self.omega, self.zeta)):
+            object.__setattr__(self, name, arr)
+
+    def MinvU(self, labels) -> np.ndarray:
+        """``m_R^-1 U_R`` of Eq. (8) for unit forces at the named retained DOF."""
+        missing = [lab for lab in labels if lab not in self.dof_labels]
+        if missing:
+            raise KeyError(f"actuator DOF {missing} not retained in the reduced model; retained: {', '.join(self.dof_labels)}")
+        idx = [self.dof_labels.index(lab) for lab in labels]
+        U_R = np.zeros((len(self.dof_labels), len(idx)))
+        U_R[idx, range(len(idx))] = 1.0
+        return self.Phi_R @ self.Phi_R.T @ U_R  # M_i = 1 for mass-normalized modes
+
+
+def reduce_model(structure: Structure, retained, zeta, n_modes=None) -> ReducedModel:
+    """Reduced model of Eqs. (6)-(8) on the retained DOF and the lowest modes.
+
+    Parameters
+    ----------
+    structure : Structure
+    retained : sequence of str
+        Physical DOF kept (``q_R``); as many modes as DOF are kept unless ``n_modes`` says so
+        (it must equal ``len(retained)`` for ``Phi_R`` to be square).
+    zeta : array_like
+        Inherent damping ratios of the retained modes.
+
+    Returns
+    -------
+    ReducedModel
+        Its ``m_R^-1 k_R`` has eigenvalues ``omega_i^2`` and eigenvectors the retained rows of
+        the full mode shapes: the reduced model is exact in those modes at those DOF.
+    """
+    retained = tuple(retained)
+    nR = len(retained)
+    if n_modes is not None and n_modes != nR:
+        raise ValueError(f"Eqs. (6)-(8) need as many modes as retained DOF ({nR}), got {n_modes}.")
+    zeta = check_finite(zeta, "damping ratios zeta").ravel()
+    if zeta.size != nR:
+        raise ValueError(f"{zeta.size} damping ratios given for {nR} retained modes.")
+    modes = structure.modes()
+    idx = structure.index(list(retained))
+    Phi_R = modes.Phi[np.ix_(idx, range(nR))]
+    cond = np.linalg.cond(Phi_R)
+    if cond > 1e10:
+        raise ValueError(
+            f"the retained partition of the modal matrix is singular (condition {cond:.1e}); "
+            "choose DOF where the retained modes are independent."
+        )
+    w = modes.omega[:nR]
+    Pinv = np.linalg.inv(Phi_R)
+    return ReducedModel(
+        dof_labels=retained,
+        MinvC=Phi_R @ np.diag(2 * zeta * w) @ Pinv,
+        MinvK=Phi_R @ np.diag(w**2) @ Pinv,
+        Phi_R=Phi_R,
+        omega=w,
+        zeta=zeta,
+    )
+
+
+def reduced_stiffness(reduced: ReducedModel) -> np.ndarray:
+    """Stiffness ``k_R`` of the reduced model consistent with Eqs. (6)-(8), in lb/in.
+
+    The reduced mass is ``m_R = Phi_R^-T Phi_R^-1`` (mass-normalized modes, ``M_i = 1``), so
+    with Eq. (7) ``k_R = m_R (m_R^-1 k_R) = Phi_R^-T diag(omega_i^2) Phi_R^-1``: the matrix for
+    which ``Phi_R^T k_R Phi_R = diag(omega_i^2)``. It is the energy weight of Eq. (36) for the
+    reduced-model design.
+    """
+    Pinv = np.linalg.inv(reduced.Phi_R)
+    k = Pinv.T @ np.diag(np.asarray(reduced.omega) ** 2) @ Pinv
+    return 0.5 * (k + k.T)
+
+
+def retained_stiffness(structure: Structure, retained, method: str = "guyan") -> np.ndarray:
+    """Stiffness at the retained DOF of a reduced model taken from the full ``k``, in lb/in.
+
+    Alternatives to the modal :func:`reduced_stiffness` for the energy weight of Eq. (36) on the
+    reduced model (the paper does not say which it used; see
+    :meth:`ssclib.study.lq_table5.LQTable5.table5_readings`).
+
+    Parameters
+    ----------
+    structure : Structure
+        The full structure (its stiffness ``K``).
+    retained : sequence of str
+        Labels of the retained DOF (e.g. ``ReducedModel.dof_labels``).
+    method : {'partition', 'guyan'}
+        ``'partition'``: the block ``k_rr`` of ``k`` at the retained DOF (the other DOF held
+        fixed). ``'guyan'``: static (Guyan) condensation ``k_rr - k_ro k_oo^-1 k_or`` (the other
+        DOF free and massless), which gives the retained displacements of the full model under
+        any static load applied at the retained DOF.
+    """
+    if method not in ("partition", "guyan"):
+        raise ValueError(f"method must be 'partition' or 'guyan', got {method!r}.")
+    K = structure.K
+    r = list(structure.index(list(retained)))
+    if len(set(r)) != len(r) or not r:
+        raise ValueError(f"retained must name distinct degrees of freedom, got {list(retained)!r}.")
+    k = K[np.ix_(r, r)]
+    if method == "guyan":
+        o = [i for i in range(structure.n) if i not in r]
+        if o:
+            k = k - K[np.ix_(r, o)] @ np.linalg.solve(K[np.ix_(o, o)], K[np.ix_(o, r)])
+    return 0.5 * (k + k.T)

@@ -1,0 +1,178 @@
+"""State space of the structure with actuators and sensors (Eqs. 2-5), and the design time unit.
+
+The state is ``x = [q'; q]`` (Eq. 5: velocities first), so
+
+    A = [[-m^-1 c, -m^-1 k], [I, 0]],   B = [[m^-1 U], [0]]             (Eqs. 3, 4)
+
+and the sensors measure velocities, ``y = C x``. The paper designed its LQ controllers with the
+time unit 10^-2 s ("cs") so that the velocity and displacement halves of ``x`` are of the same
+size. A :class:`Plant` knows its time unit; :meth:`Plant.in_time_unit` converts it explicitly:
+
+* time ``t' = t / tu``; rates ``q'_new = tu * q'_old``; so ``A' = tu S A S^-1`` and
+  ``B' = tu S B`` with ``S = diag(tu I, I)``;
+* forces ``u`` stay in lb and displacements in in; sensor outputs are velocities in in. per time
+  unit; a rate gain in lb-s/in. is ``D / tu`` in lb per (in./time unit);
+* eigenvalues scale as ``lambda' = tu * lambda``; :meth:`Plant.per_second` converts back.
+
+``TIME_UNIT_CS = 0.01`` s is the paper's unit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from ._checks import as_matrix, as_square, check_finite, check_positive, readonly
+from .reduction import ReducedModel
+from .structure import Structure
+
+__all__ = ["TIME_UNIT_CS", "Plant", "plant", "reduced_plant", "first_order"]
+
+#: The paper's design time unit, in seconds (10^-2 s, "cs").
+TIME_UNIT_CS = 0.01
+
+
+def first_order(MinvC, MinvK, MinvU):
+    """``A`` and ``B`` of Eqs. (3)-(4) from ``m^-1 c``, ``m^-1 k`` and ``m^-1 U``."""
+    MinvC = check_finite(MinvC, "m^-1 c")
+    MinvK = check_finite(MinvK, "m^-1 k")
+    MinvU = check_finite(MinvU, "m^-1 U")
+    n = MinvK.shape[0]
+    if MinvC.shape != (n, n) or MinvK.shape != (n, n) or MinvU.shape[0] != n:
+        raise ValueError("m^-1 c and m^-1 k must be n x n and m^-1 U n x n_c.")
+    A = np.block([[-MinvC, -MinvK], [np.eye(n), np.zeros((n, n))]])
+    B = np.vstack([MinvU, np.zeros_like(MinvU)])
+    return A, B
+
+
+@dataclass(frozen=True)
+class Plant:
+    """Linear plant ``x' = A x + B u``, ``y = C x`` with ``x = [q'; q]`` (Eqs. 2-5).
+
+    Attributes
+    ----------
+    A, B, C : ndarray
+        State, input (lb) and velocity-output matrices in the plant's time unit.
+    time_unit : float
+        Seconds per time unit of this plant (1.0: seconds; ``TIME_UNIT_CS``: the paper's cs).
+    dof_labels : tuple of str
+        The physical DOF of ``q`` (the state has twice as many entries).
+    actuators, sensors : tuple of str
+        DOF labels where forces act and where velocities are measured.
+
+    ``A``, ``B`` and ``C`` are stored as read-only copies: a plant handed out (and cached) by
+    one function cannot be changed in place by another.
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    time_unit: float
+    dof_labels: tuple
+    actuators: tuple
+    sensors: tuple
+
+    def __post_init__(self):
+        A = as_square(self.A, "plant matrix A")
+        N = A.shape[0]
+        B = as_matrix(self.B, "plant input matrix B", N)
+        C = as_matrix(self.C, "plant output matrix C", None, N)
+        tu = check_positive(self.time_unit, "time_unit (seconds per time unit)")
+        labels = tuple(self.dof_labels)
+        if 2 * len(labels) != N:
+            raise ValueError(f"a plant of {N} states has {N // 2} DOF (x = [q'; q]); got {len(labels)} DOF labels.")
+        acts, sens = tuple(self.actuators), tuple(self.sensors)
+        if len(acts) != B.shape[1]:
+            raise ValueError(f"{len(acts)} actuator labels for {B.shape[1]} inputs (columns of B).")
+        if len(sens) != C.shape[0]:
+            raise ValueError(f"{len(sens)} sensor labels for {C.shape[0]} outputs (rows of C).")
+        A, B, C = readonly(A, B, C)
+        object.__setattr__(self, "A", A)
+        object.__setattr__(self, "B", B)
+        object.__setattr__(self, "C", C)
+        object.__setattr__(self, "time_unit", tu)
+        object.__setattr__(self, "dof_labels", labels)
+        object.__setattr__(self, "actuators", acts)
+        object.__setattr__(self, "sensors", sens)
+
+    @property
+    def n_dof(self) -> int:
+        return len(self.dof_labels)
+
+    @property
+    def n_states(self) -> int:
+        return self.A.shape[0]
+
+    def in_time_unit(self, time_unit) -> "Plant":
+        """The same plant with ``time_unit`` seconds as its unit of time (see module doc)."""
+        tu_new = check_positive(time_unit, "time unit")
+        r = tu_new / self.time_unit
+        n = self.n_dof
+        s = np.concatenate([np.full(n, r), np.ones(n)])
+        A = r * (s[:, None] * self.A / s[None, :])
+        B = r * (s[:, None] * self.B)
+        C = self.C / s[None, :] * r  # outputs are velocities in the new unit: y' = r y
+        return Plant(A, B, C, tu_new, self.dof_labels, self.actuators, self.sensors)
+
+    def rate_gain(self, D) -> np.ndarray:
+        """A rate-feedback gain given in lb-s/in. expressed in this plant's units (``D / tu``)."""
+        return check_finite(D, "rate gain D") / self.time_unit
+
+    def per_second(self, lam) -> np.ndarray:
+        """Eigenvalues of this plant (per time unit) converted to 1/s."""
+        return np.asarray(lam) / self.time_unit
+
+    def to_statespace(self) -> control.StateSpace:
+        """The plant as a python-control ``StateSpace`` (in its own time unit)."""
+        return control.ss(self.A, self.B, self.C, np.zeros((self.C.shape[0], self.B.shape[1])))
+
+    def velocity_rows(self, labels) -> np.ndarray:
+        """Output matrix measuring the velocities of the named DOF."""
+        return _velocity_output(self.dof_labels, labels)
+
+    def displacement_rows(self, labels) -> np.ndarray:
+        """Output matrix measuring the displacements of the named DOF (in.)."""
+        n = self.n_dof
+        missing = [lab for lab in labels if lab not in self.dof_labels]
+        if missing:
+            raise KeyError(f"probe DOF {missing} not in the model; known: {', '.join(self.dof_labels)}")
+        idx = [self.dof_labels.index(lab) for lab in labels]
+        C = np.zeros((len(idx), 2 * n))
+        C[range(len(idx)), [n + i for i in idx]] = 1.0
+        return C
+
+
+def _velocity_output(dof_labels, labels):
+    n = len(dof_labels)
+    missing = [lab for lab in labels if lab not in dof_labels]
+    if missing:
+        raise KeyError(f"sensor DOF {missing} not in the model; known: {', '.join(dof_labels)}")
+    idx = [dof_labels.index(lab) for lab in labels]
+    C = np.zeros((len(idx), 2 * n))
+    C[range(len(idx)), idx] = 1.0
+    return C
+
+
+def plant(structure: Structure, actuators, sensors, time_unit=1.0) -> Plant:
+    """Full-order plant of Eqs. (2)-(5) with force actuators and velocity sensors at named DOF.
+
+    The structure's damping ``C`` (if any) is its inherent damping. Returned in seconds and then
+    converted to ``time_unit`` (for instance ``TIME_UNIT_CS``).
+    """
+    actuators, sensors = tuple(actuators), tuple(sensors)
+    Minv = np.linalg.inv(structure.M)
+    A, B = first_order(Minv @ structure.damping, Minv @ structure.K, Minv @ structure.load_matrix(actuators))
+    C = _velocity_output(structure.dof_labels, sensors)
+    p = Plant(A, B, C, 1.0, structure.dof_labels, actuators, sensors)
+    return p if time_unit == 1.0 else p.in_time_unit(time_unit)
+
+
+def reduced_plant(reduced: ReducedModel, actuators, sensors, time_unit=1.0) -> Plant:
+    """Reduced plant ``A_R, B_R, C_R`` from the reduced model of Eqs. (6)-(8)."""
+    actuators, sensors = tuple(actuators), tuple(sensors)
+    A, B = first_order(reduced.MinvC, reduced.MinvK, reduced.MinvU(actuators))
+    C = _velocity_output(reduced.dof_labels, sensors)
+    p = Plant(A, B, C, 1.0, reduced.dof_labels, actuators, sensors)
+    return p if time_unit == 1.0 else p.in_time_unit(time_unit)

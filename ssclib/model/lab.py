@@ -1,0 +1,304 @@
+"""The laboratory structure of the paper (Section III, Figs. 1-2): its geometry, its unknown
+parameters and the 19-DOF model.
+
+The paper states the geometry: a vertical steel beam 80 in. long, 2 x 1/8 in., modelled by eight
+10-in. beam elements with translation and rotation DOF (grid points 1 at the top to 9 at the
+bottom); a 32-in. aluminium crosspiece, 2 x 1/8 in., with ceramic magnets at both ends, clamped
+to the beam and modelled as a spring-mass system for its symmetric out-of-plane motion; four
+stranded steel cables 0.09 in. in diameter in tension at the top and bottom of the beam, each a
+string-in-tension element; geometric stiffness in the beam from its tension; lumped masses for
+the control coils (grid points 5, 7, 9), the cable clamps (1, 9) and the crosspiece clamp. That
+gives n = 19 DOF. The rest (its Ref. 15) is not available: :class:`LabParameters` names the
+unknown quantities, :func:`build_lab_structure` assembles the model for any values of them, and
+:func:`lab_parameters` reads the values fitted by :mod:`ssclib.calibration` from
+``data/lab_parameters.json``. The inherent damping of modes 1-6 is the measured open-loop damping
+of Table 4 (:func:`lab_damping_ratios`).
+
+Units: inches, pounds (force), seconds; mass in lb-s^2/in.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, fields
+from importlib import resources
+
+import numpy as np
+
+from ..core.assembly import Assembler
+from ..core.elements import beam_element, hermite_shape, string_element
+from ..core.structure import Structure
+from . import paper
+
+__all__ = [
+    "G",
+    "GEOMETRY",
+    "GRID_LABELS",
+    "PAIRS",
+    "EXTRA_SENSORS",
+    "REDUCED_DOF",
+    "N_R",
+    "LabParameters",
+    "build_lab_structure",
+    "lab_parameters",
+    "lab_structure",
+    "HIGHER_MODE_DAMPING_TABLE3",
+    "lab_damping_ratios",
+    "damped_lab_structure",
+]
+
+
+#: Gravitational acceleration (in/s^2).
+G = 386.09
+
+
+def _geometry():
+    """What the paper states about the structure (from :mod:`ssclib.paper`), plus handbook values."""
+    width, thickness = paper.value("beam cross section")
+    cwidth, cthickness = paper.value("crosspiece cross section")
+    return {
+        "beam_length": paper.value("beam length"),
+        "beam_width": width,
+        "beam_thickness": thickness,
+        "n_elements": paper.value("beam elements"),
+        "crosspiece_length": paper.value("crosspiece length"),
+        "crosspiece_width": cwidth,
+        "crosspiece_thickness": cthickness,
+        "cable_diameter": paper.value("cable diameter"),
+        # handbook values the paper does not state
+        "steel_weight_density": 0.283,  # lb/in^3 (7830 kg/m^3)
+        "aluminium_weight_density": 0.098,  # lb/in^3 (2710 kg/m^3)
+        "cable_fill_factor": 0.75,  # metal fraction of a stranded cable's circle (0.7-0.8)
+    }
+
+
+#: The geometry the paper states (inches) and the handbook densities (lb/in^3) the model uses.
+GEOMETRY = _geometry()
+
+
+GRID_LABELS = tuple(f"w{i}" for i in range(1, 10))
+
+
+def _grid_dofs(name):
+    return tuple(f"w{g}" for g in paper.value(name))
+
+
+#: Colocated sensor/actuator pairs (grid points 5, 7, 9).
+PAIRS = _grid_dofs("sensor/actuator grid points")
+
+
+#: The two non-colocated sensors of the five-sensor LQG (grid points 1 and 3).
+EXTRA_SENSORS = _grid_dofs("LQG extra sensor grid points")
+
+
+#: DOF of the reduced model (translations at 1, 3, 5, 7, 9 and the crosspiece).
+REDUCED_DOF = _grid_dofs("reduced model translation grid points") + ("crosspiece",)
+
+
+def _n_R() -> int:
+    """Number of modelled (retained) modes, ``n_R`` (Sec. III: the six lowest modes)."""
+    return int(paper.value("n_R"))
+
+
+#: The modes the paper models and measures (``n_R = 6``): Table 4's damping, the DRF roots.
+N_R = _n_R()
+
+
+@dataclass(frozen=True)
+class LabParameters:
+    """The quantities the paper does not give, in inches, pounds and seconds.
+
+    Attributes
+    ----------
+    E_steel : float
+        Young's modulus of the beam (psi).
+    tension_bottom : float
+        Total tension of the two bottom cables (lb); the top cables carry this plus the weight
+        of the beam and everything on it.
+    cable_length_top, cable_length_bottom : float
+        Free lengths of the top and bottom cables (in).
+    coil_mass : float
+        Lumped mass of each sensor/actuator coil pair at grid points 5, 7, 9 (lb-s^2/in).
+    cable_clamp_mass : float
+        Lumped mass of each cable clamp at grid points 1 and 9 (lb-s^2/in).
+    crosspiece_position : float
+        Distance of the crosspiece clamp from the top of the beam (in).
+    crosspiece_clamp_mass : float
+        Mass moving with the beam at the clamp: the clamp and the crosspiece's non-flexing part.
+    crosspiece_stiffness : float
+        Effective spring of the crosspiece's symmetric bending (lb/in), both arms together.
+    crosspiece_mass : float
+        Effective mass of the crosspiece's symmetric bending (lb-s^2/in), both arms and magnets.
+    crosspiece_clamp_inertia : float
+        Rotary inertia of the clamp about the beam's bending axis (lb-s^2-in).
+    """
+
+    E_steel: float
+    tension_bottom: float
+    cable_length_top: float
+    cable_length_bottom: float
+    coil_mass: float
+    cable_clamp_mass: float
+    crosspiece_position: float
+    crosspiece_clamp_mass: float
+    crosspiece_stiffness: float
+    crosspiece_mass: float
+    crosspiece_clamp_inertia: float = 0.0
+
+    def to_vector(self) -> np.ndarray:
+        return np.array([getattr(self, f.name) for f in fields(self)])
+
+    @classmethod
+    def from_vector(cls, v) -> "LabParameters":
+        return cls(*[float(x) for x in v])
+
+    @classmethod
+    def names(cls) -> tuple:
+        return tuple(f.name for f in fields(cls))
+
+
+def _beam_properties(E):
+    g = GEOMETRY
+    A = g["beam_width"] * g["beam_thickness"]
+    I = g["beam_width"] * g["beam_thickness"] ** 3 / 12
+    rho = g["steel_weight_density"] * A / G
+    return E * I, rho
+
+
+def _cable_mass_per_length():
+    g = GEOMETRY
+    area = np.pi / 4 * g["cable_diameter"] ** 2 * g["cable_fill_factor"]
+    return g["steel_weight_density"] * area / G
+
+
+def build_lab_structure(p: LabParameters) -> Structure:
+    """Assemble the 19-DOF model of the laboratory structure for parameters ``p``.
+
+    DOF: ``w1..w9`` (translations, in.), ``t1..t9`` (rotations, rad), ``crosspiece`` (in.).
+    The beam's axial force in each element is the bottom cable tension plus the weight of all
+    below the element (averaged over the element), so the geometric stiffness is consistent with
+    the cable tensions and the weight the beam carries; the top cables carry the bottom tension
+    plus the total weight.
+    """
+    g = GEOMETRY
+    ne = g["n_elements"]
+    Le = g["beam_length"] / ne
+    x_nodes = np.arange(ne + 1) * Le
+    EI, rho = _beam_properties(p.E_steel)
+    rho_c = _cable_mass_per_length()
+
+    xc = p.crosspiece_position
+    if not 0.0 <= xc <= g["beam_length"]:
+        raise ValueError(
+            f"crosspiece position must lie on the beam (0 to {g['beam_length']:g} in.), got {xc}."
+        )
+    e_c = min(int(xc // Le), ne - 1)
+    xi_c = (xc - x_nodes[e_c]) / Le
+
+    # weights hanging on the beam (lb) and where they act (in. from the top)
+    arm_mass = 2 * g["aluminium_weight_density"] * g["crosspiece_width"] * g["crosspiece_thickness"] * (
+        g["crosspiece_length"] / 2
+    ) / G
+    lumps = [(x_nodes[4], p.coil_mass), (x_nodes[6], p.coil_mass), (x_nodes[8], p.coil_mass),
+             (x_nodes[0], p.cable_clamp_mass), (x_nodes[8], p.cable_clamp_mass),
+             (xc, p.crosspiece_clamp_mass + p.crosspiece_mass + (1 - 33 / 140) * arm_mass)]
+
+    asm = Assembler()
+    for i in range(ne + 1):
+        asm.add_dof(f"w{i + 1}")
+        asm.add_dof(f"t{i + 1}")
+    asm.add_dof("crosspiece")
+
+    w_beam = rho * G  # beam weight per inch
+    for e in range(ne):
+        xa, xb = x_nodes[e], x_nodes[e + 1]
+        N = p.tension_bottom + w_beam * (g["beam_length"] - 0.5 * (xa + xb))
+        for x_j, m_j in lumps:
+            if x_j >= xb:
+                N += m_j * G
+            elif x_j > xa:
+                N += m_j * G * (x_j - xa) / Le
+        k, m = beam_element(Le, EI, rho, axial_force=N)
+        asm.add([f"w{e + 1}", f"t{e + 1}", f"w{e + 2}", f"t{e + 2}"], k, m)
+
+    total_weight = w_beam * g["beam_length"] + sum(m_j * G for _, m_j in lumps)
+    tension_top = p.tension_bottom + total_weight
+    # two cables at each end: their stiffnesses add, each carries half the tension
+    for label, T, L in (("w1", tension_top, p.cable_length_top), ("w9", p.tension_bottom, p.cable_length_bottom)):
+        k, m = string_element(L, T / 2, rho_c)
+        asm.add([label, None], 2 * k, 2 * m)
+
+    for lab in PAIRS:
+        asm.add_mass(lab, p.coil_mass)
+    asm.add_mass("w1", p.cable_clamp_mass)
+    asm.add_mass("w9", p.cable_clamp_mass)
+
+    elem = [f"w{e_c + 1}", f"t{e_c + 1}", f"w{e_c + 2}", f"t{e_c + 2}"]
+    Nc = hermite_shape(xi_c, Le)
+    asm.add_mass(elem, p.crosspiece_clamp_mass, shape=Nc)
+    if p.crosspiece_clamp_inertia > 0:
+        asm.add_mass(elem, p.crosspiece_clamp_inertia, shape=_hermite_slope(xi_c, Le))
+    asm.add_mass("crosspiece", p.crosspiece_mass)
+    asm.add_spring(elem, "crosspiece", p.crosspiece_stiffness, shape_a=Nc)
+
+    info = {"parameters": asdict(p), "tension_top": tension_top, "total_weight": total_weight}
+    return Structure(asm.M, asm.K, tuple(asm.labels), info=info)
+
+
+def _hermite_slope(xi, L):
+    """Slope ``dw/dx`` of the Hermite interpolation at ``xi`` (the rotation between nodes)."""
+    return np.array([(-6 * xi + 6 * xi**2) / L, 1 - 4 * xi + 3 * xi**2, (6 * xi - 6 * xi**2) / L, -2 * xi + 3 * xi**2])
+
+
+def _data_path():
+    return resources.files("ssclib") / "data" / "lab_parameters.json"
+
+
+def lab_parameters() -> LabParameters:
+    """The fitted parameters stored in ``ssclib/data/lab_parameters.json``."""
+    data = json.loads(_data_path().read_text())
+    return LabParameters(**data["parameters"])
+
+
+def lab_structure() -> Structure:
+    """The reconstructed 19-DOF laboratory structure (undamped), from the stored fit."""
+    return build_lab_structure(lab_parameters())
+
+
+def _table3_damping():
+    return paper.value("higher-mode damping Table 3")
+
+
+#: The paper's small open-loop damping of the higher modes used for Table 3 (Section III).
+HIGHER_MODE_DAMPING_TABLE3 = _table3_damping()
+
+
+def lab_damping_ratios(higher_modes=0.0, n_modes=19) -> np.ndarray:
+    """Inherent damping ratios of the lab structure's modes.
+
+    Modes ``1..n_R`` (``n_R = 6``, :data:`N_R`) take the measured open-loop damping of Table 4
+    (``zeta = -RP / |lambda|``); the higher modes take ``higher_modes``: 0 as in the paper's
+    analysis, or :data:`HIGHER_MODE_DAMPING_TABLE3` (0.001) as the paper used for Table 3.
+
+    Raises
+    ------
+    ValueError
+        ``higher_modes`` is not a finite number >= 0, or ``n_modes < n_R``.
+    """
+    zh = float(higher_modes)
+    if not np.isfinite(zh) or zh < 0:
+        raise ValueError(f"higher-mode damping must be a finite number >= 0, got {higher_modes!r}.")
+    n_modes = int(n_modes)
+    if n_modes < N_R:
+        raise ValueError(
+            f"n_modes = {n_modes} is fewer than the n_R = {N_R} modes whose damping Table 4 gives."
+        )
+    z = np.full(n_modes, zh)
+    z[:N_R] = paper.open_loop_damping()[:N_R]
+    return z
+
+
+def damped_lab_structure(higher_modes=0.0) -> Structure:
+    """The lab structure with the inherent damping of :func:`lab_damping_ratios`."""
+    s = lab_structure()
+    return s.with_modal_damping(lab_damping_ratios(higher_modes, s.n))

@@ -1,0 +1,298 @@
+"""Deterministic multistart of a scaled constrained problem, with the evidence of a local optimum.
+
+Used by the direct rate feedback designs (Eqs. 28 and 34 of the paper). A *problem* object
+provides scaled constraint values ``g(z) >= 0`` and their Jacobian (``values``, ``jacobian``,
+``fd_jacobian``), the gradient of a linear objective ``z[obj_index]``, bounds and named
+bound constraints; :func:`_multistart` screens every start with a loose tolerance
+(``scipy.optimize.minimize``, SLSQP or trust-constr), polishes the best ones tightly after
+rescaling, and :func:`_evidence` reports what makes the result credible: feasibility, active
+constraints, non-negative Lagrange multipliers by least squares (``scipy.optimize.nnls``) with
+the residual of the KKT stationarity condition, and a sampled neighbourhood check. A failed or
+infeasible optimisation raises :class:`OptimizationError`.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import minimize, nnls
+
+__all__ = [
+    "OptimizationError",
+    "MultistartResult",
+    "solve_local",
+    "max_violation",
+    "multistart",
+    "optimum_evidence",
+]
+
+
+class OptimizationError(RuntimeError, ValueError):
+    """A design optimisation failed or ended infeasible; no gain is returned.
+
+    It is a ``RuntimeError`` (the solver did not deliver) and a ``ValueError`` (the problem as
+    posed, e.g. an unreachable damping floor, has no acceptable answer).
+    """
+
+
+@dataclass(frozen=True)
+class MultistartResult:
+    """The winner of :func:`multistart`.
+
+    Attributes
+    ----------
+    problem : object
+        The (rescaled) problem of the polished solve.
+    z : ndarray
+        Its solution, in that problem's scaled variables.
+    result : scipy.optimize.OptimizeResult
+        The polishing solve.
+    start : int
+        Index of the winning start.
+    summaries : list of dict
+        One per start: ``start``, ``objective``, ``success``, ``violation``, ``message``,
+        ``nit``, ``nfev``, ``njev`` (and ``polished`` for a polished start).
+    wall_time : float
+        Seconds of all starts and polishing.
+    counts : dict
+        ``nit`` (winning start and its polishing), ``nfev``, ``njev`` (all together).
+    """
+
+    problem: object
+    z: np.ndarray
+    result: object
+    start: int
+    summaries: list = field(repr=False)
+    wall_time: float
+    counts: dict
+
+    @property
+    def failed_starts(self) -> list:
+        """Summaries of the starts that did not end feasible (each with its message)."""
+        return [s for s in self.summaries if not s["success"]]
+
+
+def solve_local(problem, z0, gradient, method, tol, maxiter):
+    """One local solve of ``min z[obj_index]`` s.t. ``problem.values(z) >= 0`` and the bounds.
+
+    Parameters
+    ----------
+    problem : object
+        The scaled problem (see the module docstring).
+    z0 : ndarray
+        Starting point (scaled variables).
+    gradient : {'analytic', 'fd'}
+        Constraint Jacobian by ``problem.jacobian`` or by central differences
+        (``problem.fd_jacobian``).
+    method : {'SLSQP', 'trust-constr'}
+    tol : float
+        SLSQP ``ftol`` (trust-constr ``gtol`` and ``xtol``).
+    maxiter : int
+
+    Returns
+    -------
+    z : ndarray
+    result : scipy.optimize.OptimizeResult
+    """
+    jac = problem.jacobian if gradient == "analytic" else problem.fd_jacobian
+    problem.eager = gradient == "analytic"
+    obj_g = problem.objective_grad()
+    idx = problem.obj_index
+
+    def f(z):
+        return float(z[idx])
+
+    def fjac(z):
+        return obj_g
+
+    if method == "SLSQP":
+        cons = [{"type": "ineq", "fun": problem.values, "jac": jac}]
+        res = minimize(f, z0, jac=fjac, method="SLSQP", bounds=problem.bounds(), constraints=cons,
+                       options={"maxiter": maxiter, "ftol": tol})
+    elif method == "trust-constr":
+        from scipy.optimize import Bounds, NonlinearConstraint
+
+        b = problem.bounds()
+        lo = np.array([-np.inf if x[0] is None else x[0] for x in b])
+        hi = np.array([np.inf if x[1] is None else x[1] for x in b])
+        nlc = NonlinearConstraint(problem.values, 0.0, np.inf, jac=jac)
+        zero_h = np.zeros((problem.n_var, problem.n_var))
+        res = minimize(f, z0, jac=fjac, hess=lambda z: zero_h, method="trust-constr", constraints=[nlc],
+                       bounds=Bounds(lo, hi) if np.isfinite(lo).any() or np.isfinite(hi).any() else None,
+                       options={"maxiter": maxiter * 10, "gtol": tol, "xtol": tol})
+    else:
+        raise ValueError(f"method must be 'SLSQP' or 'trust-constr', got {method!r}.")
+    return np.asarray(res.x, float), res
+
+
+def max_violation(problem, z) -> float:
+    """Largest ``max(0, -g)`` over the scaled constraints and the named bound constraints at ``z``."""
+    g = problem.values(z)
+    v = float(np.max(np.maximum(0.0, -g))) if g.size else 0.0
+    for _, gb, _ in problem.bound_constraints(z):
+        v = max(v, float(max(0.0, -gb)))
+    return v
+
+
+def multistart(make_problem, starts, gradient, method, tol, maxiter, feas_tol, screen_tol) -> MultistartResult:
+    """Screen every start with a loose tolerance, then polish the best ones (rescaled) tightly.
+
+    Parameters
+    ----------
+    make_problem : callable
+        ``(problem, z) -> (problem2, z2)``: the problem rescaled to the point ``z`` of
+        ``problem`` and that point in its variables (the polishing solve starts there).
+    starts : list of (problem, z0)
+        The starting points, each with its problem.
+    gradient, method, maxiter
+        As in :func:`solve_local`.
+    tol, screen_tol : float
+        Tolerances of the polishing and the screening solves.
+    feas_tol : float
+        Largest scaled violation accepted at the end (``max(1e3 feas_tol, 1e-4)`` when
+        screening).
+
+    Every start that raises ``ValueError`` (an unstable trial loop, for instance) or
+    ``LinAlgError`` is recorded as failed, with its message, in the summaries; the best three
+    feasible ones are polished in order until one succeeds.
+
+    Returns
+    -------
+    MultistartResult
+
+    Raises
+    ------
+    OptimizationError
+        No start ended feasible, or no polishing succeeded.
+    """
+    t0 = time.perf_counter()
+    summaries = []
+    screened = []
+    for k, (problem, z0) in enumerate(starts):
+        try:
+            z, res = solve_local(problem, z0, gradient, method, screen_tol, maxiter)
+            viol = max_violation(problem, z)
+            obj = problem.natural_objective(z)
+            ok = viol <= max(1e3 * feas_tol, 1e-4) and (bool(res.success) or res.status == 9)
+            g = problem.values(z)
+            msg = f"{res.message}; most violated: {problem.describe(z, int(np.argmin(g)))}"
+        except (np.linalg.LinAlgError, ValueError) as exc:
+            z, res, viol, obj, ok, msg = None, None, np.inf, np.inf, False, f"{type(exc).__name__}: {exc}"
+        summaries.append({"start": k, "objective": obj, "success": ok, "violation": viol, "message": msg,
+                          "nit": int(getattr(res, "nit", 0) or 0), "nfev": problem.nfev, "njev": problem.njev})
+        if ok:
+            screened.append((obj, k, problem, z))
+    if not screened:
+        worst = min(summaries, key=lambda s: s["violation"])
+        raise OptimizationError(
+            "the design optimisation found no feasible optimum from any of "
+            f"{len(starts)} starts; the best start ended with constraint violation {worst['violation']:.3g} "
+            f"(scaled) and solver message: {worst['message']!r}. Check that the damping floor can "
+            "be reached with these pairs (rate feedback bounds the damping each mode can get) or "
+            "relax it."
+        )
+    screened.sort(key=lambda t: t[0])
+    extra = {"nfev": 0, "njev": 0, "nit": 0}
+    last_msg = ""
+    for obj, k, problem, z in screened[:3]:
+        # polish: re-scale to this point and solve again tightly
+        problem2, z2 = make_problem(problem, z)
+        try:
+            z2s, res2 = solve_local(problem2, z2, gradient, method, tol, maxiter)
+            viol2 = max_violation(problem2, z2s)
+            ok2 = bool(res2.success) and viol2 <= feas_tol
+            last_msg = str(res2.message)
+        except (np.linalg.LinAlgError, ValueError) as exc:
+            ok2, last_msg = False, f"{type(exc).__name__}: {exc}"
+        extra["nfev"] += problem2.nfev
+        extra["njev"] += problem2.njev
+        if ok2:
+            summaries[k]["polished"] = problem2.natural_objective(z2s)
+            extra["nit"] = int(getattr(res2, "nit", 0) or 0)
+            wall = time.perf_counter() - t0
+            counts = {
+                "nit": summaries[k]["nit"] + extra["nit"],
+                "nfev": int(sum(s["nfev"] for s in summaries) + extra["nfev"]),
+                "njev": int(sum(s["njev"] for s in summaries) + extra["njev"]),
+            }
+            return MultistartResult(problem2, z2s, res2, k, summaries, wall, counts)
+    raise OptimizationError(
+        f"the design optimisation screened {len(screened)} feasible start(s) but polishing the best "
+        f"ones to the tolerance {tol:g} failed: {last_msg!r}."
+    )
+
+
+def optimum_evidence(problem, z, *, active_tol, n_samples, seed) -> dict:
+    """Evidence that ``z`` is a local optimum of ``problem``.
+
+    Every constraint value (the scaled ``g`` and the bounds), the active set (``|g| <=
+    active_tol``), non-negative Lagrange multipliers of the active constraints by least squares
+    on the stationarity condition ``grad f = sum mu_k grad g_k`` (``scipy.optimize.nnls``) with
+    its relative residual (the KKT residual), the largest violation, and a sampled
+    neighbourhood check: ``n_samples`` random perturbations of the free variables
+    (``problem.free_indices``) at radii 1e-5 to 1e-2 of the gain scale, keeping those that
+    satisfy the first ``problem.n_hard`` constraints and the bounds, and reporting the best
+    relative decrease of the objective the perturbed point implies (``<= 0``: none better).
+
+    Returns
+    -------
+    dict
+        ``constraints``, ``active``, ``multipliers``, ``max_violation``, ``kkt_residual``,
+        ``local_improvement``, ``local_feasible``, ``local_samples``.
+    """
+    g, jac = problem._evaluate(z, True)
+    names = list(problem.names)
+    cons = dict(zip(names, g.tolist()))
+    rows = list(jac)
+    for nm, gb, eb in problem.bound_constraints(z):
+        cons[nm] = float(gb)
+        names.append(nm)
+        g = np.append(g, gb)
+        rows.append(eb)
+    jac = np.array(rows)
+    act = np.flatnonzero(np.abs(g) <= active_tol)
+    grad_f = problem.objective_grad()
+    if act.size:
+        mu, _ = nnls(jac[act].T, grad_f)
+        resid = np.linalg.norm(grad_f - jac[act].T @ mu) / np.linalg.norm(grad_f)
+    else:
+        mu, resid = np.zeros(0), 1.0
+    multipliers = {names[i]: float(m) for i, m in zip(act, mu)}
+    violation = float(np.max(np.maximum(0.0, -g)))
+
+    # sampled neighbourhood: perturb the gain (and log10 q), take the objective the gain implies
+    rng = np.random.default_rng(seed)
+    f_star = problem.true_objective(z)
+    free = list(problem.free_indices)
+    zscale = max(np.abs(z[: problem.P]).max(), 1e-12)
+    radii = (1e-5, 1e-4, 1e-3, 1e-2)
+    best, n_feas = -np.inf, 0
+    per = max(1, n_samples // len(radii))
+    for r in radii:
+        for _ in range(per):
+            dz = rng.standard_normal(len(free))
+            dz *= r * zscale / np.linalg.norm(dz)
+            zz = z.copy()
+            zz[free] += dz
+            gb = [b for _, b, _ in problem.bound_constraints(zz)]
+            if gb and min(gb) < 0:
+                continue
+            gg = problem._evaluate(zz, False)[0]
+            m = problem.n_hard
+            if gg[:m].min() < -1e-9:
+                continue
+            n_feas += 1
+            f = zz[problem.obj_index] - gg[m:].min()
+            best = max(best, (f_star - f) / abs(f_star))
+    return {
+        "constraints": cons,
+        "active": tuple(names[i] for i in act),
+        "multipliers": multipliers,
+        "max_violation": violation,
+        "kkt_residual": float(resid),
+        "local_improvement": float(best) if n_feas else float("nan"),
+        "local_feasible": n_feas,
+        "local_samples": per * len(radii),
+    }

@@ -1,0 +1,50 @@
+"""The paper's study on the laboratory structure: its settings and every result of the chapters.
+
+* :mod:`ssclib.study.scenario`: :class:`Scenario`, the settings, each tagged paper, choice or
+  fitted;
+* :mod:`ssclib.study.study`: :class:`Study`, which owns the laboratory models and the cache of
+  every result;
+* :mod:`ssclib.study.lq`, :mod:`ssclib.study.lq_table5` (chapter 2), :mod:`ssclib.study.drf`
+  (chapter 3), :mod:`ssclib.study.digital` (chapter 4), :mod:`ssclib.study.vlab` (chapter 5):
+  the designs of each chapter, reached as ``study.lq``, ``study.drf``, ``study.digital``,
+  ``study.vlab``;
+* :mod:`ssclib.study.tables`: the tables of the reproduction contract (``study.tables``);
+* :mod:`ssclib.study.text`: computed numbers as prose.
+
+Examples
+--------
+>>> from ssclib.study import Study
+>>> study = Study()
+>>> study.drf.design("MFDRF").D.shape
+(3, 3)
+"""
+
+from .digital import DIGITAL_DESIGNS, DigitalRoots, LQGControllerDesign
+from .drf import DRF_DESIGNS
+from .lq import LQ_DESIGNS, LQ_WEIGHTS, LQLoop
+from .lq_table5 import TABLE5_REDUCED_WEIGHTS
+from .scenario import SOURCES, Scenario
+from .study import LabModels, Study
+from .tables import CONTRACT_TABLES
+from .text import mode_numbers_text
+from .vlab import VLAB_DESIGNS, TheoryLoop, VlabMeasurement
+
+__all__ = [
+    "Scenario",
+    "SOURCES",
+    "Study",
+    "LabModels",
+    "LQLoop",
+    "LQ_DESIGNS",
+    "LQ_WEIGHTS",
+    "TABLE5_REDUCED_WEIGHTS",
+    "DRF_DESIGNS",
+    "DIGITAL_DESIGNS",
+    "DigitalRoots",
+    "LQGControllerDesign",
+    "VLAB_DESIGNS",
+    "TheoryLoop",
+    "VlabMeasurement",
+    "CONTRACT_TABLES",
+    "mode_numbers_text",
+]

@@ -1,0 +1,440 @@
+"""The LQ designs of chapter 2 on the laboratory structure (Eqs. 9-24, 36).
+
+The paper's LQR, alpha-shift Kalman filter and LQG loops (full-order and reduced-model, three and
+five sensors) with ``Q = I``, ``R = 0.22 I`` or the energy weight of Eq. (36); their roots per
+mode, their performance indices and the threshold of higher-mode damping that stabilizes them;
+the LQ columns of Tables 2-5 and of the parameters table. Reached as ``study.lq``
+(:class:`LQDesigns`); designs and indices are in the design time unit (cs), roots in 1/s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq
+
+from ..control.lq import (
+    KalmanResult,
+    LQRResult,
+    WeightSelection,
+    kalman_alpha_shift,
+    lqg_full_matrices,
+    lqg_full_x0,
+    lqr,
+    reduced_lqg_matrices,
+    reduced_lqg_x0,
+    select_control_weight,
+)
+from ..control.performance import (
+    UnstableLoopError,
+    quadratic_index,
+    strain_energy_weight,
+)
+from ..core._checks import readonly
+from ..core.closedloop import feedback
+from ..core.reduction import reduced_stiffness
+from ..core.tracking import ModeTracking
+from ..model import paper
+from ._rows import extra_rows, paper_rows, per_mode, with_error
+from .lq_table5 import LQTable5
+from .study import LabModels, memo
+
+__all__ = ["LQ_WEIGHTS", "LQ_DESIGNS", "LQLoop", "LQDesigns"]
+
+#: State weights of the LQ designs: ``Q = I`` (Tables 2-4) or the strain energy of Eq. (36) (Table 5).
+LQ_WEIGHTS = ("identity", "energy")
+#: Closed loops of chapter 2 (labels of the reproduction contract).
+LQ_DESIGNS = ("LQR", "LQG full", "LQG", "LQG 5-sensor")
+
+
+def _check_weight(weight):
+    if weight not in LQ_WEIGHTS:
+        raise ValueError(f"weight must be one of {LQ_WEIGHTS}, got {weight!r}.")
+
+
+@dataclass(frozen=True)
+class LQLoop:
+    """A closed LQ loop on the full 19-DOF structure, in cs units.
+
+    Attributes
+    ----------
+    design : str
+        One of :data:`LQ_DESIGNS`.
+    A_cl, Q_cl : ndarray
+        ``A - B F`` with ``Q + F^T R F`` (LQR, Eq. 10), ``A_bar, Q_bar`` (Eqs. 15, 19) or
+        ``A_E, Q_E`` (Eqs. 21, 24).
+    x0 : ndarray
+        Initial states of the six mode-shape initial conditions in the loop's coordinates
+        (``x0``, ``[x0; x0]`` or ``[x0; 0]``).
+    tracking : ModeTracking
+        Closed-loop root of each of the 19 structural modes.
+    higher_modes : float
+        Damping ratio of modes 7-19 of the plant.
+    """
+
+    design: str
+    A_cl: np.ndarray
+    Q_cl: np.ndarray
+    x0: np.ndarray
+    tracking: ModeTracking
+    higher_modes: float
+
+    def __post_init__(self):
+        for name in ("A_cl", "Q_cl", "x0"):
+            object.__setattr__(self, name, readonly(getattr(self, name)))
+
+    @property
+    def roots(self) -> np.ndarray:
+        """Root of each structural mode, 1/s."""
+        from ..core.statespace import TIME_UNIT_CS
+
+        return self.tracking.roots / TIME_UNIT_CS
+
+    @property
+    def zeta(self) -> np.ndarray:
+        """Damping ratio of each structural mode."""
+        return self.tracking.zeta
+
+    @property
+    def unstable_modes(self) -> tuple:
+        """Mode numbers (1-based) whose closed-loop root has a real part >= 0."""
+        return tuple(int(i) + 1 for i in np.flatnonzero(self.tracking.roots.real >= 0))
+
+    @property
+    def max_real_part(self) -> float:
+        """Largest real part of all eigenvalues of the loop (plant and controller), 1/s."""
+        from ..core.statespace import TIME_UNIT_CS
+
+        return float(self.tracking.eigenvalues.real.max() / TIME_UNIT_CS)
+
+    def index(self) -> np.ndarray:
+        """Quadratic index of the six mode-shape initial conditions (Eqs. 10, 17, 22).
+
+        Raises :class:`ssclib.control.performance.UnstableLoopError` when the loop is not stable.
+        """
+        return quadratic_index(self.A_cl, self.Q_cl, self.x0)
+
+
+class LQDesigns(LQTable5):
+    """The LQ designs of chapter 2 for one :class:`~ssclib.study.Study` (``study.lq``).
+
+    Every method's settings come from ``study.scenario``: ``lq_r`` (``R = r I``, the paper's
+    0.22), ``lq_target_zeta`` (the 3 % rule), ``kalman_alpha``, ``kalman_w``, ``kalman_v``,
+    ``higher_mode_damping_table3``, ``table5_higher_modes`` and ``table5_r``.
+    """
+
+    def __init__(self, study):
+        self.study = study
+
+    @property
+    def scenario(self):
+        return self.study.scenario
+
+    # -- weights
+    def state_weight(self, weight: str, models: LabModels, reduced: bool = False) -> np.ndarray:
+        """State weight ``Q``: ``I`` or ``[[0, 0], [0, k]]`` of Eq. (36) (full ``k`` or ``k_R``)."""
+        _check_weight(weight)
+        n = len(models.reduced.dof_labels) if reduced else models.structure.n
+        if weight == "identity":
+            return np.eye(2 * n)
+        k = reduced_stiffness(models.reduced) if reduced else models.structure.K
+        return strain_energy_weight(k)
+
+    @memo
+    def control_weight_rule(self, weight: str = "identity") -> WeightSelection:
+        """``r`` of ``R = r I`` by the paper's rule: the full-order LQR just gives 3 % damping.
+
+        The largest ``r`` at which the least damped of modes 1-6 of ``A - B F`` (full plant,
+        paper's zero higher-mode damping, modes tracked by
+        :func:`ssclib.core.tracking.track_modes`) has ``zeta = lq_target_zeta``
+        (:func:`ssclib.control.lq.select_control_weight`). ``weight`` selects ``Q = I`` or the
+        energy weight of Eq. (36).
+        """
+        _check_weight(weight)
+        m = self.study.models(0.0)
+        Q = self.state_weight(weight, m)
+        n_r = self.scenario.n_modelled
+
+        def zeta(r):
+            res = lqr(m.full, Q, r * np.eye(m.full.B.shape[1]))
+            return m.track(feedback(m.full, res.F, state=True).A).zeta[:n_r]
+
+        return select_control_weight(zeta, self.scenario.lq_target_zeta, r_bounds=(1e-3, 1e3))
+
+    def r_value(self, r, weight: str) -> float:
+        """The control weight ``r``: None is the scenario's ``lq_r``, ``'rule'`` the 3 % rule."""
+        if r is None:
+            return self.scenario.lq_r
+        if isinstance(r, str):
+            if r == "rule":
+                return self.control_weight_rule(weight).r
+            raise ValueError(f"the control weight r must be positive, 'rule' or None, got {r!r}.")
+        if isinstance(r, (bool, np.bool_)) or np.ndim(r) != 0:
+            raise ValueError(f"the control weight r must be positive, 'rule' or None, got {r!r}.")
+        r = float(r)
+        if not (np.isfinite(r) and r > 0):
+            raise ValueError(f"the control weight r must be positive, 'rule' or None, got {r!r}.")
+        return r
+
+    # -- regulator and filter
+    @memo
+    def regulator(self, model: str = "full", weight: str = "identity", r=None,
+                  higher_modes: float = 0.0) -> LQRResult:
+        """Regulator of Eqs. (9)-(13) designed on the full plant or on the reduced model (cs units).
+
+        Parameters
+        ----------
+        model : {'full', 'reduced'}
+            ``'reduced'`` is the design of Eqs. (20)-(21), on the reduced plant ``A_R, B_R``:
+            its damping is that of modes 1-6 only, so it does not depend on ``higher_modes``.
+        weight : {'identity', 'energy'}
+        r : None, float or 'rule'
+            ``R = r I`` (see :meth:`r_value`).
+        higher_modes : float
+            Damping ratio of modes 7-19 of the full plant.
+        """
+        _check_weight(weight)
+        rv = self.r_value(r, weight)
+        if model == "full":
+            m = self.study.models(higher_modes)
+            p, Q = m.full, self.state_weight(weight, m)
+        elif model == "reduced":
+            m = self.study.models(0.0)
+            p, Q = m.reduced_plant, self.state_weight(weight, m, reduced=True)
+        else:
+            raise ValueError(f"model must be 'full' or 'reduced', got {model!r}.")
+        return lqr(p, Q, rv * np.eye(p.B.shape[1]))
+
+    def _filter(self, p) -> KalmanResult:
+        sc = self.scenario
+        N, ns = p.A.shape[0], p.C.shape[0]
+        return kalman_alpha_shift(p, sc.kalman_w * np.eye(N), sc.kalman_v * np.eye(ns), sc.kalman_alpha)
+
+    @memo
+    def kalman(self, model: str = "full", higher_modes: float = 0.0) -> KalmanResult:
+        """Alpha-shift Kalman filter (Eq. 11) with the scenario's alpha, ``W``, ``V`` (cs units).
+
+        ``model``: ``'full'`` (unreduced model, 3 sensors), ``'reduced'`` (3 sensors at 5, 7, 9)
+        or ``'reduced5'`` (5 sensors: 5, 7, 9, 1, 3), the same alpha and noise for all.
+        """
+        if model == "full":
+            p = self.study.models(higher_modes).full
+        elif model == "reduced":
+            p = self.study.models(0.0).reduced_plant
+        elif model == "reduced5":
+            p = self.study.models(0.0).reduced_plant5
+        else:
+            raise ValueError(f"model must be 'full', 'reduced' or 'reduced5', got {model!r}.")
+        return self._filter(p)
+
+    # -- loops
+    def loop_matrices(self, design: str, m: LabModels, weight: str = "identity", r=None, cached: bool = True):
+        """``A_cl, Q_cl, x0`` of an LQ loop on the plant of ``m``.
+
+        ``cached``: ``m`` is ``study.models(m.higher_modes)``, so the full-order regulator and
+        filter are those of :meth:`regulator` and :meth:`kalman`; a search over uncached models
+        (:meth:`stabilizing_higher_mode_damping`) passes False and they are designed anew. The
+        reduced-model controller never depends on ``m``.
+        """
+        rv = self.r_value(r, weight)
+        Q = self.state_weight(weight, m)
+        if design in ("LQR", "LQG full"):
+            p = m.full
+            R = rv * np.eye(p.B.shape[1])
+            if cached:
+                reg = self.regulator("full", weight, r, m.higher_modes)
+            else:
+                reg = lqr(p, Q, rv * np.eye(p.B.shape[1]))
+            if design == "LQR":
+                Qc = Q + reg.F.T @ R @ reg.F
+                return feedback(p, reg.F, state=True).A, 0.5 * (Qc + Qc.T), m.x0
+            kf = self.kalman("full", m.higher_modes) if cached else self._filter(p)
+            A_bar, Q_bar = lqg_full_matrices(p, reg.F, kf.K, Q, R)
+            return A_bar, Q_bar, lqg_full_x0(m.x0)
+        if design in ("LQG", "LQG 5-sensor"):
+            five = design == "LQG 5-sensor"
+            p = m.full5 if five else m.full
+            pr = m.reduced_plant5 if five else m.reduced_plant
+            reg = self.regulator("reduced", weight, r)
+            kf = self.kalman("reduced5" if five else "reduced")
+            R = rv * np.eye(p.B.shape[1])
+            A_E, Q_E = reduced_lqg_matrices(p, pr, reg.F, kf.K, Q, R)
+            return A_E, Q_E, reduced_lqg_x0(m.x0, pr.n_states)
+        raise ValueError(f"design must be one of {LQ_DESIGNS}, got {design!r}.")
+
+    @memo
+    def loop(self, design: str, higher_modes: float = 0.0, weight: str = "identity", r=None) -> LQLoop:
+        """The closed loop of an LQ design on the full structure (cached).
+
+        Parameters
+        ----------
+        design : {'LQR', 'LQG full', 'LQG', 'LQG 5-sensor'}
+            Full-state LQR (Eq. 10); LQG designed on the full model (Eqs. 14-19, the "LQG full
+            model" of Table 5); reduced-model LQG with 3 or 5 sensors on the full plant
+            (Eqs. 20-24). The 5-sensor variant has the same ``F_R``, alpha and noise.
+        higher_modes : float
+            Damping ratio of modes 7-19 of the plant (0: the paper's analysis; 0.001: Table 3).
+            The reduced-model controller does not change with it (its model has modes 1-6 only).
+        weight : {'identity', 'energy'}
+            ``Q = I`` or the energy weight of Eq. (36).
+        r : None, float or 'rule'
+            Control weight (see :meth:`r_value`).
+        """
+        _check_weight(weight)
+        m = self.study.models(higher_modes)
+        A_cl, Q_cl, x0 = self.loop_matrices(design, m, weight, r)
+        return LQLoop(design, A_cl, Q_cl, x0, m.track(A_cl), float(higher_modes))
+
+    def index(self, design: str, higher_modes: float = 0.0, weight: str = "identity", r=None) -> np.ndarray:
+        """Quadratic index of modes 1-6 initial conditions; raises ``UnstableLoopError`` for an
+        unstable loop (never NaN)."""
+        return self.loop(design, higher_modes, weight, r).index()
+
+    def open_loop(self, higher_modes: float = 0.0) -> ModeTracking:
+        """Open-loop roots of the 19 modes (tracked, cs units)."""
+        m = self.study.models(higher_modes)
+        return m.track(m.full.A)
+
+    def regulator_tracking(self, higher_modes: float = 0.0, weight: str = "identity", r=None) -> ModeTracking:
+        """Roots of ``A - B F`` of the full-order design, per mode (cs units)."""
+        return self.loop("LQR", higher_modes, weight, r).tracking
+
+    def filter_tracking(self, higher_modes: float = 0.0) -> ModeTracking:
+        """Roots of ``A - K C`` of the full-order Kalman filter, per mode (cs units)."""
+        m = self.study.models(higher_modes)
+        return m.track(m.full.A - self.kalman("full", higher_modes).K @ m.full.C)
+
+    def filter_regulator_ratio(self, higher_modes: float = 0.0) -> float:
+        """Slowest full-filter real part over the fastest regulator real part (paper: about 3)."""
+        f = self.filter_tracking(higher_modes).roots.real
+        g = self.regulator_tracking(higher_modes).roots.real
+        return float(f.max() / g.min())
+
+    @memo
+    def stabilizing_higher_mode_damping(self, design: str = "LQG", weight: str = "identity", r=None,
+                                        upper: float = 0.05, xtol: float = 1e-7) -> float:
+        """Smallest uniform damping ratio of modes 7-19 that makes the loop asymptotically stable.
+
+        Only the plant changes: the controller is the one designed on the reduced model (modes
+        1-6, their measured damping), which no higher-mode damping affects; the regulator of an
+        'LQR' or 'LQG full' design would be redesigned. Bisection (``scipy.optimize.brentq``) on
+        the largest real part of all loop eigenvalues between 0 and ``upper``; returns 0 if the
+        loop is already stable without damping.
+
+        Raises
+        ------
+        ValueError
+            If the loop is still unstable at ``upper``.
+        """
+
+        def worst(z):
+            A_cl = self.loop_matrices(design, self.study.build_models(z), weight, r, cached=False)[0]
+            return float(np.linalg.eigvals(A_cl).real.max())
+
+        if worst(0.0) < 0:
+            return 0.0
+        if worst(upper) >= 0:
+            raise ValueError(f"{design}: still unstable with higher-mode damping {upper:g}; raise upper.")
+        return float(brentq(worst, 0.0, upper, xtol=xtol))
+
+    # -- the tables
+    def table2(self) -> pd.DataFrame:
+        """Table 2, LQ columns: damping ratios of modes 1-6 (paper's zero higher-mode damping).
+
+        ``LQR``, ``LQG``, ``LQG 5-sensor`` with ``Q = I``, ``R = 0.22 I``; an extra design
+        ``LQR (rule r)`` uses the ``r`` of :meth:`control_weight_rule` (paper blank).
+        """
+        designs = ("LQR", "LQG", "LQG 5-sensor")
+        n_r = self.scenario.n_modelled
+        vals = {d: self.loop(d).zeta for d in designs}
+        df = paper_rows(paper.table(2), "design", designs, vals)
+        z = self.loop("LQR", r="rule").zeta
+        extra = extra_rows(per_mode("LQR (rule r)", z[:n_r]), "design")
+        return with_error(pd.concat([df, extra], ignore_index=True))
+
+    def table3_lqg_damping(self) -> float:
+        """Higher-mode damping of the extra Table 3 LQG rows: the smallest multiple of the paper's
+        0.001 for which the three-sensor reduced LQG loop of this model is stable."""
+        step = self.scenario.higher_mode_damping_table3
+        zmin = self.stabilizing_higher_mode_damping("LQG")
+        return float(np.ceil(zmin / step) * step)
+
+    def table3(self) -> pd.DataFrame:
+        """Table 3, LQ columns: indices (Q = I, R = 0.22 I, cs) with higher-mode damping 0.001.
+
+        A loop that is unstable with that damping has ``model`` blank and says so in ``note``.
+        Extra designs (paper blank): ``LQG (higher modes Z)`` with the damping of
+        :meth:`table3_lqg_damping`, and ``LQR (rule r)``.
+        """
+        z3 = self.scenario.higher_mode_damping_table3
+        n_r = self.scenario.n_modelled
+        designs = ("LQR", "LQG", "LQG 5-sensor")
+        vals, notes = {}, {}
+        for d in designs:
+            loop = self.loop(d, z3)
+            try:
+                vals[d] = loop.index()
+                notes[d] = ""
+            except UnstableLoopError:
+                vals[d] = np.full(n_r, np.nan)
+                modes = ", ".join(str(k) for k in loop.unstable_modes)
+                notes[d] = f"unstable with higher-mode damping {z3:g} (mode {modes})"
+        df = paper_rows(paper.table(3), "design", designs, vals)
+        df["note"] = [notes[d] for d in df["design"]]
+        zl = self.table3_lqg_damping()
+        J = self.loop("LQG", zl).index()
+        Jr = self.loop("LQR", z3, r="rule").index()
+        extra = extra_rows(per_mode(f"LQG (higher modes {zl:g})", J[:n_r]) + per_mode("LQR (rule r)", Jr[:n_r]),
+                           "design")
+        extra["note"] = ""
+        return with_error(pd.concat([df, extra], ignore_index=True))
+
+    def table4(self) -> pd.DataFrame:
+        """Table 4, LQ columns: roots in 1/s of the 19 modes (paper's zero higher-mode damping).
+
+        Open loop (RP, IP), full-order regulator ``A - B F`` (RP), full-order filter ``A - K C``
+        (RP, IP), reduced-model LQG on the full plant with 3 and 5 sensors (RP of ``A_E``).
+        """
+        from ..core.statespace import TIME_UNIT_CS
+
+        s = 1.0 / TIME_UNIT_CS
+        ol = self.open_loop().roots * s
+        flt = self.filter_tracking().roots * s
+        vals = {
+            "open loop RP": ol.real,
+            "open loop IP": ol.imag,
+            "LQG full regulator RP": self.regulator_tracking().roots.real * s,
+            "LQG full filter RP": flt.real,
+            "LQG full filter IP": flt.imag,
+            "LQG RP": self.loop("LQG").roots.real,
+            "LQG 5-sensor RP": self.loop("LQG 5-sensor").roots.real,
+        }
+        df = paper_rows(paper.table(4), "column", tuple(vals), vals)
+        df["difference"] = df["model"] - df["paper"]
+        return with_error(df)
+
+    def parameters(self) -> pd.DataFrame:
+        """Parameters of the LQ designs: ``LQR R`` (model: the r of the 3 % rule) and
+        ``Kalman alpha shift`` (model: the scenario's alpha in 1/s), with extra rows."""
+        from ..core.statespace import TIME_UNIT_CS
+
+        sc = self.scenario
+        ratio_paper = float(paper.value("Kalman filter to regulator real-part ratio"))
+        rows = [
+            ("LQR R", sc.lq_r, self.control_weight_rule("identity").r,
+             "1 (R = r I with Q = I, time unit 0.01 s)",
+             f"model: r of the 3 % rule; the tables use the paper's {sc.lq_r:g}"),
+            ("Kalman alpha shift", np.nan, sc.kalman_alpha / TIME_UNIT_CS, "1/s",
+             f"{sc.kalman_alpha:g} per cs; W = {sc.kalman_w:g} I, V = {sc.kalman_v:g} I"),
+            ("LQR R energy Q", np.nan, self.control_weight_rule("energy").r,
+             "1 (R = r I with Q of Eq. 36)", "3 % rule with the energy weight (Table 5)"),
+            ("Kalman filter to regulator real-part ratio", ratio_paper, self.filter_regulator_ratio(), "1",
+             "slowest full-filter real part / fastest regulator real part"),
+            ("LQG stabilizing higher-mode damping", np.nan, self.stabilizing_higher_mode_damping("LQG"), "1",
+             "smallest damping ratio of modes 7-19 that stabilizes the 3-sensor LQG"),
+            ("LQG 5-sensor stabilizing higher-mode damping", np.nan,
+             self.stabilizing_higher_mode_damping("LQG 5-sensor"), "1", "same for the 5-sensor LQG"),
+        ]
+        return pd.DataFrame(rows, columns=["name", "paper", "model", "unit", "note"])

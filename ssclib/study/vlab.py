@@ -1,0 +1,355 @@
+"""The virtual laboratory of chapter 5: the simulated frequency-response measurements (Secs. IV-V).
+
+The full structure under the emulated PC-1000 and the paper's signal chain (:meth:`VirtualLabStudy.lab`),
+the continuous theory of the closed loops (:meth:`VirtualLabStudy.dfrf_theory`), the simulated
+single-period and averaged ``H1`` measurements, the features of Fig. 5 and the acceptance
+criteria of the reconstruction, and the stability of the virtual lab against the damping of
+modes 7-19. Reached as ``study.vlab`` (:class:`VirtualLabStudy`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from ..control.ratefb import closed_loop_matrix
+from ..core._checks import check_positive, readonly
+from ..core.statespace import TIME_UNIT_CS
+from ..experiment.frf import frf_error, frf_theory, peak_features
+from ..experiment.vlab import (
+    SignalChain,
+    VirtualLab,
+    dfrf_h1_averaged,
+    dfrf_single_period,
+    virtual_lab,
+)
+from ..model import paper
+from ..model.lab import PAIRS
+from .digital import DIGITAL_DESIGNS
+from .study import memo
+
+__all__ = ["VLAB_DESIGNS", "TheoryLoop", "VlabMeasurement", "VirtualLabStudy"]
+
+#: Closed loops of chapter 5: the open loop and the three laws the paper tested (Fig. 5).
+VLAB_DESIGNS = ("open loop",) + DIGITAL_DESIGNS
+
+
+def _check_vlab_design(design):
+    if design not in VLAB_DESIGNS:
+        raise ValueError(f"design must be one of {VLAB_DESIGNS}, got {design!r}.")
+
+
+@dataclass(frozen=True)
+class TheoryLoop:
+    """A continuous closed loop from the excitation (lb) to the probes (in.), in ``time_unit``.
+
+    ``A``, ``B`` (the column of the excited actuator), ``C`` (probe displacement rows); a system
+    :func:`ssclib.experiment.frf.frf_theory` takes as it is.
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    time_unit: float
+
+    def __post_init__(self):
+        for name in "ABC":
+            object.__setattr__(self, name, readonly(getattr(self, name)))
+
+
+@dataclass(frozen=True)
+class VlabMeasurement:
+    """A simulated DFRF measurement beside the theory, at the measured frequencies.
+
+    Attributes
+    ----------
+    design, method : str
+        Law, and ``'single'`` (the paper's single period) or ``'h1'`` (averaged ``H1``).
+    f : ndarray
+        Frequencies, Hz.
+    H : ndarray, complex, shape (n_freq, 3)
+        Estimated DFRFs at grid points 4, 6, 8 (in./lb).
+    coherence : ndarray or None
+        Ordinary coherence (``'h1'`` only).
+    theory : ndarray, complex
+        Continuous full-order theory (:meth:`VirtualLabStudy.dfrf_theory`) at ``f``.
+    exact : ndarray, complex
+        Exact DFRF of the virtual lab (:meth:`ssclib.experiment.vlab.VirtualLab.frf`) at ``f``:
+        what a noise-free, perfectly settled measurement gives.
+    higher_modes : float
+    seconds : float
+        Simulated time, s.
+    """
+
+    design: str
+    method: str
+    f: np.ndarray
+    H: np.ndarray
+    coherence: np.ndarray | None
+    theory: np.ndarray
+    exact: np.ndarray
+    higher_modes: float
+    seconds: float
+
+    def __post_init__(self):
+        for name in ("f", "H", "coherence", "theory", "exact"):
+            object.__setattr__(self, name, readonly(getattr(self, name)))
+
+    def error(self, reference: str = "theory") -> np.ndarray:
+        """Relative complex error per bin of the estimate against ``'theory'`` or ``'exact'``."""
+        if reference not in ("theory", "exact"):
+            raise ValueError(f"reference must be 'theory' or 'exact', got {reference!r}.")
+        ref = {"theory": self.theory, "exact": self.exact}[reference]
+        return frf_error(self.H, ref)
+
+
+class VirtualLabStudy:
+    """The virtual laboratory of chapter 5 for one :class:`~ssclib.study.Study` (``study.vlab``).
+
+    Settings from ``study.scenario``: ``vlab_higher_mode_damping``, ``vlab_probes``,
+    ``vlab_excitation``, ``vlab_resolution_hz``, ``vlab_band_hz``, ``vlab_excitation_rms``,
+    ``vlab_probe_noise_rms``, ``vlab_seed``, ``vlab_h1_averages``, ``vlab_h1_overlap``,
+    ``vlab_feature_step_hz``, ``vlab_drf_source``, the ``fig5_*`` bands and limits, and the
+    signal chain of chapter 4 (``sensor_amplifier``, ``sensor_filter_hz``, ``output_filter_hz``,
+    ``pc1000_delay_steps``).
+    """
+
+    def __init__(self, study):
+        self.study = study
+
+    @property
+    def scenario(self):
+        return self.study.scenario
+
+    def _defaults(self, higher_modes, drf_source):
+        sc = self.scenario
+        return (sc.vlab_higher_mode_damping if higher_modes is None else float(higher_modes),
+                sc.vlab_drf_source if drf_source is None else drf_source)
+
+    def chain(self, **changes) -> SignalChain:
+        """The paper's signal chain (Sec. IV) as a :class:`ssclib.experiment.vlab.SignalChain`.
+
+        Sensor amplifier 6, sensor RC corner and output smoothing of the scenario, delay 1.35
+        sampling periods; calibrated gains (``sensor_calibration = 1/6``,
+        ``current_amplifier = 1``). Keyword arguments change fields.
+        """
+        sc = self.scenario
+        amp = sc.sensor_amplifier
+        base = SignalChain(sensor_amplifier=amp, sensor_calibration=1.0 / amp, current_amplifier=1.0,
+                           sensor_filter_hz=sc.sensor_filter_hz, output_filter_hz=sc.output_filter_hz,
+                           delay_steps=sc.pc1000_delay_steps, excitation_entry="analog")
+        return base._replace(**changes)
+
+    def _excitation_index(self) -> int:
+        return list(PAIRS).index(self.scenario.vlab_excitation)
+
+    def lab(self, design: str, higher_modes: float | None = None, chain: SignalChain | None = None,
+            drf_source: str | None = None, dt: float | None = None) -> VirtualLab:
+        """The virtual laboratory for one law: the full structure under the emulated PC-1000.
+
+        The 19-DOF structure (modes 1-6 with the measured damping of Table 4, modes 7-19 with
+        ``higher_modes``, default the scenario's), the chain of :meth:`chain` (or ``chain``), the
+        controller of ``study.digital.pc1000`` (the open loop: a PC-1000 with a zero matrix at
+        2000 samples/s), probes at grid points 4, 6, 8 and the excitation added to the command
+        of the actuator at grid point 9 (:func:`ssclib.experiment.vlab.virtual_lab`).
+        """
+        _check_vlab_design(design)
+        higher_modes, drf_source = self._defaults(higher_modes, drf_source)
+        p = self.study.models(higher_modes).full.in_time_unit(1.0)
+        Cd = p.displacement_rows(self.scenario.vlab_probes)
+        chain = self.chain() if chain is None else chain
+        if design == "open loop":
+            dt = 1.0 / self.scenario.drf_rate_hz if dt is None else check_positive(dt, "sampling period dt (s)")
+            nu, ny = p.B.shape[1], p.C.shape[0]
+            ctrl = (np.zeros((nu, ny)), np.zeros((nu, 0)), np.zeros((0, ny)), np.zeros((0, 0)))
+        else:
+            dt = self.study.digital.dt(design) if dt is None else check_positive(dt, "sampling period dt (s)")
+            ctrl = self.study.digital.pc1000(design, dt=dt, drf_source=drf_source)
+        return virtual_lab(p, Cd, ctrl, dt, self._excitation_index(), chain=chain,
+                           probe_labels=self.scenario.vlab_probes)
+
+    def theory_loop(self, design: str, higher_modes: float | None = None,
+                    drf_source: str | None = None) -> TheoryLoop:
+        """Continuous full-order closed loop from the excitation (lb) to the probes (in.).
+
+        Open loop: the plant; DRF: ``A - B D C`` (Eq. 31); LQG: ``A_E`` of Eq. (21), the full
+        plant with the reduced-model observer controller. All in the design unit cs.
+        """
+        _check_vlab_design(design)
+        higher_modes, drf_source = self._defaults(higher_modes, drf_source)
+        p = self.study.models(higher_modes).full
+        k = self._excitation_index()
+        Cd = p.displacement_rows(self.scenario.vlab_probes)
+        if design == "open loop":
+            A = p.A
+        elif design == "LQG":
+            A = self.study.lq.loop("LQG", higher_modes).A_cl
+        else:
+            A = closed_loop_matrix(p, self.study.drf.gain(design, drf_source))
+        extra = A.shape[0] - p.A.shape[0]
+        B = np.vstack([p.B[:, [k]], np.zeros((extra, 1))])
+        C = np.hstack([Cd, np.zeros((Cd.shape[0], extra))])
+        return TheoryLoop(A, B, C, TIME_UNIT_CS)
+
+    def dfrf_theory(self, design: str, freqs_hz, higher_modes: float | None = None,
+                    drf_source: str | None = None) -> np.ndarray:
+        """Theoretical DFRFs (in./lb) at grid points 4, 6, 8 due to excitation at 9: ``(n_freq, 3)``."""
+        return frf_theory(self.theory_loop(design, higher_modes, drf_source), freqs_hz)[:, :, 0]
+
+    def dfrf_features(self, f, H, bands=None) -> pd.DataFrame:
+        """Peaks and antiresonance of one DFRF (:func:`ssclib.experiment.frf.peak_features`, bands
+        of the scenario by default): a table with columns ``feature``, ``kind``, ``frequency``
+        (Hz), ``magnitude`` (in./lb)."""
+        feats = peak_features(f, H, self.scenario.fig5_bands if bands is None else bands)
+        return pd.DataFrame({"feature": [x.name for x in feats], "kind": [x.kind for x in feats],
+                             "frequency": [x.frequency for x in feats],
+                             "magnitude": [x.magnitude for x in feats]})
+
+    @memo
+    def measurement(self, design: str, method: str = "single", seed: int | None = None,
+                    higher_modes: float | None = None, drf_source: str | None = None,
+                    probe_noise_rms: float | None = None, rms: float | None = None,
+                    n_averages: int | None = None, settle_periods=None, chain: SignalChain | None = None,
+                    progress=None) -> VlabMeasurement:
+        """Simulate the DFRF measurement of one law in the virtual lab (every default from the
+        scenario).
+
+        ``method='single'``: :func:`ssclib.experiment.vlab.dfrf_single_period` (one period of
+        periodic random excitation at 0.0840 Hz resolution, no window, no averaging; started in
+        the periodic steady state unless ``settle_periods`` is given). ``method='h1'``:
+        :func:`ssclib.experiment.vlab.dfrf_h1_averaged` (Gaussian noise, Hann window,
+        ``n_averages`` segments with ``vlab_h1_overlap`` overlap, same resolution).
+        """
+        sc = self.scenario
+        higher_modes, drf_source = self._defaults(higher_modes, drf_source)
+        seed = sc.vlab_seed if seed is None else seed
+        probe_noise_rms = sc.vlab_probe_noise_rms if probe_noise_rms is None else probe_noise_rms
+        rms = sc.vlab_excitation_rms if rms is None else rms
+        n_averages = sc.vlab_h1_averages if n_averages is None else n_averages
+        lab = self.lab(design, higher_modes, chain, drf_source)
+        if method == "single":
+            f, H, rec = dfrf_single_period(lab, sc.vlab_resolution_hz, sc.vlab_band_hz, rms, seed, probe_noise_rms,
+                                           settle_periods=settle_periods, progress=progress)
+            coh = None
+        elif method == "h1":
+            f, H, coh, rec = dfrf_h1_averaged(lab, sc.vlab_resolution_hz, sc.vlab_band_hz, rms, seed, n_averages,
+                                              probe_noise_rms, overlap=sc.vlab_h1_overlap, progress=progress)
+        else:
+            raise ValueError(f"method must be 'single' or 'h1', got {method!r}.")
+        theory = self.dfrf_theory(design, f, higher_modes, drf_source)
+        return VlabMeasurement(design, method, f, H, coh, theory, lab.frf(f), float(higher_modes),
+                               float(rec.t.size / lab.fs))
+
+    def feature_comparison(self, design: str = "MFDRF", probe: str = "w6", method: str = "single",
+                           drf_source: str | None = None, f_step: float | None = None, **kw) -> pd.DataFrame:
+        """The Fig. 5 features of one DFRF: continuous theory, exact virtual lab and measurement.
+
+        Columns ``feature``, ``kind``, then frequency (Hz) and magnitude (in./lb) of the theory on
+        a fine grid (``f_step``, default the scenario's), of the virtual lab's exact DFRF on the
+        same grid, and of the simulated measurement (on its 0.0840 Hz grid), and the magnitude
+        errors of the measurement against theory and against the exact DFRF (%).
+        """
+        sc = self.scenario
+        probes = sc.vlab_probes
+        if probe not in probes:
+            raise KeyError(f"probe must be one of {probes}, got {probe!r}.")
+        j = probes.index(probe)
+        _, drf_source = self._defaults(None, drf_source)
+        f_step = sc.vlab_feature_step_hz if f_step is None else check_positive(f_step, "f_step (Hz)")
+        meas = self.measurement(design, method, drf_source=drf_source, **kw)
+        lo, hi = sc.vlab_band_hz
+        fine = np.arange(lo, hi, f_step)
+        th = self.dfrf_features(fine, self.dfrf_theory(design, fine, meas.higher_modes, drf_source)[:, j])
+        lab = self.lab(design, meas.higher_modes, kw.get("chain"), drf_source)
+        ex = self.dfrf_features(fine, lab.frf(fine)[:, j])
+        ms = self.dfrf_features(meas.f, meas.H[:, j])
+        out = th[["feature", "kind"]].copy()
+        out["theory f"], out["theory |H|"] = th["frequency"], th["magnitude"]
+        out["lab exact f"], out["lab exact |H|"] = ex["frequency"], ex["magnitude"]
+        out["measured f"], out["measured |H|"] = ms["frequency"], ms["magnitude"]
+        out["measured vs theory %"] = 100 * (out["measured |H|"] / out["theory |H|"] - 1)
+        out["measured vs exact %"] = 100 * (out["measured |H|"] / out["lab exact |H|"] - 1)
+        return out
+
+    def fig5_table(self, drf_source: str | None = None) -> pd.DataFrame:
+        """The values quoted for Fig. 5 (MFDRF, response at grid point 6, excitation at 9).
+
+        Tidy table ``feature``, ``quantity``, ``paper``, ``model``, ``unit``, ``error %``: the
+        frequency and the theory magnitude from the continuous full-order theory, the experiment
+        magnitude from the virtual lab's single-period measurement (:meth:`feature_comparison`).
+        """
+        comp = self.feature_comparison("MFDRF", "w6", "single", drf_source).set_index("feature")
+        pub = paper.fig5()
+        col = {"frequency": "theory f", "theory magnitude": "theory |H|", "experiment magnitude": "measured |H|"}
+        model = [float(comp.loc[r.feature, col[r.quantity]]) for r in pub.itertuples()]
+        out = pub[["feature", "quantity", "paper"]].copy()
+        out["model"] = model
+        out["unit"] = pub["unit"]
+        out["error %"] = 100.0 * (out["model"] / out["paper"] - 1.0)
+        return out
+
+    def fig5_criteria(self, drf_source: str | None = None) -> pd.DataFrame:
+        """The acceptance criteria of the reconstruction at the four Fig. 5 features.
+
+        Per feature (MFDRF, grid point 6, excitation at 9): ``frequency error %`` (theory against
+        the paper, limit ``fig5_frequency_tol``), ``theory ratio`` (the larger of model/paper and
+        paper/model of the theory magnitude, limit ``fig5_theory_tol``), ``measured vs theory
+        %`` (the simulated measurement against this project's theory, limit
+        ``fig5_measurement_tol``), and ``pass`` (all three within their limits).
+        """
+        sc = self.scenario
+        t = self.fig5_table(drf_source)
+        comp = self.feature_comparison("MFDRF", "w6", "single", drf_source).set_index("feature")
+
+        def get(quantity, col):
+            return t[t["quantity"] == quantity].set_index("feature")[col]
+
+        out = pd.DataFrame({"frequency error %": 100.0 * (get("frequency", "model") / get("frequency", "paper") - 1)})
+        r = get("theory magnitude", "model") / get("theory magnitude", "paper")
+        out["theory ratio"] = np.maximum(r, 1.0 / r)
+        limits = dict(sc.fig5_theory_tol)
+        out["theory ratio limit"] = [limits[f] for f in out.index]
+        out["measured vs theory %"] = comp.loc[out.index, "measured vs theory %"]
+        out["pass"] = ((out["frequency error %"].abs() <= 100 * sc.fig5_frequency_tol)
+                       & (out["theory ratio"] <= out["theory ratio limit"])
+                       & (out["measured vs theory %"].abs() <= 100 * sc.fig5_measurement_tol))
+        return out.reset_index()
+
+    def stability_sweep(self, zetas, designs=DIGITAL_DESIGNS, drf_source: str | None = None) -> pd.DataFrame:
+        """Largest real part (1/s) of the virtual lab's loop and of the continuous loop against
+        the damping ratio of modes 7-19.
+
+        Long table ``higher_modes``, ``design``, ``loop`` (``'virtual lab'``: the sampled loop
+        with the chain of :meth:`chain`; ``'continuous'``: Eqs. 21/31), ``max real`` (1/s; the
+        virtual lab's is ``ln(max |z|) / dt``) and ``stable``.
+        """
+        rows = []
+        for z in np.atleast_1d(zetas):
+            for design in designs:
+                lab = self.lab(design, float(z), drf_source=drf_source)
+                re_lab = float(np.log(lab.spectral_radius()) / lab.dt)
+                A = self.theory_loop(design, float(z), drf_source).A
+                re_c = float(np.linalg.eigvals(A).real.max() / TIME_UNIT_CS)
+                rows.append((float(z), design, "virtual lab", re_lab, re_lab < 0))
+                rows.append((float(z), design, "continuous", re_c, re_c < 0))
+        return pd.DataFrame(rows, columns=["higher_modes", "design", "loop", "max real", "stable"])
+
+    def free_response(self, design: str = "LQG", higher_modes: float = 0.0, seconds: float = 20.0,
+                      pulse_lb: float = 1.0, drf_source: str | None = None, progress=None):
+        """Probe displacements after a one-sample force pulse at grid point 9 (in., ``(N, 3)``).
+
+        Shows a spillover instability as a growing oscillation (or its decay with enough damping).
+
+        Returns
+        -------
+        t : ndarray (N,), s
+        d : ndarray (N, 3), in.
+        """
+        lab = self.lab(design, higher_modes, drf_source=drf_source)
+        n = int(round(check_positive(seconds, "seconds") * lab.fs))
+        e = np.zeros(n)
+        e[0] = pulse_lb
+        rec = lab.run(e, progress=progress)
+        return rec.t, rec.probes

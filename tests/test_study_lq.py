@@ -1,0 +1,275 @@
+"""The paper's LQ designs on the laboratory structure (ssclib.designs, chapter 2).
+
+Gains are checked against python-control and scipy; loops against their definitions; the
+published numbers (from ssclib.paper) against the agreement the reconstruction must reach.
+"""
+
+import control
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+import ssclib
+import ssclib.study.digital
+import ssclib.study.drf
+from ssclib.control.performance import UnstableLoopError
+from ssclib.model import paper
+
+
+@pytest.fixture(scope="module")
+def models(study):
+    return study.models(0.0)
+
+
+def _rel(model, published):
+    return np.abs(np.asarray(model, float) / np.asarray(published, float) - 1.0)
+
+
+# --- gains against python-control and scipy ---------------------------------------------------
+
+
+def test_lqr_gain_matches_python_control_and_scipy(study, models):
+    p = models.full
+    N = p.n_states
+    R = study.scenario.lq_r * np.eye(3)
+    reg = study.lq.regulator("full")
+    K, S, _ = control.lqr(p.A, p.B, np.eye(N), R, method="scipy")
+    np.testing.assert_allclose(reg.F, K, rtol=1e-7, atol=1e-9 * np.abs(K).max())
+    np.testing.assert_allclose(reg.S, S, rtol=1e-7, atol=1e-9 * np.abs(S).max())
+    S2 = sla.solve_continuous_are(p.A, p.B, np.eye(N), R)
+    np.testing.assert_allclose(reg.S, S2, rtol=1e-7, atol=1e-9 * np.abs(S2).max())
+
+
+@pytest.mark.parametrize("model", ["full", "reduced", "reduced5"])
+def test_kalman_gain_matches_python_control_on_shifted_plant(study, models, model):
+    p = {"full": models.full, "reduced": models.reduced_plant, "reduced5": models.reduced_plant5}[model]
+    N, ns = p.n_states, p.C.shape[0]
+    kf = study.lq.kalman(model)
+    As = p.A + study.scenario.kalman_alpha * np.eye(N)
+    L, P, _ = control.lqe(As, np.eye(N), p.C, study.scenario.kalman_w * np.eye(N), study.scenario.kalman_v * np.eye(ns), method="scipy")
+    np.testing.assert_allclose(kf.K, L, rtol=1e-6, atol=1e-9 * np.abs(L).max())
+    Pe = sla.solve_continuous_are(As.T, p.C.T, study.scenario.kalman_w * np.eye(N), study.scenario.kalman_v * np.eye(ns))
+    np.testing.assert_allclose(kf.Pe, Pe, rtol=1e-6, atol=1e-9 * np.abs(Pe).max())
+    # every filter pole left of -alpha
+    assert np.linalg.eigvals(p.A - kf.K @ p.C).real.max() < -study.scenario.kalman_alpha
+
+
+def test_filter_poles_near_minus_40_per_second(study):
+    t4 = study.lq.table4()
+    rp = t4.loc[t4.column == "LQG full filter RP", "model"].to_numpy()
+    alpha_s = study.scenario.kalman_alpha / ssclib.core.TIME_UNIT_CS
+    assert np.all(rp < -alpha_s)
+    published = paper.table(4, wide=True)["LQG full filter RP"].to_numpy()
+    # near the published -40 1/s: within 15 % of every published filter root
+    assert _rel(rp, published).max() < 0.15
+
+
+def test_filter_to_regulator_ratio_about_three(study):
+    ratio = study.lq.filter_regulator_ratio()
+    published = float(paper.value("Kalman filter to regulator real-part ratio"))
+    assert abs(ratio / published - 1) < 0.2
+
+
+# --- loops against their definitions ------------------------------------------------------------
+
+
+@pytest.mark.parametrize("design", ["LQG", "LQG 5-sensor"])
+def test_reduced_controller_on_reduced_plant_is_the_designed_loop(study, models, design):
+    """On the reduced plant, A_E has the separation-principle roots: regulator U filter."""
+    from ssclib.control.lq import reduced_lqg_matrices
+
+    five = design == "LQG 5-sensor"
+    pr = models.reduced_plant5 if five else models.reduced_plant
+    reg = study.lq.regulator("reduced")
+    kf = study.lq.kalman("reduced5" if five else "reduced")
+    A_E, _ = reduced_lqg_matrices(pr, pr, reg.F, kf.K,
+                                  np.eye(pr.n_states), study.scenario.lq_r * np.eye(3))
+    got = np.sort_complex(np.linalg.eigvals(A_E))
+    want = np.sort_complex(np.concatenate([reg.poles, kf.poles]))
+    np.testing.assert_allclose(got, want, rtol=1e-6, atol=1e-8)
+
+
+def test_reduced_stiffness_gives_modal_frequencies(models):
+    red = models.reduced
+    kR = ssclib.core.reduced_stiffness(red)
+    np.testing.assert_allclose(red.Phi_R.T @ kR @ red.Phi_R, np.diag(red.omega**2), rtol=1e-8,
+                               atol=1e-8 * red.omega.max() ** 2)
+    mR = np.linalg.inv(red.Phi_R).T @ np.linalg.inv(red.Phi_R)
+    np.testing.assert_allclose(np.linalg.solve(mR, kR), red.MinvK, rtol=1e-7, atol=1e-6 * np.abs(red.MinvK).max())
+
+
+def test_zero_damping_reduced_lqg_index_is_an_unstable_loop_error(study):
+    with pytest.raises(UnstableLoopError, match="not asymptotically stable"):
+        study.lq.index("LQG", 0.0)
+
+
+def test_lqr_index_equals_riccati_form(study, models):
+    reg = study.lq.regulator("full")
+    J = study.lq.index("LQR")
+    np.testing.assert_allclose(J, np.einsum("ik,ij,jk->k", models.x0, reg.S, models.x0), rtol=1e-8)
+
+
+def test_bad_arguments_are_value_errors(study):
+    with pytest.raises(ValueError, match="design must be"):
+        study.lq.loop("LQX")
+    with pytest.raises(ValueError, match="weight must be"):
+        study.lq.loop("LQR", weight="energetic")
+    with pytest.raises(ValueError, match="control weight r"):
+        study.lq.regulator("full", r=-1.0)
+
+
+def test_stabilizing_damping_brackets_the_instability(study):
+    z = study.lq.stabilizing_higher_mode_damping("LQG")
+    assert 0 < z < 0.01
+    assert not study.lq.loop("LQG", 0.999 * z).tracking.is_stable
+    assert study.lq.loop("LQG", 1.001 * z).tracking.is_stable
+
+
+# --- agreement with the paper (the chapter's 'must' thresholds) ------------------------------
+
+
+def test_rule_r_between_015_and_030(study):
+    sel = study.lq.control_weight_rule("identity")
+    assert 0.15 < sel.r < 0.30
+    assert sel.min_zeta == pytest.approx(study.scenario.lq_target_zeta, abs=1e-6)
+
+
+def test_table2_damping(study):
+    t2 = study.lq.table2()
+    for design, tol in (("LQR", 0.08), ("LQG", 0.12), ("LQG 5-sensor", 0.12)):
+        rows = t2[t2.design == design]
+        assert len(rows) == 6
+        assert _rel(rows.model, rows.paper).max() < tol, design
+
+
+def test_table4_regulator_roots_modes_1_to_6(study):
+    t4 = study.lq.table4()
+    rows = t4[(t4.column == "LQG full regulator RP") & (t4["mode"] <= 6)]
+    assert _rel(rows.model, rows.paper).max() < 0.08
+
+
+def test_table3_lqr_indices(study):
+    t3 = study.lq.table3()
+    rows = t3[t3.design == "LQR"]
+    e = _rel(rows.model, rows.paper)
+    assert np.median(e) <= 0.10 and e.max() <= 0.35
+
+
+def test_spillover_with_zero_higher_mode_damping(study):
+    loop = study.lq.loop("LQG", 0.0)
+    unstable = loop.unstable_modes
+    assert unstable and all(7 <= m <= 19 for m in unstable)
+    assert np.all(loop.tracking.roots[:6].real < 0)
+
+
+def test_table5_energy_weight(study):
+    t5 = study.lq.table5()
+    lqr = t5[t5.design == "LQR"].model.to_numpy()
+    full = t5[t5.design == "LQG full model"].model.to_numpy()
+    assert _rel(full, lqr).max() <= 0.06
+    e = _rel(lqr, t5[t5.design == "LQR"].paper)
+    assert np.median(e) <= 0.15 and e.max() <= 0.45
+
+
+@pytest.mark.xfail(reason="the reconstruction's reduced LQG with the energy weight loses only "
+                          "about 3 % in mode 6, the paper about 790 % (see chapter 2)", strict=True)
+def test_table5_reduced_lqg_mode6_deteriorates(study):
+    t5 = study.lq.table5()
+    J6 = t5[(t5["mode"] == 6)].set_index("design").model
+    assert J6["LQG"] >= 3 * J6["LQR"]
+
+
+def test_retained_stiffness_partition_and_guyan(models):
+    s, kept = models.structure, list(models.reduced.dof_labels)
+    r = s.index(kept)
+    np.testing.assert_array_equal(ssclib.core.retained_stiffness(s, kept, "partition"), s.K[np.ix_(r, r)])
+    # Guyan: a static load at the retained DOF gives the full model's retained displacements.
+    f = np.arange(1.0, len(r) + 1)
+    F = np.zeros(s.n)
+    F[r] = f
+    u = np.linalg.solve(s.K, F)[r]
+    kg = ssclib.core.retained_stiffness(s, kept, "guyan")
+    np.testing.assert_allclose(kg @ u, f, rtol=1e-8, atol=1e-10 * np.abs(f).max())
+    with pytest.raises(ValueError, match="partition' or 'guyan"):
+        ssclib.core.retained_stiffness(s, kept, "modal")
+
+
+def test_table5_readings_no_stable_reading_deteriorates_like_the_paper(study):
+    t = study.lq.table5_readings()
+    assert len(t) == len(ssclib.study.TABLE5_REDUCED_WEIGHTS) * 2
+    stable = t[t.note == ""]
+    assert len(stable) >= 1 and stable["LQG mode 6"].notna().all()
+    assert (stable["LQG/LQR mode 6"] < 3).all()
+    assert t.loc[t.note != "", "LQG mode 6"].isna().all()
+    assert t.loc[t.note != "", "note"].str.startswith("unstable (mode").all()
+    # the current reading (modal k_R, the 3 % rule's r) is the LQG model column of Table 5
+    t5 = study.lq.table5()
+    lqg = t5[t5.design == "LQG"].sort_values("mode").model.to_numpy()
+    row = t[(t.Q_R == "modal") & (t.R == "3 % rule")]
+    assert len(row) == 1
+    np.testing.assert_allclose(row[[f"LQG mode {i}" for i in range(1, 7)]].to_numpy().ravel(), lqg, rtol=1e-12)
+    lqr6 = t5[(t5.design == "LQR") & (t5["mode"] == 6)].model.item()
+    assert row["LQR mode 6"].item() == pytest.approx(lqr6, rel=1e-12)
+    # the Q = I, R = 0.22 I reading is the reference of the spillover ratio
+    ref = t[(t.Q_R == "identity") & (t.R == f"{study.scenario.lq_r:g} I")]
+    assert ref["spillover / Q = I"].item() == pytest.approx(1.0, rel=1e-12)
+
+
+def test_table5_margin_sweep_finds_the_boundary_and_a_growing_loss(study):
+    margins = (1e-1, 1e-3, 1e-5, 1e-6)
+    sw = study.lq.table5_margin_sweep(margins)
+    rb = sw.attrs["r_boundary"]
+    z = study.scenario.table5_higher_modes
+    spill = lambda r: study.lq.loop("LQG", z, "energy", float(r)).roots.real[study.scenario.n_modelled:].max()
+    # the boundary separates the two readings of R: unstable at 0.22, stable at the rule's r
+    assert study.scenario.lq_r < rb < study.lq.control_weight_rule("energy").r
+    assert spill(rb * (1 - 1e-6)) > 0 > spill(rb * (1 + 1e-6))
+    # each row is at its margin, on the stable side of the boundary
+    np.testing.assert_allclose([spill(r) for r in sw["r"]], -np.array(margins), rtol=1e-6, atol=1e-12)
+    assert (sw["r"] > rb).all() and np.all(np.diff(sw["r"]) < 0)
+    # the LQR ratios are 1 by construction of the columns; the reduced LQG loses more as the
+    # margin shrinks, without bound
+    cols = [f"LQG/LQR mode {i}" for i in range(1, 7)]
+    worst = sw[cols].max(axis=1).to_numpy()
+    assert np.all(np.diff(worst) > 0) and worst[0] < 1.25 and worst[-1] > 3
+    # the LQR column is not the paper's anywhere in this range
+    assert (sw["LQR median error %"] > 15).all()
+    with pytest.raises(ValueError, match="positive"):
+        study.lq.table5_margin_sweep((1e-3, 0.0))
+
+
+def test_table5_readings_returns_a_copy(study):
+    t = study.lq.table5_readings()
+    t.loc[:, "r"] = -1.0
+    assert (study.lq.table5_readings()["r"] > 0).all()
+
+
+def test_tables_have_contract_form(study):
+    for f, key in ((study.lq.table2, "design"), (study.lq.table3, "design"), (study.lq.table4, "column"),
+                   (study.lq.table5, "design")):
+        df = f()
+        assert list(df.columns[:4]) == ["mode", key, "paper", "model"]
+    t4 = study.lq.table4()
+    assert set(t4.column) == set(paper.TABLE4_COLUMNS[:7]) and t4["mode"].nunique() == 19
+    pr = study.lq.parameters().set_index("name")
+    assert pr.loc["LQR R", "paper"] == paper.value("LQR R")
+    assert pr.loc["Kalman alpha shift", "model"] == pytest.approx(study.scenario.kalman_alpha / ssclib.core.TIME_UNIT_CS)
+
+
+def test_cached_loop_arrays_are_read_only(study):
+    loop = study.lq.loop("LQR")
+    A0 = loop.A_cl.copy()
+    for a in (loop.A_cl, loop.Q_cl, loop.x0, study.models().x0):
+        assert not a.flags.writeable
+        with pytest.raises(ValueError):
+            a[0, 0] += 1.0
+    np.testing.assert_array_equal(study.lq.loop("LQR").A_cl, A0)
+
+
+def test_loop_matrices_reuse_the_cached_designs(study, models):
+    """The cached full-order loop and the uncached path of the bisection give the same matrices."""
+    for design in ("LQR", "LQG full"):
+        cached = study.lq.loop_matrices(design, models, "identity", None)
+        fresh = study.lq.loop_matrices(design, models, "identity", None, cached=False)
+        for a, b in zip(cached, fresh):
+            np.testing.assert_array_equal(a, b)
