@@ -14,6 +14,25 @@ The files and their columns follow the project's reproduction contract, in this 
 ``frequencies.csv``, ``table1.csv`` ... ``table5.csv``, ``parameters.csv``, ``fig5.csv``,
 ``pc1000_MFDRF.csv``, ``pc1000_LQDRF.csv``, ``pc1000_LQG.csv``.
 
+How the output folder is changed: :func:`write_tables` checks the folder first
+(:func:`check_out_dir`), creates it if missing and makes sure a file can be created in it, so
+that a folder that cannot be used is refused before anything is computed. It then computes
+*every* requested table in memory. Only then does it write them: each to a temporary file in
+the output folder (``.NAME.XXXXXXXX.tmp``, on the same file system), flushed to disk, and once
+all of them are written, renames them into place with ``os.replace``. So:
+
+* a file named after a table is always a complete table, never half a file;
+* a failure or an interruption (Ctrl-C) while computing or writing leaves the folder as it was:
+  the previous tables stay, the temporary files are removed, and a folder created by the call
+  is removed again;
+* the renaming takes microseconds and Ctrl-C is held back until it is done, so the requested
+  tables are replaced all together or not at all (only a process killed outright, or a rename
+  the operating system refuses, can leave a mix, and the error then says which were replaced).
+
+Files of the same names are overwritten (a symbolic link of that name is replaced by the file;
+what it pointed to is left alone); :func:`existing_tables` lists them beforehand. Other files in
+the folder are left alone.
+
 The modules that compute the tables register them when they are imported. This module imports
 nothing heavier than numpy and pandas; :func:`load_all` imports the registering modules listed in
 :data:`REGISTERING_MODULES`.
@@ -27,12 +46,28 @@ Examples
 ...     return pd.DataFrame({"mode": [1], "paper": [1.0], "model": [1.0]})
 >>> "example.csv" in reproduce.TABLES
 True
+>>> reproduce.select(["example.csv"])
+['example.csv']
+>>> reproduce.select(["example"])  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+ValueError: unknown table 'example' (did you mean example.csv?) in names; registered tables: ...
+>>> reproduce.check_out_dir("", argument="--out")
+Traceback (most recent call last):
+...
+ValueError: --out is empty; give the output folder, for example --out results
 >>> del reproduce.TABLES["example.csv"]
 """
 
 from __future__ import annotations
 
+import contextlib
+import difflib
 import importlib
+import os
+import secrets
+import signal
+import threading
 import time
 from collections import OrderedDict
 from collections.abc import Callable, Iterable
@@ -45,8 +80,12 @@ __all__ = [
     "TABLES",
     "REGISTERING_MODULES",
     "TableError",
+    "Interrupted",
     "register",
     "load_all",
+    "select",
+    "check_out_dir",
+    "existing_tables",
     "write_matrix_csv",
     "write_table",
     "write_tables",
@@ -72,6 +111,22 @@ class TableError(RuntimeError):
     def __init__(self, name: str, message: str):
         super().__init__(message)
         self.name = name
+
+
+class Interrupted(KeyboardInterrupt):
+    """:func:`write_tables` was interrupted (Ctrl-C); a :class:`KeyboardInterrupt`.
+
+    Attributes
+    ----------
+    written : list of pathlib.Path
+        The files that were replaced before the interruption took effect: empty when it came
+        while computing or writing (the folder is as it was), all requested files when it came
+        while they were being renamed into place (it is held back until the renaming is done).
+    """
+
+    def __init__(self, written: list[Path]):
+        super().__init__()
+        self.written = list(written)
 
 
 def register(name: str) -> Callable[[Callable[[], object]], Callable[[], object]]:
@@ -126,11 +181,294 @@ def load_all() -> list[str]:
     return list(TABLES)
 
 
+def select(names: Iterable[str] | None = None, argument: str = "names") -> list[str]:
+    """The registered tables to write, in registration order.
+
+    Parameters
+    ----------
+    names : iterable of str, optional
+        File names of registered tables, each at most once, in any order. Default: all
+        registered tables.
+    argument : str, optional
+        How the caller calls ``names`` in error messages (the command line passes
+        ``"--only"``).
+
+    Returns
+    -------
+    list of str
+        The selected names, in registration order regardless of the order given.
+
+    Raises
+    ------
+    TypeError
+        If ``names`` is a single string rather than a collection of names.
+    ValueError
+        If a name is not registered (the message suggests the closest registered name and
+        lists them all) or is given more than once.
+    """
+    if names is None:
+        return list(TABLES)
+    if isinstance(names, str):
+        raise TypeError(f"{argument} must be a list of table names, got the string {names!r}")
+    wanted = list(names)
+    unknown = []
+    for name in wanted:
+        if name not in TABLES:
+            close = difflib.get_close_matches(str(name), list(TABLES), n=1)
+            unknown.append(f"{name!r}" + (f" (did you mean {close[0]}?)" if close else ""))
+    if unknown:
+        known = ", ".join(TABLES) or "none"
+        raise ValueError(
+            f"unknown table {', '.join(unknown)} in {argument}; registered tables: {known}"
+        )
+    repeated = sorted({n for n in wanted if wanted.count(n) > 1}, key=wanted.index)
+    if repeated:
+        raise ValueError(
+            f"{', '.join(repeated)} given more than once in {argument}; name each table once"
+        )
+    return [n for n in TABLES if n in set(wanted)]
+
+
+def _kind(path: Path) -> str:
+    """What ``path``, which exists but is no folder (or no file), is, for error messages."""
+    if path.is_symlink() and not path.exists():
+        return "a broken symbolic link"
+    return "a folder" if path.is_dir() else "a file" if path.is_file() else "not a regular file"
+
+
+def _check_folder(out: Path, text: str, argument: str) -> None:
+    if out.is_dir():
+        existing = out
+    elif os.path.lexists(out):
+        raise ValueError(
+            f"{argument} {text} is {_kind(out)}, not a folder; give a folder "
+            "(an existing one or a new path, which is created)"
+        )
+    else:
+        existing = out.parent
+        while not existing.is_dir():
+            if os.path.lexists(existing):
+                raise ValueError(
+                    f"{argument} {text} lies under {existing}, which is {_kind(existing)}, "
+                    "not a folder; give a path that does not pass through a file"
+                )
+            existing = existing.parent
+    if not os.access(existing, os.W_OK | os.X_OK):
+        where = "" if existing == out else f" (where {text} would be created)"
+        raise ValueError(
+            f"{argument} {text}: no permission to write in {existing}{where}; "
+            "give a folder you can write to"
+        )
+
+
+def check_out_dir(out_dir, names: Iterable[str] = (), argument: str = "out_dir") -> Path:
+    """Check, without changing anything, that the tables ``names`` can be written to ``out_dir``.
+
+    ``out_dir`` may be an existing folder or a path whose missing folders can be created.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+        The output folder.
+    names : iterable of str, optional
+        File names of the tables that will be written into it.
+    argument : str, optional
+        How the caller calls ``out_dir`` in error messages (the command line passes
+        ``"--out"``).
+
+    Returns
+    -------
+    pathlib.Path
+        ``out_dir`` as a path.
+
+    Raises
+    ------
+    TypeError
+        If ``out_dir`` is not a string or path-like.
+    ValueError
+        If ``out_dir`` is empty, is a file, lies under a file, is a broken symbolic link, is
+        not writable (or its missing part cannot be created), or if one of the ``names``
+        exists in it as something other than a file (a folder, say). The message says what to
+        do instead.
+    """
+    if not isinstance(out_dir, (str, os.PathLike)):
+        raise TypeError(f"{argument} must be a folder path, got {type(out_dir).__name__}")
+    text = os.fspath(out_dir)
+    if not isinstance(text, str):
+        text = os.fsdecode(text)
+    if not text.strip():
+        what = "empty" if not text else f"blank ({text!r})"
+        raise ValueError(
+            f"{argument} is {what}; give the output folder, for example {argument} results"
+        )
+    out = Path(text)
+    try:
+        _check_folder(out, text, argument)
+        for name in names:
+            target = out / name
+            # a symbolic link is replaced by the new file (its target is left alone)
+            if os.path.lexists(target) and not target.is_symlink() and not target.is_file():
+                raise ValueError(
+                    f"{target} is {_kind(target)}, so the table cannot be written there; "
+                    f"move it away or give another {argument}"
+                )
+    except OSError as exc:  # a folder on the way cannot even be looked at
+        raise ValueError(
+            f"{argument} {text}: cannot check {exc.filename or text} ({exc.strerror}); "
+            "give a folder you can write to"
+        ) from exc
+    return out
+
+
+def existing_tables(out_dir, names: Iterable[str]) -> list[str]:
+    """The ``names`` of which a file already exists in ``out_dir`` (and would be overwritten).
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+        The output folder; it need not exist.
+    names : iterable of str
+        File names of tables.
+
+    Returns
+    -------
+    list of str
+        The names, in the order given, for which ``out_dir / name`` exists.
+    """
+    out = Path(out_dir)
+    return [name for name in names if os.path.lexists(out / name)]
+
+
+def _checked_matrix(matrix) -> np.ndarray:
+    a = np.asarray(matrix)
+    if a.ndim != 2:
+        raise ValueError(f"matrix must be 2-D, got shape {a.shape}")
+    if np.iscomplexobj(a):
+        raise ValueError("matrix must be real; take the real part explicitly if that is intended")
+    a = a.astype(float)
+    if not np.all(np.isfinite(a)):
+        raise ValueError("matrix holds NaN or infinite entries")
+    return a
+
+
+def _checked_result(result):
+    """``result`` ready to write (a DataFrame, or a checked float matrix) and its row count."""
+    if isinstance(result, pd.DataFrame):
+        return result, len(result)
+    if isinstance(result, np.ndarray):
+        a = _checked_matrix(result)
+        return a, a.shape[0]
+    raise ValueError(
+        f"a table function must return a pandas DataFrame or a 2-D numpy array, "
+        f"got {type(result).__name__}"
+    )
+
+
+def _write_temporary(path: Path, result) -> Path:
+    """Write ``result`` (from :func:`_checked_result`) to a new temporary file beside ``path``.
+
+    The file is created with the permissions a new file gets (mode 0o666 less the umask), flushed
+    to disk, and removed again if anything fails; its path is returned.
+    """
+    tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    try:
+        if isinstance(result, pd.DataFrame):
+            with open(fd, "w", encoding="utf-8", newline="") as f:
+                result.to_csv(f, index=False)
+                f.flush()
+                os.fsync(f.fileno())
+        else:
+            with open(fd, "w", encoding="utf-8") as f:
+                np.savetxt(f, result, delimiter=",", fmt="%.17g")
+                f.flush()
+                os.fsync(f.fileno())
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+    return tmp
+
+
+@contextlib.contextmanager
+def _sigint_held_back():
+    """Hold back Ctrl-C (SIGINT) until the block is done, then deliver it.
+
+    Only the main thread can handle signals; elsewhere the block runs unprotected.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    received = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if received:
+        if callable(previous):
+            previous(signal.SIGINT, None)  # the default handler raises KeyboardInterrupt
+        elif previous != signal.SIG_IGN:
+            raise KeyboardInterrupt
+
+
+def _replace(tmp: Path, path: Path) -> None:
+    try:
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+
+
+def _prepare(out: Path) -> list[Path]:
+    """Create the missing folders of ``out`` and check a file can be created in it.
+
+    Returns the folders created, outermost first. Raises ValueError (after removing them again)
+    if the operating system refuses.
+    """
+    missing = []
+    folder = out
+    while not os.path.lexists(folder):
+        missing.append(folder)
+        folder = folder.parent
+    created: list[Path] = []
+    try:
+        for folder in reversed(missing):
+            try:
+                folder.mkdir()
+            except FileExistsError:  # created meanwhile by someone else: fine if a folder
+                if not folder.is_dir():
+                    raise
+            else:
+                created.append(folder)
+        probe = out / f".write-test.{secrets.token_hex(4)}.tmp"
+        os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+        probe.unlink()
+    except OSError as exc:
+        _remove_empty(created)
+        raise ValueError(
+            f"cannot write to the folder {out}: {exc.strerror or exc}"
+            f"{'' if exc.filename is None else f' ({exc.filename})'}; "
+            "give a folder you can write to"
+        ) from exc
+    return created
+
+
+def _remove_empty(folders: list[Path]) -> None:
+    """Remove the ``folders`` (outermost first) that are empty, innermost first."""
+    for folder in reversed(folders):
+        with contextlib.suppress(OSError):
+            folder.rmdir()
+
+
 def write_matrix_csv(path, matrix) -> Path:
     """Write a 2-D array as a CSV file without header or index.
 
     Used for the PC-1000 coefficient matrices of Eq. (37) (48 x 48). Numbers are written with
     full double precision (``repr`` round-trip), so reading the file back gives the same array.
+    The file is written under a temporary name in the same folder and then renamed to ``path``,
+    so ``path`` is never left half-written.
 
     Parameters
     ----------
@@ -148,22 +486,20 @@ def write_matrix_csv(path, matrix) -> Path:
     ------
     ValueError
         If ``matrix`` is not 2-D, is complex, or holds NaN or infinite entries.
+    OSError
+        If the file cannot be written; ``path`` is then as it was.
     """
-    a = np.asarray(matrix)
-    if a.ndim != 2:
-        raise ValueError(f"matrix must be 2-D, got shape {a.shape}")
-    if np.iscomplexobj(a):
-        raise ValueError("matrix must be real; take the real part explicitly if that is intended")
-    a = a.astype(float)
-    if not np.all(np.isfinite(a)):
-        raise ValueError("matrix holds NaN or infinite entries")
+    a = _checked_matrix(matrix)
     path = Path(path)
-    np.savetxt(path, a, delimiter=",", fmt="%.17g")
+    _replace(_write_temporary(path, a), path)
     return path
 
 
 def write_table(name: str, result, out_dir) -> int:
     """Write one table's ``result`` to ``out_dir / name``; return the number of rows written.
+
+    The file is written under a temporary name in ``out_dir`` and then renamed into place, so
+    ``out_dir / name`` is either the previous file or the complete new one.
 
     Parameters
     ----------
@@ -171,26 +507,22 @@ def write_table(name: str, result, out_dir) -> int:
         File name of the table.
     result : pandas.DataFrame or numpy.ndarray
         A DataFrame is written with its header and without its index; a 2-D array is written
-        headerless with :func:`write_matrix_csv`.
+        headerless as :func:`write_matrix_csv` does.
     out_dir : str or path-like
         Existing output folder.
 
     Raises
     ------
     ValueError
-        If ``result`` is neither a DataFrame nor a 2-D array.
+        If ``result`` is neither a DataFrame nor a 2-D array (or the array is not real and
+        finite).
+    OSError
+        If the file cannot be written; ``out_dir / name`` is then as it was.
     """
+    checked, rows = _checked_result(result)
     path = Path(out_dir) / name
-    if isinstance(result, pd.DataFrame):
-        result.to_csv(path, index=False)
-        return len(result)
-    if isinstance(result, np.ndarray):
-        write_matrix_csv(path, result)
-        return result.shape[0]
-    raise ValueError(
-        f"a table function must return a pandas DataFrame or a 2-D numpy array, "
-        f"got {type(result).__name__}"
-    )
+    _replace(_write_temporary(path, checked), path)
+    return rows
 
 
 def write_tables(
@@ -198,20 +530,26 @@ def write_tables(
     names: Iterable[str] | None = None,
     progress: Callable[[str], object] | None = print,
 ) -> list[Path]:
-    """Compute the registered tables and write one CSV file each into ``out_dir``.
+    """Compute the registered tables, then write one CSV file each into ``out_dir``.
+
+    Every requested table is computed first; then each is written to a temporary file in
+    ``out_dir`` and, once all are written, they are renamed into place (see the module
+    docstring). A failure or Ctrl-C before the renaming leaves ``out_dir`` as it was.
 
     Parameters
     ----------
     out_dir : str or path-like
-        Output folder, created (with parents) if missing. Existing files of the same names are
-        overwritten.
+        Output folder, created (with parents) if missing before the tables are computed, and
+        removed again if nothing ends up written into it. Existing files of the same names are
+        overwritten (:func:`existing_tables` lists them); other files are left alone.
     names : iterable of str, optional
-        Tables to write, in registration order regardless of the order given. Default: all
-        registered tables.
+        Tables to write, each at most once, in registration order regardless of the order
+        given. Default: all registered tables.
     progress : callable or None, optional
-        Called with one line per table as it is written, for example
-        ``"wrote frequencies.csv (19 rows) in 0.1 s"``. Default ``print``; ``None`` is
-        silent.
+        Called with one line per table as it is computed, for example
+        ``"computed frequencies.csv (19 rows) in 0.1 s"``, and one line when the files are in
+        place, for example ``"wrote 11 table(s) to results, overwriting 2"``. Default
+        ``print``; ``None`` is silent.
 
     Returns
     -------
@@ -220,34 +558,70 @@ def write_tables(
 
     Raises
     ------
-    ValueError
-        If a name in ``names`` is not registered (the message lists the registered names).
+    TypeError, ValueError
+        As :func:`select` and :func:`check_out_dir`, and ValueError if the operating system
+        refuses to create ``out_dir`` or a file in it; all before anything is computed.
     TableError
-        If a table function raises or returns something that cannot be written. The message
-        names the table; the original exception is chained as ``__cause__``.
+        If a table function raises, returns something that cannot be written, or its file
+        cannot be written or renamed into place. The message names the table and says what
+        was left in ``out_dir``; the original exception is chained as ``__cause__``.
+    Interrupted
+        On Ctrl-C (:class:`KeyboardInterrupt`); its ``written`` lists what was replaced.
     """
-    if names is None:
-        selected = list(TABLES)
-    else:
-        wanted = list(names)
-        unknown = [n for n in wanted if n not in TABLES]
-        if unknown:
-            known = ", ".join(TABLES) or "none"
-            raise ValueError(f"unknown table(s) {', '.join(unknown)}; registered tables: {known}")
-        selected = [n for n in TABLES if n in set(wanted)]
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name in selected:
-        start = time.perf_counter()
-        try:
-            rows = write_table(name, TABLES[name](), out)
-        except Exception as exc:  # noqa: BLE001 - re-raised with the table's name, chained
-            raise TableError(
-                name, f"table {name} failed: {type(exc).__name__}: {exc}"
-            ) from exc
-        elapsed = time.perf_counter() - start
-        written.append(out / name)
+    selected = select(names)
+    out = check_out_dir(out_dir, selected)
+    created: list[Path] = []
+    computed = {}
+    staged: dict[str, Path] = {}
+    written: list[Path] = []
+    try:
+        created = _prepare(out)
+        for name in selected:
+            start = time.perf_counter()
+            try:
+                computed[name], rows = _checked_result(TABLES[name]())
+            except Exception as exc:  # noqa: BLE001 - re-raised with the table's name, chained
+                raise TableError(
+                    name,
+                    f"table {name} failed: {type(exc).__name__}: {exc}; nothing was written",
+                ) from exc
+            if progress is not None:
+                progress(f"computed {name} ({rows} rows) in {time.perf_counter() - start:.1f} s")
+
+        overwritten = existing_tables(out, selected)
+        for name in selected:
+            try:
+                staged[name] = _write_temporary(out / name, computed[name])
+            except OSError as exc:
+                raise TableError(
+                    name,
+                    f"could not write {name} to {out}: {type(exc).__name__}: {exc}; "
+                    f"no table in {out} was replaced",
+                ) from exc
+        with _sigint_held_back():
+            for name in selected:
+                try:
+                    os.replace(staged[name], out / name)
+                except OSError as exc:
+                    left = [n for n in selected if n not in {p.name for p in written}]
+                    replaced = ", ".join(p.name for p in written) or "none"
+                    raise TableError(
+                        name,
+                        f"could not move {name} into place in {out}: {type(exc).__name__}: "
+                        f"{exc}; replaced: {replaced}; left as they were: {', '.join(left)}",
+                    ) from exc
+                del staged[name]
+                written.append(out / name)
         if progress is not None:
-            progress(f"wrote {name} ({rows} rows) in {elapsed:.1f} s")
+            note = f", overwriting {len(overwritten)}" if overwritten else ""
+            progress(f"wrote {len(written)} table(s) to {out}{note}")
+    except KeyboardInterrupt as exc:
+        raise Interrupted(written) from exc
+    finally:
+        with _sigint_held_back():
+            for tmp in staged.values():
+                with contextlib.suppress(OSError):
+                    tmp.unlink()
+            if not written:
+                _remove_empty(created)
     return written
