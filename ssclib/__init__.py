@@ -19,48 +19,39 @@ The subpackages follow the paper and the flow of data, each using only those bef
   (Sections IV-V);
 * :mod:`ssclib.study`: the paper's study as one object, :class:`ssclib.study.Study` of a
   :class:`ssclib.study.Scenario`;
-* :mod:`ssclib.cli` and :mod:`ssclib.reproduce`: ``python -m ssclib reproduce``.
+* :mod:`ssclib.cli`: ``python -m ssclib reproduce``; :mod:`ssclib.fileio`: files written so that
+  they are always complete.
 
 :mod:`ssclib.plots` and :mod:`ssclib.notebook` serve the book's chapters.
 """
 
-from .core import (
-    TIME_UNIT_CS,
-    Assembler,
-    Modes,
-    Plant,
-    ReducedModel,
-    Structure,
-    beam_element,
-    feedback,
-    hermite_shape,
-    modal_damping_matrix,
-    plant,
-    reduce_model,
-    reduced_plant,
-    string_element,
-)
-from .model.lab import lab_structure
-from .study import Scenario, Study
+import importlib
 
 __version__ = "0.2.0"
 
-__all__ = [
-    "Assembler",
-    "beam_element",
-    "hermite_shape",
-    "string_element",
-    "lab_structure",
-    "TIME_UNIT_CS",
-    "Plant",
-    "plant",
-    "reduced_plant",
-    "feedback",
-    "Modes",
-    "ReducedModel",
-    "Structure",
-    "modal_damping_matrix",
-    "reduce_model",
-    "Scenario",
-    "Study",
-]
+# The names a chapter uses most, by where they are defined. They are imported when first used
+# (PEP 562), so that ``import ssclib`` and ``python -m ssclib --help`` stay fast.
+_EXPORTS = {
+    "Assembler": "core", "beam_element": "core", "hermite_shape": "core", "string_element": "core",
+    "TIME_UNIT_CS": "core", "Plant": "core", "plant": "core", "reduced_plant": "core", "feedback": "core",
+    "Modes": "core", "ReducedModel": "core", "Structure": "core", "modal_damping_matrix": "core",
+    "reduce_model": "core", "lab_structure": "model.lab", "Scenario": "study", "Study": "study",
+}
+_SUBPACKAGES = ("core", "model", "optim", "control", "calibration", "digital", "experiment", "study", "cli",
+                "plots", "notebook", "fileio")
+
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    if name in _SUBPACKAGES:
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'ssclib' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_EXPORTS) + list(_SUBPACKAGES))

@@ -11,8 +11,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ssclib import reproduce
-from ssclib.__main__ import main
+from ssclib import fileio
+from ssclib.cli import reproduce
+from ssclib.cli.main import main
 
 
 @pytest.fixture
@@ -178,20 +179,20 @@ def test_register_rejects_bad_and_duplicate_names(empty_registry):
 def test_write_matrix_csv_round_trips_and_rejects_bad_input(tmp_path):
     rng = np.random.default_rng(0)
     a = rng.standard_normal((48, 48))
-    path = reproduce.write_matrix_csv(tmp_path / "m.csv", a)
+    path = fileio.write_matrix_csv(tmp_path / "m.csv", a)
     np.testing.assert_array_equal(np.loadtxt(path, delimiter=","), a)
     with pytest.raises(ValueError, match="2-D"):
-        reproduce.write_matrix_csv(tmp_path / "v.csv", np.ones(3))
+        fileio.write_matrix_csv(tmp_path / "v.csv", np.ones(3))
     with pytest.raises(ValueError, match="NaN"):
-        reproduce.write_matrix_csv(tmp_path / "n.csv", np.array([[1.0, np.nan]]))
+        fileio.write_matrix_csv(tmp_path / "n.csv", np.array([[1.0, np.nan]]))
     with pytest.raises(ValueError, match="real"):
-        reproduce.write_matrix_csv(tmp_path / "c.csv", np.array([[1j]]))
+        fileio.write_matrix_csv(tmp_path / "c.csv", np.array([[1j]]))
 
 
 def test_load_all_imports_the_registering_modules(empty_registry, monkeypatch):
-    monkeypatch.setattr(reproduce, "REGISTERING_MODULES", ["ssclib.fe"])
+    monkeypatch.setattr(reproduce, "REGISTERING_MODULES", ["ssclib.core.elements"])
     assert reproduce.load_all() == []
-    assert "ssclib.fe" in sys.modules
+    assert "ssclib.core.elements" in sys.modules
 
 
 def test_reproduce_module_imports_only_numpy_pandas_and_the_standard_library():
@@ -209,15 +210,18 @@ def test_reproduce_module_imports_only_numpy_pandas_and_the_standard_library():
         elif isinstance(node, ast.ImportFrom):
             imported.add("." + (node.module or ""))
     third_party = imported - set(sys.stdlib_module_names)
-    assert third_party <= {"numpy", "pandas"}, third_party
+    assert third_party <= {"numpy", "pandas", ".fileio"}, third_party
+    # and ssclib.fileio itself imports nothing of the package
+    tree = ast.parse(inspect.getsource(fileio))
+    assert not [n for n in tree.body if isinstance(n, ast.ImportFrom) and n.level > 0]
 
 
-def test_a_missing_design_section_is_an_error_not_half_a_table(monkeypatch):
-    from ssclib import designs, tables
+def test_a_missing_design_section_is_an_error_not_half_a_table(monkeypatch, study):
+    from ssclib.study.drf import DRFDesigns
 
-    monkeypatch.delattr(designs, "drf_table2")
-    with pytest.raises(AttributeError, match="drf_table2"):
-        tables.table2()
+    monkeypatch.delattr(DRFDesigns, "table2")
+    with pytest.raises(AttributeError, match="table2"):
+        study.tables.table2()
 
 
 # --- Safety of the output folder ---------------------------------------------------------------
@@ -504,7 +508,7 @@ def test_disk_full_while_writing_a_matrix_leaves_the_previous_set(
     assert _snapshot(previous_set) == before
     # the single-file writers are atomic too
     with pytest.raises(OSError, match="No space"):
-        reproduce.write_matrix_csv(previous_set / "m.csv", np.eye(2))
+        fileio.write_matrix_csv(previous_set / "m.csv", np.eye(2))
     with pytest.raises(OSError, match="No space"):
         reproduce.write_table("m.csv", np.eye(2), previous_set)
     assert _snapshot(previous_set) == before
@@ -563,8 +567,8 @@ def test_real_ctrl_c_gives_one_line_and_exit_code_130(tmp_path):
     script = textwrap.dedent(
         """
         import sys, time
-        from ssclib import reproduce
-        from ssclib.__main__ import main
+        from ssclib.cli import reproduce
+        from ssclib.cli.main import main
         reproduce.REGISTERING_MODULES[:] = []
 
         @reproduce.register("slow.csv")
@@ -621,8 +625,8 @@ def test_a_closed_pipe_on_stdout_does_not_stop_the_run(tmp_path):
         """
         import sys
         import pandas as pd
-        from ssclib import reproduce
-        from ssclib.__main__ import main
+        from ssclib.cli import reproduce
+        from ssclib.cli.main import main
         reproduce.REGISTERING_MODULES[:] = []
         for name in ("a.csv", "b.csv"):
             reproduce.register(name)(lambda: pd.DataFrame({"paper": [1.0], "model": [1.0]}))

@@ -11,16 +11,18 @@ from importlib import resources
 import numpy as np
 import pytest
 import scipy.linalg as sla
+
 from ssclib.calibration import (
     PARAMETER_BOUNDS,
     bounds_report,
     drf_modal_roots,
+    fit,
     fit_lab_parameters,
     fit_report,
     fit_residuals,
 )
-from ssclib.calibration import fit
-from ssclib.model import lab
+from ssclib.core import plant
+from ssclib.model import lab, paper
 from ssclib.model.lab import (
     HIGHER_MODE_DAMPING_TABLE3,
     PAIRS,
@@ -32,8 +34,6 @@ from ssclib.model.lab import (
     lab_parameters,
     lab_structure,
 )
-from ssclib.core import plant
-from ssclib.model import paper
 
 N_DOF = paper.value("n")
 N_R = paper.value("n_R")

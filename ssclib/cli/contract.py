@@ -1,33 +1,28 @@
 """The tables of the reproduction contract, registered for ``python -m ssclib reproduce``.
 
-One :class:`~ssclib.study.Study` of the book's scenario serves a whole run: a table several
-others share (the designs) is computed once. The study is made when the first table asks for it
-and belongs to the run (:func:`run_study`), not to this module.
+Every table comes from one :class:`~ssclib.study.Study` of the book's scenario
+(:func:`book_study`, made once per process), so a design several tables share is computed once
+and the CSV files show exactly what the chapters show (``study.tables``).
 """
 
 from __future__ import annotations
 
-from ..reproduce import register
+import functools
+
 from ..study import CONTRACT_TABLES, Study
+from .reproduce import register
 
-__all__ = ["run_study"]
-
-
-class _Run:
-    """The study of the current run (a new one for every :func:`run_study` reset)."""
-
-    study: Study | None = None
+__all__ = ["book_study"]
 
 
-def run_study(reset: bool = False) -> Study:
-    """The study the registered tables use; ``reset=True`` starts a new one (a new run)."""
-    if reset or _Run.study is None:
-        _Run.study = Study()
-    return _Run.study
+@functools.cache
+def book_study() -> Study:
+    """The book's study that the registered tables are computed from (one per process)."""
+    return Study()
 
 
-def _register(name):
-    register(name)(lambda: run_study().tables.compute(name))
+def _register(name: str) -> None:
+    register(name)(lambda: book_study().tables.compute(name))
 
 
 for _name in CONTRACT_TABLES:

@@ -7,7 +7,6 @@
 * :mod:`ssclib.core.statespace`: the plant of Eqs. (2)-(5) and the design time unit;
 * :mod:`ssclib.core.closedloop`: the one function that closes every loop;
 * :mod:`ssclib.core.tracking`: closed-loop roots assigned to structural modes;
-* :mod:`ssclib.core.fileio`: files written so that they are always complete.
 
 Nothing here imports from another subpackage of ssclib.
 """
@@ -15,7 +14,6 @@ Nothing here imports from another subpackage of ssclib.
 from .assembly import Assembler
 from .closedloop import ClosedLoop, Controller, feedback, system_matrices
 from .elements import beam_element, hermite_shape, string_element
-from .fileio import atomic_path, write_matrix_csv
 from .reduction import ReducedModel, reduce_model, reduced_stiffness, retained_stiffness
 from .statespace import TIME_UNIT_CS, Plant, first_order, plant, reduced_plant
 from .structure import Modes, Structure, modal_damping_matrix
@@ -46,6 +44,4 @@ __all__ = [
     "track_modes",
     "associate_roots",
     "damping_ratio",
-    "atomic_path",
-    "write_matrix_csv",
 ]

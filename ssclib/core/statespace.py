@@ -20,9 +20,12 @@ size. A :class:`Plant` knows its time unit; :meth:`Plant.in_time_unit` converts 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
+
+if TYPE_CHECKING:
+    import control
 
 from ._checks import as_matrix, as_square, check_finite, check_positive, readonly
 from .reduction import ReducedModel
@@ -126,6 +129,8 @@ class Plant:
 
     def to_statespace(self) -> control.StateSpace:
         """The plant as a python-control ``StateSpace`` (in its own time unit)."""
+        import control  # python-control only where it is asked for
+
         return control.ss(self.A, self.B, self.C, np.zeros((self.C.shape[0], self.B.shape[1])))
 
     def velocity_rows(self, labels) -> np.ndarray:

@@ -25,7 +25,7 @@ import scipy.linalg as sla
 from ..control.lq import observer_controller
 from ..core._checks import as_matrix, as_square, check_finite, check_positive
 from ..core.closedloop import system_matrices
-from ..core.fileio import write_matrix_csv
+from ..fileio import write_matrix_csv
 from .discretize import map_to_s
 from .series import _check_dt, expm_series, integral_of_expm, integral_of_expm_eq39
 
@@ -361,7 +361,7 @@ class PC1000:
     # ----- output and analysis -----
     def to_csv(self, path) -> None:
         """Write the 48 x 48 matrix as CSV without header (rows ``[u_k; xhat_{k+1}]``), with
-        :func:`ssclib.core.fileio.write_matrix_csv` (atomically)."""
+        :func:`ssclib.fileio.write_matrix_csv` (atomically)."""
         write_matrix_csv(path, self._F)
 
     def discrete_poles(self) -> np.ndarray:

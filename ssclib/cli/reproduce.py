@@ -1,4 +1,4 @@
-"""The registry of reproduced tables behind ``python -m ssclib reproduce``.
+"""The registry of reproduced tables behind ``python -m ssclib reproduce``, and how they are written.
 
 Each published table of the paper is written as one CSV file by one function. A function is
 registered under its file name with :func:`register`; :func:`write_tables` calls the registered
@@ -8,7 +8,8 @@ functions in registration order and writes what they return:
   ``paper`` (the published value, blank where the paper has none) and ``model`` (the value this
   project computes), then optional extra columns;
 * a 2-D :class:`numpy.ndarray` is written without header or index, as
-  :func:`write_matrix_csv` does (the 48 x 48 PC-1000 coefficient matrices of Eq. (37)).
+  :func:`ssclib.fileio.write_matrix_csv` does (the 48 x 48 PC-1000 coefficient matrices of
+  Eq. (37)).
 
 The files and their columns follow the project's reproduction contract, in this order:
 ``frequencies.csv``, ``table1.csv`` ... ``table5.csv``, ``parameters.csv``, ``fig5.csv``,
@@ -40,7 +41,7 @@ nothing heavier than numpy and pandas; :func:`load_all` imports the registering 
 Examples
 --------
 >>> import pandas as pd
->>> from ssclib import reproduce
+>>> from ssclib.cli import reproduce
 >>> @reproduce.register("example.csv")
 ... def example():
 ...     return pd.DataFrame({"mode": [1], "paper": [1.0], "model": [1.0]})
@@ -66,8 +67,6 @@ import difflib
 import importlib
 import os
 import secrets
-import signal
-import threading
 import time
 from collections import OrderedDict
 from collections.abc import Callable, Iterable
@@ -75,6 +74,13 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from ..fileio import (
+    checked_matrix,
+    replace_into_place,
+    sigint_held_back,
+    write_temporary,
+)
 
 __all__ = [
     "TABLES",
@@ -86,7 +92,6 @@ __all__ = [
     "select",
     "check_out_dir",
     "existing_tables",
-    "write_matrix_csv",
     "write_table",
     "write_tables",
 ]
@@ -339,86 +344,17 @@ def existing_tables(out_dir, names: Iterable[str]) -> list[str]:
     return [name for name in names if os.path.lexists(out / name)]
 
 
-def _checked_matrix(matrix) -> np.ndarray:
-    a = np.asarray(matrix)
-    if a.ndim != 2:
-        raise ValueError(f"matrix must be 2-D, got shape {a.shape}")
-    if np.iscomplexobj(a):
-        raise ValueError("matrix must be real; take the real part explicitly if that is intended")
-    a = a.astype(float)
-    if not np.all(np.isfinite(a)):
-        raise ValueError("matrix holds NaN or infinite entries")
-    return a
-
-
 def _checked_result(result):
     """``result`` ready to write (a DataFrame, or a checked float matrix) and its row count."""
     if isinstance(result, pd.DataFrame):
         return result, len(result)
     if isinstance(result, np.ndarray):
-        a = _checked_matrix(result)
+        a = checked_matrix(result)
         return a, a.shape[0]
     raise ValueError(
         f"a table function must return a pandas DataFrame or a 2-D numpy array, "
         f"got {type(result).__name__}"
     )
-
-
-def _write_temporary(path: Path, result) -> Path:
-    """Write ``result`` (from :func:`_checked_result`) to a new temporary file beside ``path``.
-
-    The file is created with the permissions a new file gets (mode 0o666 less the umask), flushed
-    to disk, and removed again if anything fails; its path is returned.
-    """
-    tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-    try:
-        if isinstance(result, pd.DataFrame):
-            with open(fd, "w", encoding="utf-8", newline="") as f:
-                result.to_csv(f, index=False)
-                f.flush()
-                os.fsync(f.fileno())
-        else:
-            with open(fd, "w", encoding="utf-8") as f:
-                np.savetxt(f, result, delimiter=",", fmt="%.17g")
-                f.flush()
-                os.fsync(f.fileno())
-    except BaseException:
-        with contextlib.suppress(OSError):
-            tmp.unlink()
-        raise
-    return tmp
-
-
-@contextlib.contextmanager
-def _sigint_held_back():
-    """Hold back Ctrl-C (SIGINT) until the block is done, then deliver it.
-
-    Only the main thread can handle signals; elsewhere the block runs unprotected.
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    received = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    if received:
-        if callable(previous):
-            previous(signal.SIGINT, None)  # the default handler raises KeyboardInterrupt
-        elif previous != signal.SIG_IGN:
-            raise KeyboardInterrupt
-
-
-def _replace(tmp: Path, path: Path) -> None:
-    try:
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            tmp.unlink()
-        raise
 
 
 def _prepare(out: Path) -> list[Path]:
@@ -462,39 +398,6 @@ def _remove_empty(folders: list[Path]) -> None:
             folder.rmdir()
 
 
-def write_matrix_csv(path, matrix) -> Path:
-    """Write a 2-D array as a CSV file without header or index.
-
-    Used for the PC-1000 coefficient matrices of Eq. (37) (48 x 48). Numbers are written with
-    full double precision (``repr`` round-trip), so reading the file back gives the same array.
-    The file is written under a temporary name in the same folder and then renamed to ``path``,
-    so ``path`` is never left half-written.
-
-    Parameters
-    ----------
-    path : str or path-like
-        Output file; its folder must exist.
-    matrix : array_like
-        Real, finite, 2-D.
-
-    Returns
-    -------
-    pathlib.Path
-        The path written.
-
-    Raises
-    ------
-    ValueError
-        If ``matrix`` is not 2-D, is complex, or holds NaN or infinite entries.
-    OSError
-        If the file cannot be written; ``path`` is then as it was.
-    """
-    a = _checked_matrix(matrix)
-    path = Path(path)
-    _replace(_write_temporary(path, a), path)
-    return path
-
-
 def write_table(name: str, result, out_dir) -> int:
     """Write one table's ``result`` to ``out_dir / name``; return the number of rows written.
 
@@ -507,7 +410,7 @@ def write_table(name: str, result, out_dir) -> int:
         File name of the table.
     result : pandas.DataFrame or numpy.ndarray
         A DataFrame is written with its header and without its index; a 2-D array is written
-        headerless as :func:`write_matrix_csv` does.
+        headerless as :func:`ssclib.fileio.write_matrix_csv` does.
     out_dir : str or path-like
         Existing output folder.
 
@@ -521,7 +424,7 @@ def write_table(name: str, result, out_dir) -> int:
     """
     checked, rows = _checked_result(result)
     path = Path(out_dir) / name
-    _replace(_write_temporary(path, checked), path)
+    replace_into_place(write_temporary(path, checked), path)
     return rows
 
 
@@ -591,14 +494,14 @@ def write_tables(
         overwritten = existing_tables(out, selected)
         for name in selected:
             try:
-                staged[name] = _write_temporary(out / name, computed[name])
+                staged[name] = write_temporary(out / name, computed[name])
             except OSError as exc:
                 raise TableError(
                     name,
                     f"could not write {name} to {out}: {type(exc).__name__}: {exc}; "
                     f"no table in {out} was replaced",
                 ) from exc
-        with _sigint_held_back():
+        with sigint_held_back():
             for name in selected:
                 try:
                     os.replace(staged[name], out / name)
@@ -618,7 +521,7 @@ def write_tables(
     except KeyboardInterrupt as exc:
         raise Interrupted(written) from exc
     finally:
-        with _sigint_held_back():
+        with sigint_held_back():
             for tmp in staged.values():
                 with contextlib.suppress(OSError):
                     tmp.unlink()

@@ -1,0 +1,128 @@
+"""Writing result files so that a file on disk is always complete.
+
+A file is written to a temporary name beside its target (same folder, so the same file system),
+flushed to disk and renamed into place with ``os.replace`` (atomic on one file system): the
+target is always either the previous file or the complete new one (:func:`write_temporary`,
+:func:`replace_into_place`, :func:`write_matrix_csv`). :func:`sigint_held_back` holds back Ctrl-C
+while several files are renamed, so that they are replaced together or not at all.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import secrets
+import signal
+import threading
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["checked_matrix", "write_temporary", "replace_into_place", "sigint_held_back", "write_matrix_csv"]
+
+
+def checked_matrix(matrix) -> np.ndarray:
+    """``matrix`` as a real, finite, 2-D float array, or ``ValueError`` saying what it is not."""
+    a = np.asarray(matrix)
+    if a.ndim != 2:
+        raise ValueError(f"matrix must be 2-D, got shape {a.shape}")
+    if np.iscomplexobj(a):
+        raise ValueError("matrix must be real; take the real part explicitly if that is intended")
+    a = a.astype(float)
+    if not np.all(np.isfinite(a)):
+        raise ValueError("matrix holds NaN or infinite entries")
+    return a
+
+
+def write_temporary(path: Path, result) -> Path:
+    """Write ``result`` (a DataFrame, or a checked float matrix) to a new temporary file beside ``path``.
+
+    The file is created with the permissions a new file gets (mode 0o666 less the umask), flushed
+    to disk, and removed again if anything fails; its path is returned.
+    """
+    tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    try:
+        if isinstance(result, pd.DataFrame):
+            with open(fd, "w", encoding="utf-8", newline="") as f:
+                result.to_csv(f, index=False)
+                f.flush()
+                os.fsync(f.fileno())
+        else:
+            with open(fd, "w", encoding="utf-8") as f:
+                np.savetxt(f, result, delimiter=",", fmt="%.17g")
+                f.flush()
+                os.fsync(f.fileno())
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+    return tmp
+
+
+@contextlib.contextmanager
+def sigint_held_back():
+    """Hold back Ctrl-C (SIGINT) until the block is done, then deliver it.
+
+    Only the main thread can handle signals; elsewhere the block runs unprotected.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    received = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if received:
+        if callable(previous):
+            previous(signal.SIGINT, None)  # the default handler raises KeyboardInterrupt
+        elif previous != signal.SIG_IGN:
+            raise KeyboardInterrupt
+
+
+def replace_into_place(tmp: Path, path: Path) -> None:
+    """Rename ``tmp`` to ``path`` (``os.replace``); on failure remove ``tmp`` and re-raise."""
+    try:
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+
+
+def write_matrix_csv(path, matrix) -> Path:
+    """Write a 2-D array as a CSV file without header or index.
+
+    Used for the PC-1000 coefficient matrices of Eq. (37) (48 x 48). Numbers are written with
+    full double precision (``repr`` round-trip), so reading the file back gives the same array.
+    The file is written under a temporary name in the same folder and then renamed to ``path``,
+    so ``path`` is never left half-written.
+
+    Parameters
+    ----------
+    path : str or path-like
+        Output file; its folder must exist.
+    matrix : array_like
+        Real, finite, 2-D.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    ValueError
+        If ``matrix`` is not 2-D, is complex, or holds NaN or infinite entries.
+    OSError
+        If the file cannot be written; ``path`` is then as it was.
+    """
+    a = checked_matrix(matrix)
+    path = Path(path)
+    replace_into_place(write_temporary(path, a), path)
+    return path
+
+
