@@ -66,10 +66,12 @@ sphinx:
     - sphinx.ext.napoleon
     - sphinx.ext.mathjax
     - sphinx.ext.viewcode
-  # book/_ext/reexports.py: a reference to a name that ssclib.designs re-exports (as the chapters
-  # write them, ssclib.designs.<name>) resolves to its documentation in the defining submodule.
+  # book/_ext/reexports.py: a reference to a name a subpackage re-exports (ssclib.control.mfdrf)
+  # resolves to its documentation in the defining module (ssclib.control.drf.mfdrf).
+  # book/_ext/equations.py: the equation-to-code table of the API page, from the docstrings.
   local_extensions:
     reexports: book/_ext
+    equations: book/_ext
   config:
     # A failing notebook fails the build.
     nb_execution_raise_on_error: true

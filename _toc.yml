@@ -13,5 +13,16 @@ parts:
       - file: book/05-experiment
   - caption: Reference
     chapters:
-      - file: book/api
+      - file: book/api/index
+        sections:
+          - file: book/api/core
+          - file: book/api/model
+          - file: book/api/optim
+          - file: book/api/control
+          - file: book/api/calibration
+          - file: book/api/digital
+          - file: book/api/experiment
+          - file: book/api/study
+          - file: book/api/cli
+          - file: book/api/helpers
       - file: book/bibliography

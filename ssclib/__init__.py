@@ -35,7 +35,7 @@ _EXPORTS = {
     "Assembler": "core", "beam_element": "core", "hermite_shape": "core", "string_element": "core",
     "TIME_UNIT_CS": "core", "Plant": "core", "plant": "core", "reduced_plant": "core", "feedback": "core",
     "Modes": "core", "ReducedModel": "core", "Structure": "core", "modal_damping_matrix": "core",
-    "reduce_model": "core", "lab_structure": "model.lab", "Scenario": "study", "Study": "study",
+    "reduce_model": "core", "first_order": "core", "lab_structure": "model.lab", "Scenario": "study", "Study": "study",
 }
 _SUBPACKAGES = ("core", "model", "optim", "control", "calibration", "digital", "experiment", "study", "cli",
                 "plots", "notebook", "fileio")

@@ -1,12 +1,11 @@
-"""Sphinx extension of the book: cross-references to the names a package re-exports.
+"""Sphinx extension of the book: cross-references to the names a subpackage re-exports.
 
-The API page documents every object of :mod:`ssclib.designs` once, in the submodule that defines
-it (``ssclib.designs.lq.lq_loop``, ...), while the package re-exports all of them and the
-chapters and docstrings refer to them by the package's name: ``ssclib.designs.lq_loop`` in a
-chapter, or a bare ``lq_loop`` in the docstring of another submodule. Sphinx finds no object of
-that name; this resolves such a reference to the object documented in the submodule whose
-``__all__`` lists the name. Any other missing reference is left to Sphinx, so ``-n`` still
-reports it.
+The API pages document every object once, in the module that defines it
+(``ssclib.control.drf.mfdrf``, ...), while each subpackage re-exports the public names of its
+modules and docstrings may refer to them by the subpackage's name (``ssclib.control.mfdrf``), or
+by a bare name from another module of the same subpackage. Sphinx finds no object of that name;
+this resolves such a reference to the object documented in the module whose ``__all__`` lists
+the name. Any other missing reference is left to Sphinx, so ``-n`` still reports it.
 """
 
 from __future__ import annotations
@@ -15,8 +14,9 @@ import functools
 import importlib
 import pkgutil
 
-#: Packages that re-export the ``__all__`` of their submodules, which the API page documents.
-PACKAGES = ("ssclib.designs",)
+#: Packages that re-export the ``__all__`` of their submodules, which the API pages document.
+PACKAGES = ("ssclib.core", "ssclib.model", "ssclib.optim", "ssclib.control", "ssclib.calibration",
+            "ssclib.digital", "ssclib.experiment", "ssclib.study", "ssclib.cli")
 
 
 @functools.cache

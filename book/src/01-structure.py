@@ -23,7 +23,11 @@ import pandas as pd
 import ssclib
 from ssclib.notebook import glue, mode_numbers_text
 
-from ssclib import lab, paper, plots, tables
+from ssclib import calibration, plots
+from ssclib.model import lab, paper
+from ssclib.study import Study
+
+study = Study()
 
 pd.set_option("display.precision", 4)
 print(f"ssclib {ssclib.__version__}")
@@ -74,8 +78,8 @@ plt.show()
 # an effective mass on an effective spring attached to the beam at the clamp. The clamp adds a
 # lumped mass and rotary inertia there, and the coils (grid points 5, 7, 9) and the cable clamps
 # (1, 9) add lumped masses. That makes $n = 2 \times 9 + 1 = 19$ degrees of freedom. The
-# functions are {func}`ssclib.fe.beam_element`, {func}`ssclib.fe.string_element` and the
-# {class}`ssclib.fe.Assembler`; a quick check that the beam element reproduces the
+# functions are {func}`ssclib.core.elements.beam_element`, {func}`ssclib.core.elements.string_element` and the
+# {class}`ssclib.core.assembly.Assembler`; a quick check that the beam element reproduces the
 # pinned-pinned beam under tension, $\omega_k^2 = (k\pi/L)^4 EI/\rho A + (k\pi/L)^2 N/\rho A$:
 
 # %%
@@ -102,9 +106,9 @@ print("exact (rad/s):", np.round(exact, 2))
 # The quantities the paper does not give are the cable tensions and lengths, the lumped masses,
 # where the crosspiece is clamped, the crosspiece's effective spring and mass, the clamp's rotary
 # inertia, and the beam's Young's modulus (the paper says "steel" only). They are collected in
-# {class}`ssclib.lab.LabParameters` and bounded by physics: handbook ranges for the modulus,
+# {class}`ssclib.model.lab.LabParameters` and bounded by physics: handbook ranges for the modulus,
 # cantilever theory for the crosspiece arms with magnets of plausible weight, lumped masses from
-# a few grams up (every bound is in the table below, from {data}`ssclib.lab.PARAMETER_BOUNDS`).
+# a few grams up (every bound is in the table below, from {data}`ssclib.calibration.fit.PARAMETER_BOUNDS`).
 #
 # Frequencies alone cannot fix the scale of the masses: multiply every mass and stiffness by the
 # same factor and they do not change. The published rate-feedback gains can. Under $u = -D\dot q$
@@ -123,22 +127,22 @@ print("exact (rad/s):", np.round(exact, 2))
 # %%
 import inspect
 
-glue("n_starts", inspect.signature(lab.fit_lab_parameters).parameters["n_starts"].default, display=False)
+glue("n_starts", inspect.signature(calibration.fit_lab_parameters).parameters["n_starts"].default, display=False)
 glue("n_params", len(lab.LabParameters.names()), display=False)
-pd.Series(lab.FIT_WEIGHTS, name="weight")
+pd.Series(calibration.FIT_WEIGHTS, name="weight")
 
 # %% [markdown]
-# {func}`ssclib.lab.fit_lab_parameters` runs nonlinear least squares in the logarithms of the
+# {func}`ssclib.calibration.fit.fit_lab_parameters` runs nonlinear least squares in the logarithms of the
 # parameters from {glue:text}`n_starts` quasi-random starts (a seeded Sobol sequence) and keeps
 # the best; it takes about a minute, and its result is stored in the package (`ssclib/data/lab_parameters.json`) so
-# that {func}`ssclib.lab.lab_structure` is instant and deterministic. The test suite re-runs the whole
+# that {func}`ssclib.model.lab.lab_structure` is instant and deterministic. The test suite re-runs the whole
 # multistart and checks that it reproduces the stored parameters. Here we refine from the stored
 # point only, which shows that it is a converged minimum:
 
 # %%
 # NBVAL_CHECK_OUTPUT
 stored = lab.lab_parameters()
-refit = lab.fit_lab_parameters(n_starts=0, x0=stored)
+refit = calibration.fit_lab_parameters(n_starts=0, x0=stored)
 change = np.abs(refit.parameters.to_vector() / stored.to_vector() - 1).max()
 print(f"fit cost {refit.cost:.5f}; every parameter moves by less than 0.1 % on refinement: {change < 1e-3}")
 
@@ -148,7 +152,7 @@ print(f"fit cost {refit.cost:.5f}; every parameter moves by less than 0.1 % on r
 
 # %%
 # NBVAL_CHECK_OUTPUT
-bounds = lab.bounds_report(stored)
+bounds = calibration.bounds_report(stored)
 shown = bounds.copy()
 for c in ("lower", "value", "upper"):
     shown[c] = shown[c].map(lambda v: f"{v:.4g}")
@@ -178,7 +182,7 @@ print("parameters on a bound:", ", ".join(bounds.loc[bounds.at_bound != "", "par
 
 # %%
 # NBVAL_CHECK_OUTPUT
-report = lab.fit_report(stored)
+report = calibration.fit_report(stored)
 report.groupby("group")["error %"].agg(lambda e: np.abs(e).max()).rename("largest |error| %").round(2)
 
 # %%
@@ -193,8 +197,8 @@ report.round(4)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-glue("sens_step", 100 * inspect.signature(lab.fit_sensitivity).parameters["rel_step"].default, display=False)
-sens = lab.fit_sensitivity(stored).sort_values("jacobian norm", ascending=False)
+glue("sens_step", 100 * inspect.signature(calibration.fit_sensitivity).parameters["rel_step"].default, display=False)
+sens = calibration.fit_sensitivity(stored).sort_values("jacobian norm", ascending=False)
 with pd.option_context("display.float_format", "{:.3g}".format):
     display(sens)
 
@@ -206,7 +210,7 @@ with pd.option_context("display.float_format", "{:.3g}".format):
 
 # %%
 # NBVAL_CHECK_OUTPUT
-freq = tables.frequencies()
+freq = study.tables.frequencies()
 freq.round(2)
 
 # %%
@@ -243,7 +247,7 @@ plt.show()
 # The paper includes the measured open-loop damping of the first six modes only, "because
 # actual damping ratios could not be determined" for the higher ones, which are left undamped;
 # for the performance indices of Table 3 it adds $\zeta = 0.001$ to the higher modes. Both
-# variants come from {func}`ssclib.lab.lab_damping_ratios`, and the damping matrix is built
+# variants come from {func}`ssclib.model.lab.lab_damping_ratios`, and the damping matrix is built
 # mode by mode, $c = m\Phi\,\mathrm{diag}(2\zeta_i\omega_i)\,\Phi^T m$, so that it does not
 # couple the undamped modes (the assumption under Eq. 1).
 
@@ -270,14 +274,14 @@ zeta.iloc[:8].round(5)
 # $$
 #
 # By construction the reduced model has exactly the six frequencies, damping ratios and mode
-# shapes (at the retained DOF) of the full model. {func}`ssclib.structure.reduce_model` builds it, and the
+# shapes (at the retained DOF) of the full model. {func}`ssclib.core.reduction.reduce_model` builds it, and the
 # check is direct:
 
 # %%
 # NBVAL_CHECK_OUTPUT
 sd = lab.damped_lab_structure()
 red = ssclib.reduce_model(sd, lab.REDUCED_DOF, lab.lab_damping_ratios()[:6])
-A_R, _ = ssclib.first_order(red.MinvC, red.MinvK, red.MinvU(lab.PAIRS))
+A_R, _ = ssclib.core.first_order(red.MinvC, red.MinvK, red.MinvU(lab.PAIRS))
 lam = np.linalg.eigvals(A_R)
 lam = lam[lam.imag > 0][np.argsort(lam[lam.imag > 0].imag)]
 full = sd.modes()

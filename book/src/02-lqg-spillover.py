@@ -20,23 +20,27 @@ import pandas as pd
 from ssclib.notebook import glue, mode_numbers_text, side_by_side
 
 import ssclib
-from ssclib import designs, paper, plots
-from ssclib.lab import lab_damping_ratios
-from ssclib.lq import kalman_alpha_shift
-from ssclib.performance import UnstableLoopError
-from ssclib.plant import TIME_UNIT_CS
+from ssclib import plots
+from ssclib.control.lq import kalman_alpha_shift
+from ssclib.control.performance import UnstableLoopError
+from ssclib.core import TIME_UNIT_CS
+from ssclib.model import paper
+from ssclib.model.lab import lab_damping_ratios
+from ssclib.study import Study
+
+study = Study()
 
 pd.set_option("display.precision", 4)
 
 
-# the Kalman filter settings chosen for this chapter (ssclib.designs)
-glue("alpha_cs", float(designs.KALMAN_ALPHA), display=False)
-glue("alpha_s", float(designs.KALMAN_ALPHA / TIME_UNIT_CS), display=False)
-glue("two_alpha_s", float(2 * designs.KALMAN_ALPHA / TIME_UNIT_CS), display=False)
-glue("kalman_w", float(designs.KALMAN_W), display=False)
-glue("kalman_v", float(designs.KALMAN_V), display=False)
-print(f"ssclib {ssclib.__version__}; Kalman alpha {designs.KALMAN_ALPHA} per cs, "
-      f"W = {designs.KALMAN_W:g} I, V = {designs.KALMAN_V:g} I")
+# the Kalman filter settings chosen for this chapter (`study.scenario`)
+glue("alpha_cs", float(study.scenario.kalman_alpha), display=False)
+glue("alpha_s", float(study.scenario.kalman_alpha / TIME_UNIT_CS), display=False)
+glue("two_alpha_s", float(2 * study.scenario.kalman_alpha / TIME_UNIT_CS), display=False)
+glue("kalman_w", float(study.scenario.kalman_w), display=False)
+glue("kalman_v", float(study.scenario.kalman_v), display=False)
+print(f"ssclib {ssclib.__version__}; Kalman alpha {study.scenario.kalman_alpha} per cs, "
+      f"W = {study.scenario.kalman_w:g} I, V = {study.scenario.kalman_v:g} I")
 
 
 # %% [markdown]
@@ -55,7 +59,7 @@ print(f"ssclib {ssclib.__version__}; Kalman alpha {designs.KALMAN_ALPHA} per cs,
 #
 # The paper's LQ designs use the time unit $10^{-2}$ s ("cs") so that velocities and
 # displacements are of the same size. The conversion is explicit
-# ({meth}`ssclib.plant.Plant.in_time_unit`): with $t' = t/t_u$ the velocities become
+# ({meth}`ssclib.core.statespace.Plant.in_time_unit`): with $t' = t/t_u$ the velocities become
 # $t_u\dot q$, so $A' = t_u S A S^{-1}$ and $B' = t_u S B$ with $S = \mathrm{diag}(t_u I, I)$;
 # forces stay in lb and displacements in inches; eigenvalues scale as $\lambda' = t_u \lambda$.
 # The weights $Q = I$, $R = 0.22\,I$ and the performance indices are in cs, every root in this
@@ -63,9 +67,9 @@ print(f"ssclib {ssclib.__version__}; Kalman alpha {designs.KALMAN_ALPHA} per cs,
 
 # %%
 # NBVAL_CHECK_OUTPUT
-m0 = designs.lab_models(0.0)
+m0 = study.models(0.0)
 p_s = m0.full.in_time_unit(1.0)  # the same plant with the second as time unit
-root_cs = designs.lq_open_loop().roots[0]
+root_cs = study.lq.open_loop().roots[0]
 print(f"design time unit: {TIME_UNIT_CS} s")
 print(f"mode 1 open-loop root: {root_cs:.5f} 1/cs = {m0.full.per_second(root_cs):.3f} 1/s")
 print(f"largest |lambda|: {np.abs(np.linalg.eigvals(p_s.A)).max():.1f} 1/s = "
@@ -81,16 +85,16 @@ glue("n_ctrl", int(m0.reduced_plant.n_states), display=False)
 # optimum from $x_0$ is $J_{\min} = x_0^T S x_0$ (Eq. 10) with $S$ the solution of the
 # algebraic Riccati equation and $F = R^{-1}B^TS$ (Eq. 13). The paper uses $Q = I$ and
 # $R = 0.22\,I$, "selected to just achieve 3% damping in the first six vibration modes".
-# `ssclib.designs.lq_control_weight_rule` applies that rule to our model: the largest
+# `study.lq.control_weight_rule` applies that rule to our model: the largest
 # $r$ in $R = rI$ for which the least damped of modes 1-6 has $\zeta = 0.03$.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-rule = designs.lq_control_weight_rule("identity")
-print(f"r by the 3 % rule: {rule.r:.4f} (paper: {designs.LQ_R:g})")
+rule = study.lq.control_weight_rule("identity")
+print(f"r by the 3 % rule: {rule.r:.4f} (paper: {study.scenario.lq_r:g})")
 print("damping of modes 1-6 at that r:", np.round(rule.zeta, 4))
 glue("r_rule", float(rule.r), display=False)
-glue("r_rule_pct", float(100 * (1 - rule.r / designs.LQ_R)), display=False)
+glue("r_rule_pct", float(100 * (1 - rule.r / study.scenario.lq_r)), display=False)
 glue("r_rule_mode", int(np.argmin(rule.zeta) + 1), display=False)
 
 # %% [markdown]
@@ -117,24 +121,24 @@ print(f"paper's Table 4 filter real parts: {pflt.min():.2f} (mode {pflt.idxmin()
 # The observer $\dot{\hat x} = A\hat x + Bu + K(y - C\hat x)$ (Eq. 11) uses the three velocity
 # sensors colocated with the actuators. Its gain is a Kalman filter with an "alpha shift": the
 # filter Riccati equation is solved for $A + \alpha I$, so that every pole of $A - KC$ lies left
-# of $-\alpha$ ({func}`ssclib.lq.kalman_alpha_shift`). The paper chose alpha and the noise
+# of $-\alpha$ ({func}`ssclib.control.lq.kalman_alpha_shift`). The paper chose alpha and the noise
 # "to make the real parts of the filter poles about three times larger than the real parts of
 # the regulator poles", found that alpha dominated, and printed filter real parts between
 # {glue:text}`pflt_lo:.2f` and {glue:text}`pflt_hi:.2f` 1/s (Table 4). **Choice made here:**
 # $\alpha$ = {glue:text}`alpha_cs:g` per cs, that is {glue:text}`alpha_s:.0f` 1/s, with process
 # noise $W$ = {glue:text}`kalman_w:g` $I$ on every state and measurement noise
 # $V$ = {glue:text}`kalman_v:g` $I$ (constants `KALMAN_ALPHA`, `KALMAN_W`, `KALMAN_V` of
-# {mod}`ssclib.designs`). With so little noise the shifted filter mirrors the lightly damped
+# {mod}`ssclib.study`). With so little noise the shifted filter mirrors the lightly damped
 # poles of $A$ about the line $\mathrm{Re}\,s = -\alpha$, which puts the filter
 # poles at about $-2\alpha$ = -{glue:text}`two_alpha_s:.0f` 1/s. The same alpha and noise are used
 # for every filter of the chapter (full model, reduced model with three and with five sensors).
 
 # %%
 # NBVAL_CHECK_OUTPUT
-flt = designs.lq_filter_tracking().roots / TIME_UNIT_CS
-reg = designs.lq_regulator_tracking().roots / TIME_UNIT_CS
-ratio = designs.filter_regulator_ratio()
-print(f"alpha = {designs.KALMAN_ALPHA} per cs = {designs.KALMAN_ALPHA / TIME_UNIT_CS:.0f} 1/s")
+flt = study.lq.filter_tracking().roots / TIME_UNIT_CS
+reg = study.lq.regulator_tracking().roots / TIME_UNIT_CS
+ratio = study.lq.filter_regulator_ratio()
+print(f"alpha = {study.scenario.kalman_alpha} per cs = {study.scenario.kalman_alpha / TIME_UNIT_CS:.0f} 1/s")
 print(f"filter real parts: {flt.real.min():.2f} to {flt.real.max():.2f} 1/s")
 print(f"fastest regulator root: {reg.real.min():.2f} 1/s (mode {np.argmin(reg.real) + 1})")
 print(f"slowest filter / fastest regulator real part: {ratio:.2f} (paper: about "
@@ -147,11 +151,11 @@ glue("flt_hi", float(flt.real.max()), display=False)
 # NBVAL_CHECK_OUTPUT
 p = m0.full
 noise = {}
-for w in (designs.KALMAN_W / 100, designs.KALMAN_W, designs.KALMAN_W * 100):
-    kf = kalman_alpha_shift(p.A, p.C, w * np.eye(p.n_states), designs.KALMAN_V * np.eye(p.C.shape[0]), designs.KALMAN_ALPHA)
+for w in (study.scenario.kalman_w / 100, study.scenario.kalman_w, study.scenario.kalman_w * 100):
+    kf = kalman_alpha_shift(p, w * np.eye(p.n_states), study.scenario.kalman_v * np.eye(p.C.shape[0]), study.scenario.kalman_alpha)
     noise[w] = rp = p.per_second(kf.poles).real
     print(f"W = {w:.0e} I: filter real parts {rp.min():7.2f} to {rp.max():7.2f} 1/s")
-glue("noise_shift", float(max(abs(rp.max() - noise[designs.KALMAN_W].max()) for rp in noise.values())), display=False)
+glue("noise_shift", float(max(abs(rp.max() - noise[study.scenario.kalman_w].max()) for rp in noise.values())), display=False)
 glue("noise_w_hi", float(max(noise)), display=False)
 glue("noise_lo", float(noise[max(noise)].min()), display=False)
 
@@ -202,7 +206,7 @@ glue("noise_lo", float(noise[max(noise)].min()), display=False)
 # A closed loop has {glue:text}`n_plant` plant roots plus {glue:text}`n_ctrl` controller roots
 # (or {glue:text}`n_plant` filter roots), and the
 # tables speak of "the root of mode $j$". Sorting by frequency fails where roots move and
-# cross. {func}`ssclib.modes.track_modes` assigns roots by eigenvector content instead: for each
+# cross. {func}`ssclib.core.tracking.track_modes` assigns roots by eigenvector content instead: for each
 # closed-loop eigenvector it takes the plant part $(\dot q, q)$, projects it on the open-loop
 # mass-normalized modes ($\eta = \Phi^T m q$), measures the share of each mode in its
 # kinetic-plus-strain energy, weights that share by the fraction of the eigenvector that lies in
@@ -212,8 +216,8 @@ glue("noise_lo", float(noise[max(noise)].min()), display=False)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for d in designs.LQ_DESIGNS:
-    loop = designs.lq_loop(d)
+for d in ssclib.study.LQ_DESIGNS:
+    loop = study.lq.loop(d)
     print(f"{d:13s} states {loop.A_cl.shape[0]:3d}, smallest modal content of an assigned root "
           f"{loop.tracking.min_content:.2f}")
 
@@ -224,7 +228,7 @@ for d in designs.LQ_DESIGNS:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-t2 = designs.lq_table2()
+t2 = study.lq.table2()
 side_by_side(t2[t2.design != "LQR (rule r)"], "design")
 
 # %%
@@ -288,7 +292,7 @@ cmp.round(4)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-t4 = designs.lq_table4()
+t4 = study.lq.table4()
 with pd.option_context("display.float_format", "{:.4g}".format):
     display(t4.pivot(index="mode", columns="column", values="model")[list(dict.fromkeys(t4.column))].round(4) + 0.0)
 
@@ -324,7 +328,7 @@ clear = 0.05  # 1/s: a real part above this counts as "clearly" unstable in the 
 lqg_cols = {"LQG": "LQG RP", "LQG 5-sensor": "LQG 5-sensor RP"}
 rp = {}  # real parts of the reduced LQG roots per mode, 1/s: (design, 'model' or 'paper')
 for d, col in lqg_cols.items():
-    loop = designs.lq_loop(d)
+    loop = study.lq.loop(d)
     rp[d, "model"], rp[d, "paper"] = pd.Series(loop.roots.real, index=pub4.index), pub4[col]
     published = tuple(int(k) for k in pub4.index[pub4[col] > 0])
     print(f"{d:13s} unstable modes: model {loop.unstable_modes}, paper {published}; "
@@ -340,7 +344,7 @@ glue("clearly", mode_numbers_text(clearly), display=False)
 glue("others", float(others), display=False)
 glue("others3", float(rp["LQG", "model"].drop(clearly).max()), display=False)
 glue("small", float(small), display=False)
-glue("unstable", mode_numbers_text(designs.lq_loop("LQG").unstable_modes), display=False)
+glue("unstable", mode_numbers_text(study.lq.loop("LQG").unstable_modes), display=False)
 glue("unstable_paper", mode_numbers_text(paper.value("LQG spillover modes")), display=False)
 
 # %% [markdown]
@@ -370,13 +374,13 @@ glue("unstable_paper", mode_numbers_text(paper.value("LQG spillover modes")), di
 # is unstable.
 
 # %%
-ol = designs.lq_open_loop().roots / TIME_UNIT_CS
+ol = study.lq.open_loop().roots / TIME_UNIT_CS
 fig, ax = plt.subplots(figsize=(8, 5.5))
 plots.plot_s_plane_spillover({
     "open loop": (ol, {"marker": "x", "color": "0.4"}),
-    "LQR (full state)": (designs.lq_loop("LQR").roots, {"marker": "o", "mfc": "none", "color": "tab:blue"}),
-    "reduced LQG, 3 sensors": (designs.lq_loop("LQG").roots, {"marker": "s", "color": "tab:red", "ms": 5}),
-    "reduced LQG, 5 sensors": (designs.lq_loop("LQG 5-sensor").roots, {"marker": "^", "color": "tab:orange", "ms": 5}),
+    "LQR (full state)": (study.lq.loop("LQR").roots, {"marker": "o", "mfc": "none", "color": "tab:blue"}),
+    "reduced LQG, 3 sensors": (study.lq.loop("LQG").roots, {"marker": "s", "color": "tab:red", "ms": 5}),
+    "reduced LQG, 5 sensors": (study.lq.loop("LQG 5-sensor").roots, {"marker": "^", "color": "tab:orange", "ms": 5}),
 }, ax=ax, linthresh=1e-2, title="Roots of the 19 structural modes (paper's zero damping in modes 7-19)")
 ax.axhline(0.5 * (ol.imag[5] + ol.imag[6]), color="0.6", ls=":", lw=1)
 ax.annotate("modelled modes 1-6 below, unmodelled 7-19 above", (-10, 0.5 * (ol.imag[5] + ol.imag[6])),
@@ -390,29 +394,29 @@ plt.show()
 # structure has damping in modes 7-19, the model had none. How much is enough? The controller
 # stays the one designed on the reduced model: its model contains modes 1-6 with their measured
 # damping only, so no damping of the higher modes changes $F_R$ or $K_R$. Only the plant
-# changes. `ssclib.designs.stabilizing_higher_mode_damping` bisects on a uniform damping
+# changes. `study.lq.stabilizing_higher_mode_damping` bisects on a uniform damping
 # ratio of modes 7-19 for the largest real part of all eigenvalues of $A_E$:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-z3 = designs.stabilizing_higher_mode_damping("LQG")
-z5 = designs.stabilizing_higher_mode_damping("LQG 5-sensor")
+z3 = study.lq.stabilizing_higher_mode_damping("LQG")
+z5 = study.lq.stabilizing_higher_mode_damping("LQG 5-sensor")
 print(f"smallest higher-mode damping that stabilizes the 3-sensor LQG: {z3:.5f}")
 print(f"                                   and the 5-sensor LQG: {z5:.5f}")
-print(f"the paper's Table 3 value: {designs.HIGHER_MODE_DAMPING_TABLE3}")
+print(f"the paper's Table 3 value: {study.scenario.higher_mode_damping_table3}")
 glue("z3", float(z3), display=False)
 glue("z5", float(z5), display=False)
-zeta_meas = lab_damping_ratios()[:designs.N_MODELLED]
+zeta_meas = lab_damping_ratios()[:study.scenario.n_modelled]
 print(f"measured damping of modes 1-6: {zeta_meas.min():.4f} (mode {zeta_meas.argmin() + 1}) to {zeta_meas.max():.4f}")
 glue("zmeas_lo", float(zeta_meas.min()), display=False)
 glue("zmeas_lo_mode", int(zeta_meas.argmin() + 1), display=False)
 glue("zmeas_hi", float(zeta_meas.max()), display=False)
 glue("n_above", int((zeta_meas > z3).sum()), display=False)
 # the most unstable mode of the 3-sensor LQG, and what the paper's 0.001 does to it
-z_t3 = designs.HIGHER_MODE_DAMPING_TABLE3
+z_t3 = study.scenario.higher_mode_damping_table3
 k = int(rp["LQG", "model"].idxmax())
 omega_k = m0.modes.omega[k - 1]
-rp_k = designs.lq_loop("LQG", z_t3).roots.real[k - 1]
+rp_k = study.lq.loop("LQG", z_t3).roots.real[k - 1]
 print(f"mode {k}: real part {rp['LQG', 'model'][k]:.3f} 1/s (paper {pub4.loc[k, 'LQG RP']:.2f}); "
       f"omega = {omega_k:.1f} rad/s; with zeta = {z_t3:g}: {rp_k:.3f} 1/s")
 glue("k_worst", k, display=False)
@@ -443,18 +447,18 @@ glue("rp_k_t3", float(rp_k), display=False)
 # Indices from the first six mode shapes, each with a maximum deflection of 1 in.
 # ($x_0^T = [0, \phi_i^T]$), with $Q = I$, $R = 0.22\,I$ in cs: Eq. (10) for the LQR, Eqs.
 # (22)-(24) for the reduced LQG. The index of an unstable loop is infinite;
-# {func}`ssclib.performance.quadratic_index` checks stability first and raises
-# {class}`ssclib.performance.UnstableLoopError` instead of returning the meaningless number a
+# {func}`ssclib.control.performance.quadratic_index` checks stability first and raises
+# {class}`ssclib.control.performance.UnstableLoopError` instead of returning the meaningless number a
 # Lyapunov solver produces. With the paper's zero damping in modes 7-19:
 
 # %%
 # NBVAL_CHECK_OUTPUT
 try:
-    designs.lq_index("LQG", 0.0)
+    study.lq.index("LQG", 0.0)
 except UnstableLoopError as exc:
     print(str(exc)[:160] + " ...")
-z_lqg3 = designs.table3_lqg_damping()
-J5s = [designs.lq_index("LQG 5-sensor", z) for z in (z_t3, z_lqg3)]
+z_lqg3 = study.lq.table3_lqg_damping()
+J5s = [study.lq.index("LQG 5-sensor", z) for z in (z_t3, z_lqg3)]
 print(f"Table 3 extra LQG: higher-mode damping {z_lqg3:g}; the 5-sensor LQG indices change by "
       f"{100 * np.abs(J5s[1] / J5s[0] - 1).max():.3f} % between {z_t3:g} and {z_lqg3:g}")
 glue("z_lqg3", float(z_lqg3), display=False)
@@ -466,14 +470,14 @@ glue("j_change", float(100 * np.abs(J5s[1] / J5s[0] - 1).max()), display=False)
 # entries are empty, and an extra design `LQG (higher modes ...)` with damping
 # {glue:text}`z_lqg3:g` in modes 7-19 (the smallest multiple of the paper's 0.001 that
 # stabilizes our loop,
-# {func}`ssclib.designs.table3_lqg_damping`) takes its place; it is not the paper's variant, so
+# {meth}`ssclib.study.lq.LQDesigns.table3_lqg_damping`) takes its place; it is not the paper's variant, so
 # its `paper` column is blank. Once a loop is stable, the indices hardly depend on the
 # higher-mode damping (mode-shape initial conditions barely excite modes 7-19): those of the
 # five-sensor LQG change by {glue:text}`j_change:.1g` % between the two dampings.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-t3 = designs.lq_table3()
+t3 = study.lq.table3()
 show3 = t3.copy()
 show3.loc[show3.design.str.startswith("LQG (higher"), "paper"] = t3.loc[t3.design == "LQG", "paper"].to_numpy()
 side_by_side(show3[show3.design != "LQG"], "design", 1)
@@ -536,7 +540,7 @@ glue("obs_p_hi", float(obs_p.loc[2:6].max()), display=False)
 # ## The energy-based weight: Table 5
 #
 # The paper repeats the comparison with $Q = \begin{bmatrix}0 & 0\\ 0 & k\end{bmatrix}$
-# (Eq. 36), for which $x^TQx$ is twice the strain energy ({func}`ssclib.performance.strain_energy_weight`).
+# (Eq. 36), for which $x^TQx$ is twice the strain energy ({func}`ssclib.control.performance.strain_energy_weight`).
 # The reduced-model design needs a reduced stiffness. Eq. (7) gives only $m_R^{-1}k_R$; with
 # mass-normalized modes the reduced mass is $m_R = \Phi_R^{-T}\Phi_R^{-1}$ (so that
 # $\Phi_R^Tm_R\Phi_R = I$), hence
@@ -545,7 +549,7 @@ glue("obs_p_hi", float(obs_p.loc[2:6].max()), display=False)
 # k_R = \Phi_R^{-T}\,\mathrm{diag}(\omega_i^2)\,\Phi_R^{-1}, \qquad \Phi_R^T k_R \Phi_R = \mathrm{diag}(\omega_i^2)
 # $$
 #
-# (`ssclib.designs.reduced_stiffness`): the reduced model stores the strain energy of the
+# (`ssclib.core.reduced_stiffness`): the reduced model stores the strain energy of the
 # six modes exactly. The index of every column is evaluated with the full $k$.
 #
 # The paper does not say which control weight it used with this $Q$. Two readings: the same
@@ -554,23 +558,23 @@ glue("obs_p_hi", float(obs_p.loc[2:6].max()), display=False)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-r_e = designs.lq_control_weight_rule("energy")
+r_e = study.lq.control_weight_rule("energy")
 print(f"r by the 3 % rule with the energy weight: {r_e.r:.3f}")
 t5_pub = paper.table(5, wide=True)
 rows = {}
-for label, r in ((f"R = {designs.LQ_R:g} I", None), (f"R = {r_e.r:.3f} I (rule)", "rule")):
-    for z in (0.0, designs.HIGHER_MODE_DAMPING_TABLE3):
-        J = designs.lq_index("LQR", z, "energy", r)
+for label, r in ((f"R = {study.scenario.lq_r:g} I", None), (f"R = {r_e.r:.3f} I (rule)", "rule")):
+    for z in (0.0, study.scenario.higher_mode_damping_table3):
+        J = study.lq.index("LQR", z, "energy", r)
         rows[(label, z)] = 100 * (J / t5_pub["LQR"].to_numpy() - 1)
 err5 = pd.DataFrame(rows, index=pd.RangeIndex(1, 7, name="mode"))
 print("LQR index, error % against Table 5:")
 print(err5.round(1).to_string())
 glue("r_energy", float(r_e.r), display=False)
 glue("r_energy_mode", int(np.argmin(r_e.zeta) + 1), display=False)
-ratio022 = 1 + err5[f"R = {designs.LQ_R:g} I"] / 100  # model / paper, LQR, R = 0.22 I
+ratio022 = 1 + err5[f"R = {study.scenario.lq_r:g} I"] / 100  # model / paper, LQR, R = 0.22 I
 glue("ratio022_lo", float(ratio022.min().min()), display=False)
 glue("ratio022_hi", float(ratio022.max().max()), display=False)
-dz = (err5.xs(0.0, axis=1, level=1) - err5.xs(designs.HIGHER_MODE_DAMPING_TABLE3, axis=1, level=1)).abs()
+dz = (err5.xs(0.0, axis=1, level=1) - err5.xs(study.scenario.higher_mode_damping_table3, axis=1, level=1)).abs()
 glue("dz5", float(dz.max().max()), display=False)
 
 # %% [markdown]
@@ -584,7 +588,7 @@ glue("dz5", float(dz.max().max()), display=False)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-t5 = designs.lq_table5()
+t5 = study.lq.table5()
 side_by_side(t5[t5.design.isin(["LQR", "LQG full model", "LQG"])], "design", 1)
 
 # %%
@@ -606,10 +610,10 @@ glue("det_p_lo", float(100 * (det_p.loc[3:5].min() - 1)), display=False)
 glue("det_p_hi", float(100 * (det_p.loc[3:5].max() - 1)), display=False)
 glue("det_p_6", float(det_p[6]), display=False)
 glue("red_full", float(100 * (J5["LQG"] / J5["LQG full model"] - 1).abs().max()), display=False)
-u022 = {z: designs.lq_loop("LQG", z, "energy").unstable_modes for z in (0.0, designs.TABLE5_HIGHER_MODES)}
-print(f"R = {designs.LQ_R:g} I reading, reduced LQG unstable modes by higher-mode damping:", u022)
+u022 = {z: study.lq.loop("LQG", z, "energy").unstable_modes for z in (0.0, study.scenario.table5_higher_modes)}
+print(f"R = {study.scenario.lq_r:g} I reading, reduced LQG unstable modes by higher-mode damping:", u022)
 glue("u022_0", mode_numbers_text(u022[0.0]), display=False)
-glue("u022_t5", mode_numbers_text(u022[designs.TABLE5_HIGHER_MODES]), display=False)
+glue("u022_t5", mode_numbers_text(u022[study.scenario.table5_higher_modes]), display=False)
 
 # %% [markdown]
 # Two of the paper's three statements about Table 5 are reproduced. The LQR column agrees with
@@ -635,9 +639,9 @@ glue("u022_t5", mode_numbers_text(u022[designs.TABLE5_HIGHER_MODES]), display=Fa
 # The reduced design leaves two more choices open: the reduced stiffness in $Q_R$ and the
 # control weight. Besides the modal $k_R$ above, $Q_R$ can use the partition $k_{rr}$ of $k$ at
 # the six retained DOF, or its Guyan condensation $k_{rr} - k_{ro}k_{oo}^{-1}k_{or}$
-# ({func}`ssclib.designs.retained_stiffness`), or stay $Q_R = I$; each with $R = 0.22\,I$ or the
+# ({func}`ssclib.core.reduction.retained_stiffness`), or stay $Q_R = I$; each with $R = 0.22\,I$ or the
 # rule's $r$ (the same $R$ in the LQR, the reduced design and the indices).
-# {func}`ssclib.designs.lq_table5_readings` evaluates these {glue:text}`t5r_n` readings with the
+# {meth}`ssclib.study.lq_table5.LQTable5.table5_readings` evaluates these {glue:text}`t5r_n` readings with the
 # filter as designed and damping {glue:text}`t5r_z:g` in modes 7-19. Its spillover column is the
 # largest real part of the roots of modes 7-19, divided by that of the $Q = I$ design of
 # Tables 2-4 ({glue:text}`t5r_ref:.3f` 1/s: mode {glue:text}`t5r_ref_modes` is unstable with this
@@ -645,7 +649,7 @@ glue("u022_t5", mode_numbers_text(u022[designs.TABLE5_HIGHER_MODES]), display=Fa
 
 # %%
 # NBVAL_CHECK_OUTPUT
-readings = designs.lq_table5_readings()
+readings = study.lq.table5_readings()
 print(f"paper, mode 6: LQR {t5_pub.loc[6, 'LQR']:.0f}, LQG {t5_pub.loc[6, 'LQG']:.0f} "
       f"({t5_pub.loc[6, 'LQG'] / t5_pub.loc[6, 'LQR']:.2f} times)")
 stable_r = readings[readings.note == ""]
@@ -653,9 +657,9 @@ best_r = stable_r.loc[stable_r["LQG/LQR mode 6"].idxmax()]
 larger = readings[readings["spillover / Q = I"] > 1 + 1e-9]  # more spillover than Q = I
 assert (larger.note != "").all(), "the prose below says these readings are all unstable"
 glue("t5r_n", len(readings), display=False)
-glue("t5r_z", float(designs.TABLE5_HIGHER_MODES), display=False)
-ref_loop = designs.lq_loop("LQG", designs.TABLE5_HIGHER_MODES)
-glue("t5r_ref", float(ref_loop.roots.real[designs.N_MODELLED:].max()), display=False)
+glue("t5r_z", float(study.scenario.table5_higher_modes), display=False)
+ref_loop = study.lq.loop("LQG", study.scenario.table5_higher_modes)
+glue("t5r_ref", float(ref_loop.roots.real[study.scenario.n_modelled:].max()), display=False)
 glue("t5r_ref_modes", mode_numbers_text(ref_loop.unstable_modes), display=False)
 glue("t5r_n_stable", len(stable_r), display=False)
 glue("t5r_best", float(best_r["LQG/LQR mode 6"]), display=False)
@@ -686,12 +690,12 @@ readings.set_index(["Q_R", "R"]).round(3)
 # {glue:text}`t5r_z:g` in modes 7-19 as in the readings above, and for stability margins
 # (largest real part of modes 7-19 equal to minus the margin) from {glue:text}`t5m_mhi:.0e` down
 # to {glue:text}`t5m_mlo:.0e` 1/s,
-# {func}`ssclib.designs.lq_table5_margin_sweep` finds the $r$, the LQR column's error against
+# {meth}`ssclib.study.lq_table5.LQTable5.table5_margin_sweep` finds the $r$, the LQR column's error against
 # the paper, and the reduced-LQG to LQR ratio per initial condition:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-sweep = designs.lq_table5_margin_sweep()
+sweep = study.lq.table5_margin_sweep()
 ratio_cols = [f"LQG/LQR mode {i + 1}" for i in range(6)]
 big6 = sweep[sweep["LQG/LQR mode 6"] >= 3.0]
 glue("t5m_rb", sweep.attrs["r_boundary"], display=False)

@@ -23,13 +23,19 @@ import pandas as pd
 from ssclib.notebook import glue, mode_numbers_text, side_by_side
 
 import ssclib
-from ssclib import designs, drf, paper, plots
-from ssclib.plant import TIME_UNIT_CS
+from ssclib import control, plots
+from ssclib.control import DRFOptions
+from ssclib.control.performance import rate_feedback_index
+from ssclib.core import TIME_UNIT_CS
+from ssclib.model import paper
+from ssclib.study import Study
+
+study = Study()
 
 pd.set_option("display.precision", 4)
 pd.set_option("display.width", 160)
-models = designs.lab_models(0.0)
-GRID = [int(p[1:]) for p in designs.PAIRS]
+models = study.models(0.0)
+GRID = [int(p[1:]) for p in ssclib.model.lab.PAIRS]
 ENTRIES = [f"d{GRID[i]}{GRID[j]}" for i, j in zip(*np.triu_indices(3))]
 
 
@@ -60,7 +66,7 @@ print(f"ssclib {ssclib.__version__}")
 # $E = \tfrac12\dot q^Tm\dot q + \tfrac12 q^Tkq$ changes as
 # $\dot E = -\dot q^Tc\,\dot q - \dot q^TUDU^T\dot q \le 0$ whenever $D$ is positive definite:
 # every mode that moves at a pair is damped, none can be destabilized, however many modes the
-# design model leaves out. {func}`ssclib.drf.closed_loop_matrix` builds $\tilde A$;
+# design model leaves out. {func}`ssclib.control.ratefb.closed_loop_matrix` builds $\tilde A$;
 # `tests/test_drf.py` checks the guarantee as a property on random structures and random
 # positive definite gains, and shows it failing for an indefinite gain. $D$ is in lb-s/in.
 # (the unit of Table 1) throughout; the plant's time unit is converted explicitly.
@@ -81,7 +87,7 @@ print(f"ssclib {ssclib.__version__}")
 # $$
 #
 # with $n_m = 6$, $\zeta_L = 0.03$. As in the paper, $|x|$ is replaced near zero by a quartic
-# with continuous second derivative ({func}`ssclib.drf.smooth_abs`). The damping $\zeta_j$ of
+# with continuous second derivative ({func}`ssclib.control.ratefb.smooth_abs`). The damping $\zeta_j$ of
 # mode $j$ is that of the closed-loop root assigned to open-loop mode $j$ by eigenvector
 # content, not by sorting, and its gradient is exact: $d\lambda = v^H\,d\tilde A\,w/(v^Hw)$, with
 # $w$ and $v$ the right and left eigenvectors.
@@ -105,7 +111,7 @@ print(f"ssclib {ssclib.__version__}")
 # $$
 #
 # Its gradient with respect to $D$ costs one more Lyapunov solve per initial condition
-# (Levine-Athans; {func}`ssclib.performance.rate_feedback_index_and_gradient`).
+# (Levine-Athans; {func}`ssclib.control.performance.rate_feedback_index_and_gradient`).
 #
 # ### LQDRF: the LQ index over mode-shape initial conditions (Eqs. 33-35)
 #
@@ -141,7 +147,7 @@ print(f"ssclib {ssclib.__version__}")
 #
 # The paper solved Eqs. (28) and (34) with NEWSUMT-A, a sequence of unconstrained
 # minimizations of an extended interior penalty function by Newton's method. We use two
-# methods, both with exact gradients ({func}`ssclib.drf.mfdrf`, {func}`ssclib.drf.lqdrf`):
+# methods, both with exact gradients ({func}`ssclib.control.drf.mfdrf`, {func}`ssclib.control.drf.lqdrf`):
 #
 # * **SLSQP** (sequential quadratic programming, scipy) from several deterministic starts,
 #   polished to a tight tolerance: it finds the exact optimum, a point where the KKT
@@ -151,7 +157,7 @@ print(f"ssclib {ssclib.__version__}")
 #   quasi-Newton method whose first matrix is the Gauss-Newton part of the barrier Hessian,
 #   for $r = r_0, 0.1\,r_0, 0.01\,r_0, \dots$, each cycle started from the previous minimizer,
 #   every iterate strictly feasible. Settings, fixed before any comparison with the paper
-#   ({class}`ssclib.drf.SUMTOptions` defaults): $r_0 = 0.1/m$ for $m$ constraints (the
+#   ({class}`ssclib.optim.sumt.SUMTOptions` defaults): $r_0 = 0.1/m$ for $m$ constraints (the
 #   barrier's bound $m\,r$ on the distance from the optimum starts at 10 % of the objective),
 #   reduction factor 0.1, and the SUMT stopping rule: stop when $\beta$ changes by at most
 #   $10^{-3}$ relative between two cycles. NEWSUMT-A's own penalty function, the quadratic
@@ -167,17 +173,17 @@ print(f"ssclib {ssclib.__version__}")
 
 # %%
 # NBVAL_CHECK_OUTPUT
-print(f"pairs (grid points): {GRID}; zeta_L = {designs.DRF_ZETA_L}; constrained modes 1-{len(designs.DRF_MODES)}")
-print(f"LQDRF: n_f = {designs.LQDRF_N_F}, Q = I, R = {designs.LQ_R} I (cs), q in {designs.LQDRF_Q_BOUNDS}")
-o = designs.LQDRF_SUMT
-n_con = len(designs.DRF_MODES) + 1 + designs.LQDRF_N_F
+print(f"pairs (grid points): {GRID}; zeta_L = {study.scenario.zeta_l}; constrained modes 1-{len(study.drf.modes)}")
+print(f"LQDRF: n_f = {study.scenario.lqdrf_n_f}, Q = I, R = {study.scenario.lq_r} I (cs), q in {(study.scenario.lqdrf_q_lower, study.scenario.lqdrf_q_upper)}")
+o = study.scenario.lqdrf_sumt
+n_con = len(study.drf.modes) + 1 + study.scenario.lqdrf_n_f
 print(f"interior penalty: r0 = 0.1/{n_con} = {o.schedule(n_con)[0]:.3g}, factor {o.factor}, "
       f"stop at relative change of beta <= {o.tol:g}")
 
 # %% [markdown]
 # ## MFDRF
 #
-# The starts are the first-order diagonal estimate ({func}`ssclib.drf.diagonal_gain_estimate`),
+# The starts are the first-order diagonal estimate ({func}`ssclib.control.drfproblem.diagonal_gain_estimate`),
 # the same with off-diagonal couplings of all eight sign patterns, then seeded random
 # perturbations; every start is screened, the best are polished. The problem has two local
 # optima, a nearly diagonal one and a slightly better one with a coupling between grid points
@@ -185,8 +191,8 @@ print(f"interior penalty: r0 = 0.1/{n_con} = {o.schedule(n_con)[0]:.3g}, factor 
 
 # %%
 # NBVAL_CHECK_OUTPUT
-mf = designs.drf_design("MFDRF")
-starts = designs.mfdrf_start_summary()
+mf = study.drf.design("MFDRF")
+starts = study.drf.start_summary()
 found = np.isclose(starts.gamma, starts.gamma.min(), rtol=1e-4)
 optima = []  # group the end points of the starts within the same tolerance as `found`
 for g_ in np.sort(starts.gamma.to_numpy()):
@@ -224,7 +230,7 @@ glue("gamma_paper", float(paper.mfdrf_gamma()), display=False)
 # %%
 # NBVAL_CHECK_OUTPUT
 def evidence(d):
-    zeta = designs.drf_tracking(d.D).zeta[:6]
+    zeta = study.drf.tracking(d.D).zeta[:6]
     print(f"  damping of modes 1-6: {np.round(zeta, 4)} (floor {d.zeta_floor})")
     print(f"  smallest eigenvalue of D: {np.linalg.eigvalsh(d.D).min():.4f} lb-s/in")
     print(f"  active: {', '.join(d.active)}")
@@ -253,12 +259,12 @@ evidence(mf)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-ex = designs.drf_design_variant("LQDRF (exact optimum)")
+ex = study.drf.variant("LQDRF (exact optimum)")
 print("LQDRF (exact optimum, SLSQP):")
 print(f"  beta = {ex.objective:.3f}, q = {ex.q:.0e}")
 print(f"  J_i = {np.round(ex.J, 2)}")
-J_effort = drf.lq_indices_and_gradient(models.full, ex.D, np.eye(models.full.n_states), designs.LQ_R * np.eye(3),
-                                       models.x0, 0.0)[0]
+J_effort = rate_feedback_index(models.full, ex.D, np.eye(models.full.n_states), study.scenario.lq_r * np.eye(3),
+                               models.x0, 0.0)
 glue("q_share", float(1 - J_effort[5] / ex.J[5]), display=False)
 print("  D (lb-s/in) =\n" + np.array2string(ex.D, precision=4, suppress_small=True))
 evidence(ex)
@@ -276,10 +282,10 @@ evidence(ex)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-m0 = designs.lab_models(0.0)
+m0 = study.models(0.0)
 Dpub = paper.table1("LQDRF")
-Jpub = drf.lq_indices_and_gradient(m0.full, Dpub, np.eye(m0.full.n_states), designs.LQ_R * np.eye(3), m0.x0, ex.q)[0]
-zpub = designs.drf_tracking(Dpub).zeta[:6]
+Jpub = rate_feedback_index(m0.full, Dpub, np.eye(m0.full.n_states), study.scenario.lq_r * np.eye(3), m0.x0, ex.q)
+zpub = study.drf.tracking(Dpub).zeta[:6]
 print(f"published LQDRF gain: beta = {Jpub.max():.3f} ({100 * (Jpub.max() / ex.objective - 1):+.2f} % from "
       f"the exact optimum), damping {np.round(zpub, 4)}")
 print(f"largest gain difference from the exact optimum: {np.abs(Dpub - ex.D).max():.4f} lb-s/in")
@@ -303,10 +309,10 @@ glue("pub_ex_dD", float(np.abs(Dpub - ex.D).max()), display=False)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-fine = designs.lqdrf_barrier_path()
+fine = study.drf.barrier_path()
 r = np.array([c.r for c in fine.path])
 G = np.array([upper(c.D) for c in fine.path])
-c = designs.lqdrf_path_closest_to_table1("log")
+c = study.drf.path_closest_to_table1("log")
 dist_c = float(np.abs(c.D - Dpub).max())
 print(f"{len(r)} cycles, r = {r[0]:.1e} to {r[-1]:.1e} (then refined to 0.02 decades near the closest cycle)")
 print(f"closest to Table 1 at r = {c.r:.1e}: beta = {c.beta:.3f} ({100 * (c.beta / ex.objective - 1):+.2f} % "
@@ -346,15 +352,15 @@ plt.show()
 
 # %%
 # NBVAL_CHECK_OUTPUT
-stop = designs.lqdrf_stopping_sensitivity()
+stop = study.drf.stopping_sensitivity()
 show = stop.copy()
 show["r"] = show["r"].map("{:.1e}".format)
 show.round(4)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-lq = designs.drf_design("LQDRF")
-print(f"LQDRF (interior penalty, tol {designs.LQDRF_SUMT.tol:g}): {len(lq.path)} cycles, stopped at r = {lq.info['r']:.1e}")
+lq = study.drf.design("LQDRF")
+print(f"LQDRF (interior penalty, tol {study.scenario.lqdrf_sumt.tol:g}): {len(lq.path)} cycles, stopped at r = {lq.info['r']:.1e}")
 print(f"  beta = {lq.objective:.3f} ({100 * (lq.objective / ex.objective - 1):+.3f} % from the exact optimum), "
       f"q = {lq.q:.0e} (lower bound of the search)")
 print("  D (lb-s/in) =\n" + np.array2string(lq.D, precision=4, suppress_small=True))
@@ -362,7 +368,7 @@ print(f"  largest gain difference from Table 1: {np.abs(lq.D - Dpub).max():.4f},
       f"{np.abs(lq.D - ex.D).max():.4f} lb-s/in")
 print(f"  smallest slack {lq.info['min_slack']:.1e} (scaled), last quasi-Newton decrement <= 1e-10: "
       f"{lq.info['barrier_decrement'] <= 1e-10}")
-print(f"  damping of modes 1-6 {np.round(designs.drf_tracking(lq.D).zeta[:6], 4)}")
+print(f"  damping of modes 1-6 {np.round(study.drf.tracking(lq.D).zeta[:6], 4)}")
 glue("lq_dD", float(np.abs(lq.D - Dpub).max()), display=False)
 glue("lq_beta_pct", float(100 * (lq.objective / ex.objective - 1)), display=False)
 
@@ -370,16 +376,16 @@ glue("lq_beta_pct", float(100 * (lq.objective / ex.objective - 1)), display=Fals
 # ### The paper's penalty function
 #
 # NEWSUMT-A does not use the log barrier but the quadratic extended interior penalty
-# ({func}`ssclib.drf.extended_penalty`): $p(g) = 1/g$ above a transition $g_0 = c\sqrt{r}$ and
+# ({func}`ssclib.optim.sumt.extended_penalty`): $p(g) = 1/g$ above a transition $g_0 = c\sqrt{r}$ and
 # a quadratic below it, so that Newton steps may leave the feasible region. Its multipliers are
 # $\mu_j = r/g_j^2$: a constraint approaches its bound only as $\sqrt r$, and the path runs
 # further inside than the log barrier's. Both paths on fine grids of $r$, and both methods with
-# the same standard settings ({func}`ssclib.designs.lqdrf_penalty_comparison`; $\beta$ against
+# the same standard settings ({meth}`ssclib.study.drf.DRFDesigns.penalty_comparison`; $\beta$ against
 # the exact optimum, gains against Table 1, damping of modes 1-6 against Table 2):
 
 # %%
 # NBVAL_CHECK_OUTPUT
-pen = designs.lqdrf_penalty_comparison()
+pen = study.drf.penalty_comparison()
 show = pen.copy()
 show["r"] = show["r"].map("{:.1e}".format)
 show["cycles"] = show["cycles"].map(lambda v: "" if np.isnan(v) else f"{v:.0f}")
@@ -426,15 +432,15 @@ show.round(4)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-t1 = designs.drf_table1()
-wide1 = t1[t1.design.isin(designs.DRF_DESIGNS)].pivot_table(index=["design", "actuator"], columns="sensor",
+t1 = study.drf.table1()
+wide1 = t1[t1.design.isin(ssclib.study.DRF_DESIGNS)].pivot_table(index=["design", "actuator"], columns="sensor",
                                                             values=["paper", "model"], sort=False)
 wide1.round(4)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for d in designs.DRF_DESIGNS + ("LQDRF (exact optimum)",):
-    diff = np.abs(designs.drf_gains()[d] - paper.table1(d.split(" (")[0])).max()
+for d in ssclib.study.DRF_DESIGNS + ("LQDRF (exact optimum)",):
+    diff = np.abs(study.drf.gains()[d] - paper.table1(d.split(" (")[0])).max()
     print(f"{d:22s} largest |model - Table 1| = {diff:.5f} lb-s/in")
 g_mf = np.abs(mf.D - paper.table1("MFDRF")).max()
 glue("mf_dD", float(g_mf), display=False)
@@ -458,8 +464,8 @@ print(f"largest row sum of |D|: MFDRF {mf.gamma:.4f}, LQDRF {np.abs(lq.D).sum(1)
 # %%
 # NBVAL_CHECK_OUTPUT
 rng = np.random.default_rng(3)
-for name, D in designs.drf_gains().items():
-    tr = designs.drf_tracking(D)
+for name, D in study.drf.gains().items():
+    tr = study.drf.tracking(D)
     rp = tr.roots.real / TIME_UNIT_CS
     print(f"{name:22s} largest real part of modes 1-19: {rp.max():8.4f} 1/s (mode {int(np.argmax(rp)) + 1}); "
           f"all stable: {bool(rp.max() < 0)}")
@@ -467,7 +473,7 @@ worst = -np.inf
 for _ in range(200):
     A = rng.standard_normal((3, 3)) * 0.05
     D = A @ A.T + 1e-3 * np.eye(3)
-    worst = max(worst, np.linalg.eigvals(drf.closed_loop_matrix(m0.full, D)).real.max() / TIME_UNIT_CS)
+    worst = max(worst, np.linalg.eigvals(control.closed_loop_matrix(m0.full, D)).real.max() / TIME_UNIT_CS)
 print(f"200 random positive definite gains: largest real part of any root {worst:.2e} 1/s")
 
 # %% [markdown]
@@ -476,10 +482,10 @@ print(f"200 random positive definite gains: largest real part of any root {worst
 
 # %%
 margins = {
-    "MFDRF": designs.drf_tracking(mf.D).roots.real / TIME_UNIT_CS,
-    "LQDRF": designs.drf_tracking(lq.D).roots.real / TIME_UNIT_CS,
-    "LQDRF (published D)": designs.drf_tracking(Dpub).roots.real / TIME_UNIT_CS,
-    "reduced LQG (3 sensors)": designs.lq_loop("LQG").roots.real,
+    "MFDRF": study.drf.tracking(mf.D).roots.real / TIME_UNIT_CS,
+    "LQDRF": study.drf.tracking(lq.D).roots.real / TIME_UNIT_CS,
+    "LQDRF (published D)": study.drf.tracking(Dpub).roots.real / TIME_UNIT_CS,
+    "reduced LQG (3 sensors)": study.lq.loop("LQG").roots.real,
 }
 drf_hi = {k: -margins[k][6:] for k in ("MFDRF", "LQDRF")}
 worst = min(drf_hi, key=lambda k: drf_hi[k].min())
@@ -506,7 +512,7 @@ plt.show()
 
 # %%
 # NBVAL_CHECK_OUTPUT
-t2 = designs.drf_table2()
+t2 = study.drf.table2()
 side_by_side(t2, "design", 4)
 
 # %%
@@ -535,13 +541,13 @@ glue("t2_lqp", max_abs_diff(t2, "LQDRF (published D)"), display=False)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-t3 = designs.drf_table3()
+t3 = study.drf.table3()
 side_by_side(t3, "design", 1)
 
 # %%
 # NBVAL_CHECK_OUTPUT
 J3 = t3.pivot(index="mode", columns="design", values="model")
-lq3 = designs.lq_table3()
+lq3 = study.lq.table3()
 lqg_label = [d for d in lq3.design.unique() if d.startswith("LQG (higher")][0]
 Jlqg = lq3[lq3.design == lqg_label].model.to_numpy()
 for d in ("LQDRF", "LQDRF (exact optimum)", "LQDRF (published D)"):
@@ -556,7 +562,7 @@ glue("j3_lq2", float(J3.loc[2, "LQDRF"]), display=False)
 glue("j3_ex2", float(100 * (J3.loc[2, "LQDRF (exact optimum)"] / J3.loc[2, "MFDRF"] - 1)), display=False)
 glue("j3_lqp2", float(J3.loc[2, "LQDRF (published D)"]), display=False)
 glue("j3_paper2", float(paper.table(3, wide=True).loc[2, "LQDRF"]), display=False)
-glue("j3_lqg_damping", float(designs.table3_lqg_damping()), display=False)
+glue("j3_lqg_damping", float(study.lq.table3_lqg_damping()), display=False)
 e_pub = t3[t3.design.str.endswith("(published D)") & t3["mode"].isin([4, 5, 6])]["error %"]
 glue("j3_pub_lo", float(e_pub.min()), display=False)
 glue("j3_pub_hi", float(e_pub.max()), display=False)
@@ -579,7 +585,7 @@ glue("j3_pub_hi", float(e_pub.max()), display=False)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-t4 = designs.drf_table4()
+t4 = study.drf.table4()
 with pd.option_context("display.float_format", "{:.4g}".format):
     display(side_by_side(t4[t4.column.isin(["MFDRF RP", "LQDRF RP", "LQDRF (published D) RP"])], "column", 3))
 
@@ -608,7 +614,7 @@ for col in ("MFDRF RP", "LQDRF RP", "MFDRF (published D) RP", "LQDRF (published 
 
 # %%
 # NBVAL_CHECK_OUTPUT
-nf = designs.drf_nf_sensitivity()
+nf = study.drf.nf_sensitivity()
 ip = nf[nf.method == "interior penalty"].set_index("n_f")
 glue("nf_z1_3", float(ip.loc[3, "zeta 1"]), display=False)
 glue("nf_z1_9", float(ip.loc[9, "zeta 1"]), display=False)
@@ -630,14 +636,14 @@ nf.round(3)
 
 # %%
 # NBVAL_CHECK_OUTPUT
-t5 = designs.drf_table5()
+t5 = study.drf.table5()
 e5 = t5.set_index(["design", "mode"])["error %"]
 for d in ("LQDRF", "LQDRF (published D)"):
     glue(f"t5_{'pub' if 'published' in d else 'lq'}_lo", float(e5[d].abs().min()), display=False)
     glue(f"t5_{'pub' if 'published' in d else 'lq'}_hi", float(e5[d].abs().max()), display=False)
 t5p = paper.table(5, wide=True)
 glue("t5_paper_loss", float(100 * (t5p["LQDRF"] / t5p["LQR"] - 1).abs().max()), display=False)
-lqr5 = designs.lq_table5().query("design == 'LQR'").set_index("mode")["model"]
+lqr5 = study.lq.table5().query("design == 'LQR'").set_index("mode")["model"]
 pub5 = t5[t5.design == "LQDRF (published D)"].set_index("mode")["model"]
 glue("t5_pub_loss", float(100 * (pub5 / lqr5 - 1).max()), display=False)
 side_by_side(t5, "design", 1)
@@ -680,15 +686,17 @@ def timed(fn):
     return time.perf_counter() - t0, d
 
 
-m = designs.lab_models(0.0)
-kw = dict(M=m.structure.M, local_samples=0)
+m = study.models(0.0)
+sc = study.scenario
 rows = []
 for g in ("analytic", "fd"):
-    t_mf, d_mf = timed(lambda: drf.mfdrf(m.full, m.modes.Phi, designs.DRF_ZETA_L, designs.DRF_MODES, n_starts=2,
-                                         gradient=g, **kw))
-    t_lq, d_lq = timed(lambda: drf.lqdrf(m.full, m.modes.Phi, designs.DRF_ZETA_L, np.eye(m.full.n_states), designs.LQ_R * np.eye(3),
-                                         designs.DRF_MODES, q_bounds=designs.LQDRF_Q_BOUNDS, method="interior-penalty",
-                                         gradient=g, **kw))
+    t_mf, d_mf = timed(lambda: control.mfdrf(m.full, m.modes.Phi, sc.zeta_l, study.drf.modes, M=m.structure.M,
+                                             options=DRFOptions(n_starts=2, gradient=g, local_samples=0)))
+    t_lq, d_lq = timed(lambda: control.lqdrf(m.full, m.modes.Phi, sc.zeta_l, np.eye(m.full.n_states),
+                                             sc.lq_r * np.eye(3), study.drf.modes, M=m.structure.M,
+                                             q_bounds=(sc.lqdrf_q_lower, sc.lqdrf_q_upper),
+                                             options=DRFOptions(method="interior-penalty", gradient=g,
+                                                                local_samples=0)))
     rows.append((g, t_mf, d_mf.objective, t_lq, d_lq.objective))
 bench = pd.DataFrame(rows, columns=["gradient", "MFDRF time (s)", "MFDRF gamma", "LQDRF time (s)", "LQDRF beta"])
 bench = bench.set_index("gradient")

@@ -20,28 +20,32 @@ import pandas as pd
 import ssclib
 from ssclib.notebook import glue, mode_numbers_text
 
-from ssclib import designs, digital, paper, plots
-from ssclib.plant import TIME_UNIT_CS
+from ssclib import digital, plots
+from ssclib.core import TIME_UNIT_CS
+from ssclib.model import paper
+from ssclib.study import Study
+
+study = Study()
 
 T_START = time.time()
 pd.set_option("display.precision", 3)
 pd.set_option("display.width", 160)
 DRF_SOURCE = "model"  # DRF gains: the project's optimum of chapter 3 ("paper": Table 1's)
-models = designs.lab_models()
-steps = designs.PC1000_DELAY_STEPS
+models = study.models()
+steps = study.scenario.pc1000_delay_steps
 facts = {
-    "drf_rate": designs.DRF_RATE_HZ, "lqg_dt": designs.LQG_DT, "lqg_rate": 1 / designs.LQG_DT,
-    "n_terms": designs.SERIES_TERMS, "delay_steps": steps, "delay_whole": np.floor(steps),
-    "delay_rest": steps - np.floor(steps), "delay_alt": steps - designs.HOLD_LAG_STEPS,
-    "lag_steps": steps + designs.HOLD_LAG_STEPS, "fo": designs.OUTPUT_FILTER_HZ, "fc": designs.SENSOR_FILTER_HZ,
+    "drf_rate": study.scenario.drf_rate_hz, "lqg_dt": study.scenario.lqg_dt, "lqg_rate": 1 / study.scenario.lqg_dt,
+    "n_terms": study.scenario.series_terms, "delay_steps": steps, "delay_whole": np.floor(steps),
+    "delay_rest": steps - np.floor(steps), "delay_alt": steps - ssclib.study.digital.HOLD_LAG_STEPS,
+    "lag_steps": steps + ssclib.study.digital.HOLD_LAG_STEPS, "fo": study.scenario.output_filter_hz, "fc": study.scenario.sensor_filter_hz,
     "n_in": digital.PC1000_INPUTS, "n_out": digital.PC1000_OUTPUTS, "n_slots": digital.PC1000_STATES,
-    "n_matrix": digital.PC1000_INPUTS + digital.PC1000_STATES, "n_pairs": len(designs.PAIRS),
+    "n_matrix": digital.PC1000_INPUTS + digital.PC1000_STATES, "n_pairs": len(ssclib.model.lab.PAIRS),
     "amp_gain": paper.value("sensor amplifier gain"), "cs": TIME_UNIT_CS, "n_dof": models.structure.n,
-    "n_ctrl": designs.N_MODELLED, "first_unmod": designs.N_MODELLED + 1,
+    "n_ctrl": study.scenario.n_modelled, "first_unmod": study.scenario.n_modelled + 1,
 }
 for k, v in facts.items():
     glue(k, float(v), display=False)
-glue("pair_points", designs.mode_numbers_text([int(p[1:]) for p in designs.PAIRS]), display=False)
+glue("pair_points", ssclib.study.mode_numbers_text([int(p[1:]) for p in ssclib.model.lab.PAIRS]), display=False)
 print(f"ssclib {ssclib.__version__}; DRF gains: {DRF_SOURCE}")
 
 # %% [markdown]
@@ -69,12 +73,12 @@ print(f"ssclib {ssclib.__version__}; DRF gains: {DRF_SOURCE}")
 # with {glue:text}`n_in:.0f` input channels $y_k$ (here the sensor velocities in in./s),
 # {glue:text}`n_out:.0f` output channels $u_k$ (actuator forces in lb) and
 # {glue:text}`n_slots:.0f` internal state slots $\hat x_k$. The emulator
-# {class}`ssclib.digital.PC1000` holds that matrix, steps it, writes it as CSV and returns its
+# {class}`ssclib.digital.pc1000.PC1000` holds that matrix, steps it, writes it as CSV and returns its
 # poles. For MFDRF and LQDRF "a 3 x 3 submatrix of F11 represented the matrix D of Eq. (25), and
 # all other elements of the 48 x 48 coefficient matrix were zero": $F_{11} = -D$ in the corner
 # of channels 1-{glue:text}`n_pairs:.0f` (grid points {glue:text}`pair_points`), built by
-# {meth}`ssclib.digital.PC1000.from_rate_gain`. {func}`ssclib.designs.pc1000_controller` programs
-# the three laws of the paper and {func}`ssclib.designs.pc1000_matrix` returns their matrices.
+# {meth}`ssclib.digital.pc1000.PC1000.from_rate_gain`. {meth}`ssclib.study.digital.DigitalDesigns.pc1000` programs
+# the three laws of the paper and {meth}`ssclib.study.digital.DigitalDesigns.matrix` returns their matrices.
 #
 # Units at the matrix boundary are physical: $y$ in in./s, $u$ in lb. The real chain had a
 # sensor amplifier with a gain of {glue:text}`amp_gain:.0f`, the RC filters, the converters, a
@@ -84,24 +88,24 @@ print(f"ssclib {ssclib.__version__}; DRF gains: {DRF_SOURCE}")
 # structure, so that the matrix holds the design gains themselves.
 #
 # The DRF laws run with the project's own optimum gains of chapter 3
-# ({func}`ssclib.designs.drf_design`), the gains written into the controller files; the
+# ({meth}`ssclib.study.drf.DRFDesigns.design`), the gains written into the controller files; the
 # published gains of Table 1 are shown beside them where the difference matters.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-controllers = {d: designs.pc1000_controller(d, drf_source=DRF_SOURCE) for d in designs.DIGITAL_DESIGNS}
+controllers = {d: study.digital.pc1000(d, drf_source=DRF_SOURCE) for d in ssclib.study.DIGITAL_DESIGNS}
 for name, pc in controllers.items():
     print(f"{name:6s} {pc!r}: {np.count_nonzero(pc.matrix)} non-zero entries of {pc.matrix.size}")
-for d in designs.DRF_DESIGNS:
+for d in ssclib.study.DRF_DESIGNS:
     F = controllers[d].matrix
     rest = F.copy()
     rest[:3, :3] = 0
-    same = np.array_equal(-F[:3, :3], designs.drf_gain(d, DRF_SOURCE))
+    same = np.array_equal(-F[:3, :3], study.drf.gain(d, DRF_SOURCE))
     print(f"{d}: F11[:3, :3] == -D ({DRF_SOURCE} D): {same}; all other entries zero: {not rest.any()}")
-    both = np.round(np.hstack([designs.drf_gain(d, "model"), paper.table1(d)]), 4) + 0.0  # no -0
-    cols = pd.MultiIndex.from_product([["model D", "Table 1 D"], designs.PAIRS])
-    print(pd.DataFrame(both, index=designs.PAIRS, columns=cols).to_string(float_format="{:.4f}".format))
-    ratio = np.linalg.norm(designs.drf_gain(d, "model"), 2) / np.linalg.norm(paper.table1(d), 2)
+    both = np.round(np.hstack([study.drf.gain(d, "model"), paper.table1(d)]), 4) + 0.0  # no -0
+    cols = pd.MultiIndex.from_product([["model D", "Table 1 D"], ssclib.model.lab.PAIRS])
+    print(pd.DataFrame(both, index=ssclib.model.lab.PAIRS, columns=cols).to_string(float_format="{:.4f}".format))
+    ratio = np.linalg.norm(study.drf.gain(d, "model"), 2) / np.linalg.norm(paper.table1(d), 2)
     print(f"{d}: ||D model||_2 / ||D Table 1||_2 = {ratio:.3f}")
     glue(f"gain_ratio_{d}", float(ratio), display=False)
 glue("n_obs", float(controllers["LQG"].n_states), display=False)
@@ -138,7 +142,7 @@ glue("n_obs", float(controllers["LQG"].n_states), display=False)
 # and $F_{11} = 0$: the control sent at step $k$ uses the estimate built from the measurements
 # up to step $k-1$, so the discrete controller itself lags the measurements by one step. The
 # design is in the paper's time unit (cs, {glue:text}`cs:g` s);
-# {meth}`ssclib.digital.PC1000.from_lqg` steps it by $h = \Delta t$ / ({glue:text}`cs:g` s) and
+# {meth}`ssclib.digital.pc1000.PC1000.from_lqg` steps it by $h = \Delta t$ / ({glue:text}`cs:g` s) and
 # scales $F_{21}$ so that $y$ enters in in./s. The observer fills the first
 # {glue:text}`n_obs:.0f` of the {glue:text}`n_slots:.0f` state slots.
 #
@@ -146,24 +150,24 @@ glue("n_obs", float(controllers["LQG"].n_states), display=False)
 #
 # The paper evaluated $e^{\tilde A_R \Delta t}$ with a Taylor series of $N$ =
 # {glue:text}`n_terms:.0f` terms, $\sum_{k=0}^{N-1} (\tilde A_R \Delta t)^k / k!$
-# ({func}`ssclib.digital.expm_series`). The figure compares it with {func}`scipy.linalg.expm`
+# ({func}`ssclib.digital.series.expm_series`). The figure compares it with {func}`scipy.linalg.expm`
 # over a range of steps, for the controller matrix $\tilde A_R$ and for the state matrix of the
 # full structure (which the exact zero-order-hold model of the structure needs), and beside it
-# the series with scaling and squaring ({func}`ssclib.digital.expm_series_scaled`).
+# the series with scaling and squaring ({func}`ssclib.digital.series.expm_series_scaled`).
 
 # %%
-A_R, B_R, C_R, F_R, K_R = designs.lqg_controller_matrices()
-At_s = (A_R - B_R @ F_R - K_R @ C_R) / TIME_UNIT_CS  # controller matrix in 1/s (Eq. 41)
+lqg = study.digital.lqg_controller()
+At_s = lqg.controller.A / TIME_UNIT_CS  # controller matrix A~_R = A_R - B_R F_R - K_R C_R in 1/s (Eq. 41)
 A_s = models.full.in_time_unit(1.0).A  # full structure, seconds
-N = designs.SERIES_TERMS
+N = study.scenario.series_terms
 err = {
     "controller A~_R (Eq. 41)": digital.series_error(At_s, np.logspace(-5, 0, 41), N),
     "full structure A (Eq. 3)": digital.series_error(A_s, np.logspace(-5, 0, 41), N),
 }
 fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5))
-plots.plot_series_error(err, ax=ax1, marks={f"paper: {designs.LQG_DT:g} s": designs.LQG_DT})
+plots.plot_series_error(err, ax=ax1, marks={f"paper: {study.scenario.lqg_dt:g} s": study.scenario.lqg_dt})
 ax1.set_title(f"{N}-term series for $e^{{A\\,dt}}$ against scipy.linalg.expm")
-for dt in (designs.LQG_DT, 10 * designs.LQG_DT, 30 * designs.LQG_DT):
+for dt in (study.scenario.lqg_dt, 10 * study.scenario.lqg_dt, 30 * study.scenario.lqg_dt):
     Adt = A_s * dt
     term, norms = np.eye(Adt.shape[0]), [1.0]
     for k in range(1, 40):
@@ -181,7 +185,7 @@ plt.show()
 
 # %%
 # NBVAL_CHECK_OUTPUT
-at_dt = {k: digital.series_error(A, [designs.LQG_DT], N) for k, A in (("ctrl", At_s), ("plant", A_s))}
+at_dt = {k: digital.series_error(A, [study.scenario.lqg_dt], N) for k, A in (("ctrl", At_s), ("plant", A_s))}
 for k, e in err.items():
     bad = e.dt[e.plain > 1e-10].min()
     print(f"{k}: error of the plain series exceeds 1e-10 from ||A dt||_1 = {e.breakdown_norm(1e-10):.3g}"
@@ -189,9 +193,9 @@ for k, e in err.items():
           f"{'< 1e-12' if e.scaled.max() < 1e-12 else f'{e.scaled.max():.1e}'}")
     glue("break_dt_" + k.split()[0], float(bad), display=False)
 c, s = at_dt["ctrl"], at_dt["plant"]
-print(f"at {designs.LQG_DT:g} s: controller ||A dt||_1 = {c.norm[0]:.2f}, spectral radius {c.radius[0]:.3f}, "
+print(f"at {study.scenario.lqg_dt:g} s: controller ||A dt||_1 = {c.norm[0]:.2f}, spectral radius {c.radius[0]:.3f}, "
       f"error {'< 1e-13' if c.plain[0] < 1e-13 else f'{c.plain[0]:.0e}'}")
-print(f"at {designs.LQG_DT:g} s: structure  ||A dt||_1 = {s.norm[0]:.2f}, spectral radius {s.radius[0]:.2f}, "
+print(f"at {study.scenario.lqg_dt:g} s: structure  ||A dt||_1 = {s.norm[0]:.2f}, spectral radius {s.radius[0]:.2f}, "
       f"error {s.plain[0]:.0e}")
 for k, v in {"ctrl_norm": c.norm[0], "ctrl_radius": c.radius[0], "plant_radius": s.radius[0],
              "plant_err": s.plain[0], "w_top": models.modes.omega[-1]}.items():
@@ -222,13 +226,13 @@ for k, v in {"ctrl_norm": c.norm[0], "ctrl_radius": c.radius[0], "plant_radius":
 # sampling rate of 1000 samples/s in the z plane, transforming them to the s plane with the
 # transformation $z = e^{s \Delta t}$ (42). The poles of the discrete system matched the poles of
 # the continuous system to three significant digits or more." The {glue:text}`n_obs:.0f`
-# eigenvalues of $F_{22}$, mapped by $s = \ln z / \Delta t$ ({func}`ssclib.digital.pole_check`),
+# eigenvalues of $F_{22}$, mapped by $s = \ln z / \Delta t$ ({func}`ssclib.digital.discretize.pole_check`),
 # against the eigenvalues of $\tilde A_R$ (one row per complex pair):
 
 # %%
 # NBVAL_CHECK_OUTPUT
 CAP = 10  # digits shown: beyond about 10 the agreement of two doubles is rounding noise
-chk, chk_expm = designs.lqg_pole_check(), designs.lqg_pole_check(method="expm")
+chk, chk_expm = study.digital.pole_check(), study.digital.pole_check(method="expm")
 up = chk.continuous.imag >= 0
 check_df = pd.DataFrame({
     "continuous RP (1/s)": chk.continuous.real[up], "continuous IP (rad/s)": chk.continuous.imag[up],
@@ -240,7 +244,7 @@ print(f"fewest agreeing significant digits: {min(chk.min_digits_parts, CAP):.0f}
       f"{min(chk_expm.min_digits_parts, CAP):.0f} (scipy expm); paper: {paper.value('discrete pole agreement')} or more")
 for k, v in {"check_digits": np.floor(min(chk.min_digits_parts, CAP)), "digit_cap": CAP,
              "check_paper": paper.value("discrete pole agreement"), "check_rad": np.abs(chk.continuous).max(),
-             "nyq_lqg": np.pi / designs.LQG_DT}.items():
+             "nyq_lqg": np.pi / study.scenario.lqg_dt}.items():
     glue(k, float(v), display=False)
 
 # %% [markdown]
@@ -259,7 +263,7 @@ for k, v in {"check_digits": np.floor(min(chk.min_digits_parts, CAP)), "digit_ca
 
 # %%
 # NBVAL_CHECK_OUTPUT
-fc, f6 = designs.SENSOR_FILTER_HZ, models.modes.hz[designs.N_MODELLED - 1]
+fc, f6 = study.scenario.sensor_filter_hz, models.modes.hz[study.scenario.n_modelled - 1]
 F_RF = 1e4  # a radio frequency at which the sensor filter's attenuation is quoted, Hz
 FC_SWEEP = np.array([20.0, 30.0, 50.0, 100.0, 200.0, 500.0])  # sensor filter corners studied below, Hz
 chain = {"f6hz": f6, "fc_ratio": fc / f6, "lag6_fc": np.degrees(np.arctan(f6 / fc)),
@@ -267,13 +271,13 @@ chain = {"f6hz": f6, "fc_ratio": fc / f6, "lag6_fc": np.degrees(np.arctan(f6 / f
          "fc_lo": FC_SWEEP[0], "fc_hi": FC_SWEEP[-1]}
 for k, v in chain.items():
     glue(k, float(v), display=False)
-print(f"highest controlled mode (mode {designs.N_MODELLED}): {f6:.1f} Hz; sensor filter corner {fc:g} Hz: "
+print(f"highest controlled mode (mode {study.scenario.n_modelled}): {f6:.1f} Hz; sensor filter corner {fc:g} Hz: "
       f"lag {chain['lag6_fc']:.0f} degrees there, attenuation x{chain['att_rf']:.0f} at {F_RF:g} Hz")
 print(f"delay {steps} dt = {np.floor(steps):.0f} whole step + {steps - np.floor(steps):.2f} dt; "
-      f"with the hold's {designs.HOLD_LAG_STEPS} dt: {steps + designs.HOLD_LAG_STEPS:.2f} dt in all")
+      f"with the hold's {ssclib.study.digital.HOLD_LAG_STEPS} dt: {steps + ssclib.study.digital.HOLD_LAG_STEPS:.2f} dt in all")
 
 # %% [markdown]
-# {func}`ssclib.digital.sampled_closed_loop` builds the exact discrete model of the loop:
+# {func}`ssclib.digital.sampled.sampled_closed_loop` builds the exact discrete model of the loop:
 #
 # * the full {glue:text}`n_dof:.0f`-DOF structure (inherent damping in modes
 #   1-{glue:text}`n_ctrl:.0f` only, as in the paper's analysis), with the colocated velocity
@@ -284,11 +288,11 @@ print(f"delay {steps} dt = {np.floor(steps):.0f} whole step + {steps - np.floor(
 # * a {glue:text}`fo:.0f` Hz single-stage RC smoothing filter on each control signal.
 #
 # Structure and filters form one continuous system driven by the held signal; it is discretized
-# exactly ({func}`ssclib.digital.zoh_with_delay`): the {glue:text}`delay_whole:.0f` whole
+# exactly ({func}`ssclib.digital.discretize.zoh_with_delay`): the {glue:text}`delay_whole:.0f` whole
 # step of the delay becomes a register of one past output, the remaining
 # {glue:text}`delay_rest:.2f` $\Delta t$ splits the hold integral. The closed-loop eigenvalues
 # $z$ are assigned to the {glue:text}`n_dof:.0f` structural modes by their eigenvectors
-# ({func}`ssclib.modes.associate_roots`) and mapped to the s plane on the branch of
+# ({func}`ssclib.core.tracking.associate_roots`) and mapped to the s plane on the branch of
 # $\ln z / \Delta t$ nearest each mode's continuous root; the real part $\ln|z|/\Delta t$ does
 # not depend on the branch.
 #
@@ -308,8 +312,8 @@ print(f"delay {steps} dt = {np.floor(steps):.0f} whole step + {steps - np.floor(
 # {glue:text}`att_rf:.0f` at {glue:text}`f_rf_khz:.0f` kHz. The sensitivity to this choice is
 # shown below for {glue:text}`fc_lo:.0f` to {glue:text}`fc_hi:.0f` Hz.
 #
-# {func}`ssclib.designs.digital_loop` assembles this loop for each law and returns the root of
-# every mode ({class}`ssclib.designs.DigitalRoots`).
+# {meth}`ssclib.study.digital.DigitalDesigns.loop` assembles this loop for each law and returns the root of
+# every mode ({class}`ssclib.study.digital.DigitalRoots`).
 #
 # First the loop the paper's discretization describes, without delay and filters: the LQG
 # controller at {glue:text}`lqg_dt:g` s closed around the zero-order-hold model of the
@@ -317,10 +321,10 @@ print(f"delay {steps} dt = {np.floor(steps):.0f} whole step + {steps - np.floor(
 
 # %%
 # NBVAL_CHECK_OUTPUT
-ideal_lqg = designs.digital_loop("LQG", delay_steps=0.0, sensor_fc_hz=None, output_fc_hz=None)
-cont_lqg = designs.continuous_roots("LQG")
+ideal_lqg = study.digital.loop("LQG", delay_steps=0.0, sensor_fc_hz=None, output_fc_hz=None)
+cont_lqg = study.digital.continuous_roots("LQG")
 t4 = paper.table(4, wide=True)
-n6 = designs.N_MODELLED
+n6 = study.scenario.n_modelled
 df6 = pd.DataFrame({
     "mode": np.arange(1, n6 + 1),
     "paper RP": t4["LQG RP"].to_numpy(float)[:n6],
@@ -346,7 +350,7 @@ glue("lqg6_p", worst_p, display=False)
 #
 # ## What the delay and the filters do
 #
-# The table ({func}`ssclib.designs.digital_roots_table`) gives the real part of the root of every
+# The table ({meth}`ssclib.study.digital.DigitalDesigns.roots_table`) gives the real part of the root of every
 # mode for the three laws (1/s): the continuous loop (Table 4's column of the paper beside it),
 # the ideal sampled loop, the loop with the {glue:text}`delay_steps:.2f` $\Delta t$ delay, the
 # alternative reading of {glue:text}`delay_alt:.2f` $\Delta t$, and each delay with the sensor
@@ -356,10 +360,10 @@ glue("lqg6_p", worst_p, display=False)
 # continuous roots do too.
 
 # %%
-roots_df = designs.digital_roots_table(drf_source=DRF_SOURCE)
-cases = ["continuous"] + list(designs.DIGITAL_CASES)
+roots_df = study.digital.roots_table(drf_source=DRF_SOURCE)
+cases = ["continuous"] + list(study.digital.cases)
 wide = roots_df.pivot_table(index="mode", columns=["design", "case"], values="model")
-for d in designs.DIGITAL_DESIGNS:
+for d in ssclib.study.DIGITAL_DESIGNS:
     t = wide[d][cases].copy()
     t.insert(0, "paper", roots_df.query("design == @d and case == 'continuous'").set_index("mode")["paper"])
     print(f"{d} (real parts, 1/s)")
@@ -372,13 +376,13 @@ stab = roots_df.groupby(["design", "case"], sort=False)["stable loop"].first().u
 print(f"loop stable (all |z| < 1), modes {n6 + 1}-{models.structure.n} undamped as in the paper's analysis:")
 print(stab.to_string())
 unstable = {(d, c): tuple(int(m) for m in np.flatnonzero(wide[d][c].to_numpy() >= 0) + 1)
-            for d in designs.DIGITAL_DESIGNS for c in cases}
+            for d in ssclib.study.DIGITAL_DESIGNS for c in cases}
 for (d, c), u in unstable.items():
-    glue(f"unst_{d}_{c.replace(' + ', '_').replace(' ', '').replace('.', '')}", designs.mode_numbers_text(u),
+    glue(f"unst_{d}_{c.replace(' + ', '_').replace(' ', '').replace('.', '')}", ssclib.study.mode_numbers_text(u),
          display=False)
     if d == "LQG" and c != "continuous":
-        print(f"{d:5s} {c:20s} unstable modes: {designs.mode_numbers_text(u)}")
-for d in designs.DIGITAL_DESIGNS:
+        print(f"{d:5s} {c:20s} unstable modes: {ssclib.study.mode_numbers_text(u)}")
+for d in ssclib.study.DIGITAL_DESIGNS:
     change = np.abs(100 * (wide[d]["delay + filters"] / wide[d]["continuous"] - 1)).to_numpy()[:n6].max()
     glue(f"chg6_{d}", float(change), display=False)
     print(f"{d}: largest change of the real parts of modes 1-{n6} with delay and filters: {change:.0f} %")
@@ -389,35 +393,35 @@ for d in designs.DIGITAL_DESIGNS:
 # {glue:text}`chg6_LQG:.0f` % (LQG, whose heavily damped first mode is the most sensitive), and
 # it costs the high modes their stability. For the DRF laws a simple rule explains which modes
 # are lost. A lag $\varphi$ of the chain at a mode's frequency
-# ({func}`ssclib.designs.digital_phase_lag_deg`: delay, the hold's half step and the filters)
+# ({meth}`ssclib.study.digital.DigitalDesigns.phase_lag_deg`: delay, the hold's half step and the filters)
 # turns the rate feedback's damping force into one scaled by about $\cos\varphi$ (plus a
 # stiffness-like part), so the feedback removes energy from a mode where the lag is below 90
 # degrees and feeds energy into it where the lag lies between 90 and 270 degrees
-# ({func}`ssclib.designs.rate_feedback_destabilized`). The rule against the eigenvalues of the
+# ({meth}`ssclib.study.digital.DigitalDesigns.rate_feedback_destabilized`). The rule against the eigenvalues of the
 # sampled loop, at {glue:text}`drf_rate:.0f` samples/s:
 
 # %%
 # NBVAL_CHECK_OUTPUT
-dt_drf, omega = designs.digital_dt("MFDRF"), models.modes.omega
-corners = (designs.SENSOR_FILTER_HZ, designs.OUTPUT_FILTER_HZ)
+dt_drf, omega = study.digital.dt("MFDRF"), models.modes.omega
+corners = (study.scenario.sensor_filter_hz, study.scenario.output_filter_hz)
 rule = {}
-for c, (dsteps, fs, fo) in designs.DIGITAL_CASES.items():
-    hit = designs.rate_feedback_destabilized(omega, dt_drf, dsteps, [f for f in (fs, fo) if f is not None])
+for c, (dsteps, fs, fo) in study.digital.cases.items():
+    hit = study.digital.rate_feedback_destabilized(omega, dt_drf, dsteps, [f for f in (fs, fo) if f is not None])
     rule[c] = tuple(int(m) for m in np.flatnonzero(hit) + 1)
-    print(f"{c:20s} lag rule: {designs.mode_numbers_text(rule[c]):8s} sampled loop: MFDRF "
-          f"{designs.mode_numbers_text(unstable[('MFDRF', c)]):8s} LQDRF {designs.mode_numbers_text(unstable[('LQDRF', c)])}")
-n_match = sum(all(rule[c] == unstable[(d, c)] for d in designs.DRF_DESIGNS) for c in rule)
+    print(f"{c:20s} lag rule: {ssclib.study.mode_numbers_text(rule[c]):8s} sampled loop: MFDRF "
+          f"{ssclib.study.mode_numbers_text(unstable[('MFDRF', c)]):8s} LQDRF {ssclib.study.mode_numbers_text(unstable[('LQDRF', c)])}")
+n_match = sum(all(rule[c] == unstable[(d, c)] for d in ssclib.study.DRF_DESIGNS) for c in rule)
 m_d = min(unstable[("MFDRF", "delay")])  # lowest mode lost to the delay alone
-lag_f = designs.digital_phase_lag_deg(omega, dt_drf, corners_hz=corners)
+lag_f = study.digital.phase_lag_deg(omega, dt_drf, corners_hz=corners)
 beyond = np.flatnonzero(lag_f > 270) + 1  # past the destabilizing band again
-lagnum = {"lag_ms": 1e3 * (steps + designs.HOLD_LAG_STEPS) * dt_drf, "f90": designs.lag_crossing_hz(dt_drf, 90),
-          "f90_filt": designs.lag_crossing_hz(dt_drf, 90, corners_hz=corners),
-          "f270_filt": designs.lag_crossing_hz(dt_drf, 270, corners_hz=corners), "m_d": m_d,
-          "w_md": omega[m_d - 1], "lag_md": designs.digital_phase_lag_deg(omega[m_d - 1], dt_drf),
+lagnum = {"lag_ms": 1e3 * (steps + ssclib.study.digital.HOLD_LAG_STEPS) * dt_drf, "f90": study.digital.lag_crossing_hz(dt_drf, 90),
+          "f90_filt": study.digital.lag_crossing_hz(dt_drf, 90, corners_hz=corners),
+          "f270_filt": study.digital.lag_crossing_hz(dt_drf, 270, corners_hz=corners), "m_d": m_d,
+          "w_md": omega[m_d - 1], "lag_md": study.digital.phase_lag_deg(omega[m_d - 1], dt_drf),
           "n_match": n_match, "n_cases": len(rule)}
 for k, v in lagnum.items():
     glue(k, float(v), display=False)
-glue("beyond_modes", designs.mode_numbers_text(beyond), display=False)
+glue("beyond_modes", ssclib.study.mode_numbers_text(beyond), display=False)
 print(f"delay + hold: {lagnum['lag_ms']:.3f} ms, 90 degrees at {lagnum['f90']:.0f} Hz; with the filters 90 degrees "
       f"at {lagnum['f90_filt']:.0f} Hz, 270 at {lagnum['f270_filt']:.0f} Hz; lag at mode {m_d} (delay alone): "
       f"{lagnum['lag_md']:.0f} degrees; rule = sampled loop in {n_match} of {len(rule)} cases")
@@ -451,37 +455,37 @@ print(f"lag with filters (degrees), modes {n6 + 1}-{len(omega)}: {np.round(lag_f
 # some inherent damping, which the analysis left out because it could not be measured. The
 # smallest uniform damping ratio of modes {glue:text}`first_unmod:.0f`-{glue:text}`n_dof:.0f`
 # that makes each digital loop stable
-# ({func}`ssclib.designs.stabilizing_higher_mode_damping_digital`, bisection on $\max|z| = 1$),
+# ({meth}`ssclib.study.digital.DigitalDesigns.stabilizing_higher_mode_damping`, bisection on $\max|z| = 1$),
 # and the modes that are the last to become stable as that damping grows:
 
 # %%
 # NBVAL_CHECK_OUTPUT
 t4_unst = np.flatnonzero(t4["LQG RP"].to_numpy(float) > 0) + 1
-glue("t4_unst_LQG", designs.mode_numbers_text(t4_unst), display=False)
+glue("t4_unst_LQG", ssclib.study.mode_numbers_text(t4_unst), display=False)
 by_sampling = sorted(set(unstable[("LQG", "ideal")]) - set(unstable[("LQG", "continuous")]))
 by_delay = sorted(set(unstable[("LQG", "delay")]) & set(unstable[("LQG", "delay + filters")])
                   - set(unstable[("LQG", "ideal")]))
-glue("lqg_by_sampling", designs.mode_numbers_text(by_sampling), display=False)
-glue("lqg_by_delay", designs.mode_numbers_text(by_delay), display=False)
+glue("lqg_by_sampling", ssclib.study.mode_numbers_text(by_sampling), display=False)
+glue("lqg_by_delay", ssclib.study.mode_numbers_text(by_delay), display=False)
 zeta_rows, last = [], {}
-for d in designs.DIGITAL_DESIGNS:
-    row = {"design": d, "continuous": designs.stabilizing_higher_mode_damping(d) if d == "LQG" else 0.0}
-    for label, (dsteps, fs, fo) in designs.DIGITAL_CASES.items():
-        row[label] = designs.stabilizing_higher_mode_damping_digital(
+for d in ssclib.study.DIGITAL_DESIGNS:
+    row = {"design": d, "continuous": study.lq.stabilizing_higher_mode_damping(d) if d == "LQG" else 0.0}
+    for label, (dsteps, fs, fo) in study.digital.cases.items():
+        row[label] = study.digital.stabilizing_higher_mode_damping(
             d, delay_steps=dsteps, sensor_fc_hz=fs, output_fc_hz=fo, drf_source=DRF_SOURCE, xtol=1e-7)
     zeta_rows.append(row)
-    last[d] = designs.digital_loop(d, higher_modes=0.98 * row["delay + filters"], drf_source=DRF_SOURCE).unstable_modes
+    last[d] = study.digital.loop(d, higher_modes=0.98 * row["delay + filters"], drf_source=DRF_SOURCE).unstable_modes
 zeta_df = pd.DataFrame(zeta_rows).set_index("design")
 print(f"smallest damping ratio of modes {n6 + 1}-{models.structure.n} for a stable loop:")
 print(zeta_df.map(lambda v: f"{v:.4f}").to_string())
 print(f"Table 4 LQG unstable modes: {tuple(int(m) for m in t4_unst)}; by sampling: {by_sampling}; by the delay: {by_delay}")
 print("unstable at 98 % of the delay + filters threshold:", last)
 zeta_t3 = paper.value("higher-mode damping Table 3")
-for d in designs.DIGITAL_DESIGNS:
+for d in ssclib.study.DIGITAL_DESIGNS:
     glue(f"zeta_{d}", float(zeta_df.loc[d, "delay + filters"]), display=False)
     glue(f"zeta85_{d}", float(zeta_df.loc[d, "delay 0.85 + filters"]), display=False)
-    glue(f"last_{d}", designs.mode_numbers_text(last[d]), display=False)
-drf_max = zeta_df.loc[list(designs.DRF_DESIGNS), "delay + filters"].max()
+    glue(f"last_{d}", ssclib.study.mode_numbers_text(last[d]), display=False)
+drf_max = zeta_df.loc[list(ssclib.study.DRF_DESIGNS), "delay + filters"].max()
 glue("re_last_LQG", float(max(wide["LQG"]["delay + filters"][m] for m in last["LQG"])), display=False)
 for k, v in {"zeta_t3": zeta_t3, "zeta_ratio": zeta_df.loc["LQG", "delay + filters"] / drf_max,
              "zeta_LQG_pct": 100 * zeta_df.loc["LQG", "delay + filters"],
@@ -512,12 +516,12 @@ for k, v in {"zeta_t3": zeta_t3, "zeta_ratio": zeta_df.loc["LQG", "delay + filte
 # %%
 # NBVAL_CHECK_OUTPUT
 cmp_rows = []
-for d in designs.DRF_DESIGNS:
+for d in ssclib.study.DRF_DESIGNS:
     for src in ("model", "paper"):
-        r, c = designs.digital_loop(d, drf_source=src), designs.continuous_roots(d, src)
-        cmp_rows.append({"design": d, "D": src, "unstable (delay + filters)": designs.mode_numbers_text(r.unstable_modes),
+        r, c = study.digital.loop(d, drf_source=src), study.digital.continuous_roots(d, src)
+        cmp_rows.append({"design": d, "D": src, "unstable (delay + filters)": ssclib.study.mode_numbers_text(r.unstable_modes),
                          f"change modes 1-{n6} (%)": np.abs(100 * (r.roots.real[:n6] / c.real[:n6] - 1)).max(),
-                         "damping needed": designs.stabilizing_higher_mode_damping_digital(d, drf_source=src, xtol=1e-7)})
+                         "damping needed": study.digital.stabilizing_higher_mode_damping(d, drf_source=src, xtol=1e-7)})
 cmp_df = pd.DataFrame(cmp_rows).set_index(["design", "D"])
 print(cmp_df.to_string(formatters={f"change modes 1-{n6} (%)": "{:.0f}".format, "damping needed": "{:.4f}".format}))
 for (d, src), row in cmp_df.iterrows():
@@ -545,14 +549,14 @@ LINTHRESH = {"MFDRF": 0.1, "LQDRF": 0.1, "LQG": 0.01}  # 1/s: linear part of the
 glue("linthresh_drf", LINTHRESH["MFDRF"], display=False)
 glue("linthresh_lqg", LINTHRESH["LQG"], display=False)
 fig, axes = plt.subplots(1, 3, figsize=(16, 5.5), sharey=True)
-for ax, d in zip(axes, designs.DIGITAL_DESIGNS):
+for ax, d in zip(axes, ssclib.study.DIGITAL_DESIGNS):
     rr = roots_df.query("design == @d")
     stages = {c: (rr.query("case == @c")["model"] + 1j * rr.query("case == @c")["imag"]).to_numpy()
               for c in ("continuous", "ideal", "delay", "delay + filters")}
-    plots.plot_root_migration(stages, ax=ax, title=f"{d} at {1 / designs.digital_dt(d):.0f} samples/s",
-                              nyquist=np.pi / designs.digital_dt(d), linthresh=LINTHRESH[d])
+    plots.plot_root_migration(stages, ax=ax, title=f"{d} at {1 / study.digital.dt(d):.0f} samples/s",
+                              nyquist=np.pi / study.digital.dt(d), linthresh=LINTHRESH[d])
     ax.axvspan(0, ax.get_xlim()[1], color="tab:red", alpha=0.06, lw=0)
-axes[0].set_ylim(0.8 * np.abs(roots_df["imag"]).min(), 1.3 * np.pi / designs.digital_dt("MFDRF"))
+axes[0].set_ylim(0.8 * np.abs(roots_df["imag"]).min(), 1.3 * np.pi / study.digital.dt("MFDRF"))
 fig.suptitle(f"Roots of the {models.structure.n} modes of the digital loops ({DRF_SOURCE} DRF gains)")
 plt.tight_layout()
 plt.show()
@@ -565,10 +569,10 @@ plt.show()
 # delay and the {glue:text}`fo:.0f` Hz output filters; dashed: the corner chosen above):
 
 # %%
-sens = designs.sensor_filter_sensitivity(FC_SWEEP, drf_source=DRF_SOURCE)
-need = pd.DataFrame({d: [designs.stabilizing_higher_mode_damping_digital(d, sensor_fc_hz=f, drf_source=DRF_SOURCE,
+sens = study.digital.sensor_filter_sensitivity(FC_SWEEP, drf_source=DRF_SOURCE)
+need = pd.DataFrame({d: [study.digital.stabilizing_higher_mode_damping(d, sensor_fc_hz=f, drf_source=DRF_SOURCE,
                                                                          xtol=1e-6) for f in FC_SWEEP]
-                     for d in designs.DIGITAL_DESIGNS}, index=pd.Index(FC_SWEEP, name="fc (Hz)"))
+                     for d in ssclib.study.DIGITAL_DESIGNS}, index=pd.Index(FC_SWEEP, name="fc (Hz)"))
 fig, axes = plt.subplots(2, 2, figsize=(12, 8.5))
 axes = axes.ravel()
 for ax in axes:
@@ -576,10 +580,10 @@ for ax in axes:
     ax.set_xticks(FC_SWEEP)
     ax.set_xticklabels([f"{f:g}" for f in FC_SWEEP])
     ax.xaxis.set_minor_formatter(plt.NullFormatter())
-    ax.axvline(designs.SENSOR_FILTER_HZ, color="k", lw=0.8, ls="--")
+    ax.axvline(study.scenario.sensor_filter_hz, color="k", lw=0.8, ls="--")
     ax.set_xlabel("sensor filter corner f_c (Hz)")
-for ax, d in zip(axes, designs.DIGITAL_DESIGNS):
-    cont = designs.continuous_roots(d, DRF_SOURCE)
+for ax, d in zip(axes, ssclib.study.DIGITAL_DESIGNS):
+    cont = study.digital.continuous_roots(d, DRF_SOURCE)
     for mode in range(1, n6 + 1):
         s = sens.query("design == @d and mode == @mode")
         line, = ax.plot(s["fc"], s["real"], "o-", ms=3, label=f"mode {mode}")
@@ -587,7 +591,7 @@ for ax, d in zip(axes, designs.DIGITAL_DESIGNS):
     ax.set_ylabel("real part (1/s)")
     ax.set_title(f"{d}: modes 1-{n6} (dotted: continuous)")
 axes[0].legend(fontsize=7)
-for d in designs.DIGITAL_DESIGNS:
+for d in ssclib.study.DIGITAL_DESIGNS:
     axes[3].plot(need.index, need[d], "o-", ms=3, label=d)
 axes[3].set_yscale("log")
 axes[3].axhline(zeta_t3, color="k", ls=":", lw=0.8, label=f"Table 3's {zeta_t3:g}")
@@ -600,32 +604,32 @@ plt.show()
 # %%
 # NBVAL_CHECK_OUTPUT
 LOSS_MARK = 100 / 3  # %: "a third of its decay rate"
-lo, fcv = FC_SWEEP[0], designs.SENSOR_FILTER_HZ
+lo, fcv = FC_SWEEP[0], study.scenario.sensor_filter_hz
 sens_w = sens.pivot_table(index="mode", columns=["design", "fc"], values="real")
 fc_up = {}
-for d in designs.DIGITAL_DESIGNS:
-    cont = designs.continuous_roots(d, DRF_SOURCE).real[:n6]
+for d in ssclib.study.DIGITAL_DESIGNS:
+    cont = study.digital.continuous_roots(d, DRF_SOURCE).real[:n6]
     r_lo, r_fc = sens_w[d][lo].to_numpy()[:n6], sens_w[d][fcv].to_numpy()[:n6]
     loss_lo, loss_fc = 100 * (1 - r_lo / cont), 100 * (1 - r_fc / cont)
     print(f"{d:5s} loss of decay rate (%) at f_c = {lo:g} Hz: {np.round(loss_lo).astype(int)}, "
           f"at {fcv:g} Hz: {np.round(loss_fc).astype(int)}")
     glue(f"loss6_lo_{d}", float(loss_lo[-1]), display=False)
     glue(f"loss6_fc_{d}", float(loss_fc[-1]), display=False)
-    glue(f"loss_modes_{d}", designs.mode_numbers_text(np.flatnonzero(loss_lo > LOSS_MARK) + 1), display=False)
+    glue(f"loss_modes_{d}", ssclib.study.mode_numbers_text(np.flatnonzero(loss_lo > LOSS_MARK) + 1), display=False)
     fc_up[d] = 100 * np.abs(sens_w[d][FC_SWEEP[-1]].to_numpy()[:n6] / r_fc - 1).max()  # fc -> highest corner
-glue("fc_up_DRF", float(max(fc_up[d] for d in designs.DRF_DESIGNS)), display=False)
+glue("fc_up_DRF", float(max(fc_up[d] for d in ssclib.study.DRF_DESIGNS)), display=False)
 glue("fc_up_LQG", float(fc_up["LQG"]), display=False)
 print(f"largest change of the real parts of modes 1-{n6} from f_c = {fcv:g} to {FC_SWEEP[-1]:g} Hz (%): "
       + ", ".join(f"{d} {v:.0f}" for d, v in fc_up.items()))
 print("higher-mode damping needed for stability against f_c:")
 print(need.map(lambda v: f"{v:.4f}").to_string())
-f90_lo = designs.lag_crossing_hz(dt_drf, 90, corners_hz=(lo, designs.OUTPUT_FILTER_HZ))
+f90_lo = study.digital.lag_crossing_hz(dt_drf, 90, corners_hz=(lo, study.scenario.output_filter_hz))
 k90 = int(np.searchsorted(omega, 2 * np.pi * f90_lo))  # modes 1..k90 lie below the 90-degree frequency
 print(f"f_c = {lo:g} Hz: the DRF lag reaches 90 degrees at {f90_lo:.0f} Hz, between modes {k90} and {k90 + 1}")
 for k, v in {"lag6_lo": np.degrees(np.arctan(f6 / lo)), "f90_lo": f90_lo, "k90": k90, "k90p": k90 + 1,
              "need_lo_LQG": need.loc[lo, "LQG"], "need_fc_LQG": need.loc[fcv, "LQG"],
              "need_hi_MFDRF": need.loc[FC_SWEEP[-1], "MFDRF"], "need_hi_LQG": need.loc[FC_SWEEP[-1], "LQG"],
-             "need_fc_MFDRF": need.loc[fcv, "MFDRF"], "need_max_DRF": need[list(designs.DRF_DESIGNS)].max().max(),
+             "need_fc_MFDRF": need.loc[fcv, "MFDRF"], "need_max_DRF": need[list(ssclib.study.DRF_DESIGNS)].max().max(),
              "need_min_LQG": need["LQG"].min()}.items():
     glue(k, float(v), display=False)
 
@@ -662,7 +666,7 @@ for k, v in {"lag6_lo": np.degrees(np.arctan(f6 / lo)), "f90_lo": f90_lo, "k90":
 # %%
 # NBVAL_CHECK_OUTPUT
 rates = np.array([250.0, 500.0, 1000.0, 2000.0])
-sweep = designs.sampling_rate_sweep(rates, drf_source=DRF_SOURCE)
+sweep = study.digital.sampling_rate_sweep(rates, drf_source=DRF_SOURCE)
 tab = sweep.query("mode <= @n6").pivot_table(index="mode", columns=["design", "rate"], values="real")
 print(f"real parts of modes 1-{n6} (1/s) with delay and filters:")
 print(tab.round(2).to_string())
@@ -671,22 +675,22 @@ for r in rates:
     al = sweep.query("rate == @r and design == 'LQG' and aliased")["mode"].tolist()
     print(f"  {r:6.0f} samples/s (Nyquist {np.pi * r:6.0f} rad/s): {al if al else 'none'}")
 r0 = rates[0]
-rate_chg = {d: 100 * np.abs(tab[(d, rates[-2])] / tab[(d, rates[-1])] - 1).max() for d in designs.DIGITAL_DESIGNS}
+rate_chg = {d: 100 * np.abs(tab[(d, rates[-2])] / tab[(d, rates[-1])] - 1).max() for d in ssclib.study.DIGITAL_DESIGNS}
 print(f"largest change of modes 1-{n6} between {rates[-2]:.0f} and {rates[-1]:.0f} samples/s (%): "
       + ", ".join(f"{d} {v:.0f}" for d, v in rate_chg.items()))
-glue("rate_chg_DRF", float(max(rate_chg[d] for d in designs.DRF_DESIGNS)), display=False)
+glue("rate_chg_DRF", float(max(rate_chg[d] for d in ssclib.study.DRF_DESIGNS)), display=False)
 glue("rate_chg_LQG", float(rate_chg["LQG"]), display=False)
-for d in designs.DIGITAL_DESIGNS:
+for d in ssclib.study.DIGITAL_DESIGNS:
     glue(f"re6_lo_{d}", float(tab.loc[n6, (d, r0)]), display=False)
-    glue(f"re6_cont_{d}", float(designs.continuous_roots(d, DRF_SOURCE).real[n6 - 1]), display=False)
-lqg_rate = 1 / designs.LQG_DT
+    glue(f"re6_cont_{d}", float(study.digital.continuous_roots(d, DRF_SOURCE).real[n6 - 1]), display=False)
+lqg_rate = 1 / study.scenario.lqg_dt
 al_lqg = sweep.query("rate == @lqg_rate and design == 'LQG' and aliased")["mode"].to_numpy()
 t4ip = t4["open loop IP"].to_numpy(float)
 for k, v in {"rate_lo": r0, "rate_2": rates[-2], "rate_1": rates[-1], "delay_lo_ms": 1e3 * steps / r0,
-             "hold_lo_ms": 1e3 * designs.HOLD_LAG_STEPS / r0, "nyq_drf": np.pi * designs.DRF_RATE_HZ,
-             "rate_ratio": designs.DRF_RATE_HZ * designs.LQG_DT}.items():
+             "hold_lo_ms": 1e3 * ssclib.study.digital.HOLD_LAG_STEPS / r0, "nyq_drf": np.pi * study.scenario.drf_rate_hz,
+             "rate_ratio": study.scenario.drf_rate_hz * study.scenario.lqg_dt}.items():
     glue(k, float(v), display=False)
-glue("alias_modes", designs.mode_numbers_text(al_lqg), display=False)
+glue("alias_modes", ssclib.study.mode_numbers_text(al_lqg), display=False)
 glue("alias_w", " and ".join(f"{w:.0f}" for w in models.modes.omega[al_lqg - 1]), display=False)
 glue("alias_w_paper", " and ".join(f"{w:.0f}" for w in t4ip[al_lqg - 1]), display=False)
 
@@ -711,8 +715,8 @@ glue("alias_w_paper", " and ".join(f"{w:.0f}" for w in t4ip[al_lqg - 1]), displa
 # %%
 # NBVAL_CHECK_OUTPUT
 top = slice(len(omega) - 3, len(omega))
-dl = designs.digital_loop("LQG")
-dl_mf = designs.digital_loop("MFDRF", dt=designs.LQG_DT, drf_source=DRF_SOURCE)
+dl = study.digital.loop("LQG")
+dl_mf = study.digital.loop("MFDRF", dt=study.scenario.lqg_dt, drf_source=DRF_SOURCE)
 al = pd.DataFrame({
     "mode": np.arange(top.start + 1, top.stop + 1),
     "open loop (rad/s)": omega[top],
@@ -720,20 +724,20 @@ al = pd.DataFrame({
     "aliased": dl.aliased[top],
     "LQG RP continuous": cont_lqg.real[top],
     "LQG RP sampled": dl.roots.real[top],
-    "MFDRF RP continuous": designs.continuous_roots("MFDRF", DRF_SOURCE).real[top],
-    f"MFDRF RP at {1 / designs.LQG_DT:.0f}/s": dl_mf.roots.real[top],
+    "MFDRF RP continuous": study.digital.continuous_roots("MFDRF", DRF_SOURCE).real[top],
+    f"MFDRF RP at {1 / study.scenario.lqg_dt:.0f}/s": dl_mf.roots.real[top],
 })
 print(al.round(3).to_string(index=False))
-lag_top = designs.digital_phase_lag_deg(omega[top], designs.LQG_DT, corners_hz=corners) % 360
-rule_1000 = np.flatnonzero(designs.rate_feedback_destabilized(omega, designs.LQG_DT, corners_hz=corners)) + 1
-print(f"MFDRF at {1 / designs.LQG_DT:.0f} samples/s: lag of modes {top.start + 1}-{top.stop} after whole turns "
-      f"{np.round(lag_top).astype(int)} degrees; lag rule: modes {designs.mode_numbers_text(rule_1000)}, "
-      f"sampled loop: modes {designs.mode_numbers_text(dl_mf.unstable_modes)}")
+lag_top = study.digital.phase_lag_deg(omega[top], study.scenario.lqg_dt, corners_hz=corners) % 360
+rule_1000 = np.flatnonzero(study.digital.rate_feedback_destabilized(omega, study.scenario.lqg_dt, corners_hz=corners)) + 1
+print(f"MFDRF at {1 / study.scenario.lqg_dt:.0f} samples/s: lag of modes {top.start + 1}-{top.stop} after whole turns "
+      f"{np.round(lag_top).astype(int)} degrees; lag rule: modes {ssclib.study.mode_numbers_text(rule_1000)}, "
+      f"sampled loop: modes {ssclib.study.mode_numbers_text(dl_mf.unstable_modes)}")
 for k, v in {"lqg_top_re": np.abs(dl.roots.real[top]).max(), "w_fold_min": np.abs(dl.apparent.imag[top]).min(),
              "lag_top_min": lag_top.min(), "lag_top_max": lag_top.max()}.items():
     glue(k, float(v), display=False)
-glue("mf_top_unst", designs.mode_numbers_text([m for m in dl_mf.unstable_modes if m > top.start]), display=False)
-glue("mf1000_unst", designs.mode_numbers_text(dl_mf.unstable_modes), display=False)
+glue("mf_top_unst", ssclib.study.mode_numbers_text([m for m in dl_mf.unstable_modes if m > top.start]), display=False)
+glue("mf1000_unst", ssclib.study.mode_numbers_text(dl_mf.unstable_modes), display=False)
 
 # %% [markdown]
 # For LQG nothing of consequence happens there: its controller rolls off long before the folded
@@ -768,7 +772,7 @@ with tempfile.TemporaryDirectory() as tmp:
         pc.to_csv(path)
         back = digital.PC1000.from_csv(path, pc.rate_hz)
         print(f"{path.name}: shape {back.matrix.shape}, identical: {np.array_equal(back.matrix, pc.matrix)}, "
-              f"same as designs.pc1000_matrix: {np.array_equal(back.matrix, designs.pc1000_matrix(d))}, "
+              f"same as designs.pc1000_matrix: {np.array_equal(back.matrix, study.digital.matrix(d))}, "
               f"inputs/outputs/states used: {back.n_inputs}/{back.n_outputs}/{back.n_states}")
 
 # %%

@@ -21,8 +21,12 @@ import pandas as pd
 from ssclib.notebook import glue, mode_numbers_text
 
 import ssclib
-from ssclib import designs, paper, plots
+from ssclib import plots
 from ssclib.experiment import samples_for_resolution
+from ssclib.model import paper
+from ssclib.study import Study
+
+study = Study()
 
 pd.set_option("display.precision", 4)
 print(f"ssclib {ssclib.__version__}")
@@ -35,14 +39,14 @@ def listing(items):
     return ", ".join(items[:-1]) + " and " + items[-1] if len(items) > 1 else items[0]
 
 
-n_dof, n_R = int(paper.value("n")), designs.N_MODELLED
+n_dof, n_R = int(paper.value("n")), study.scenario.n_modelled
 facts = {
-    "probes_gp": listing(p[1:] for p in designs.VLAB_PROBES), "exc_gp": designs.VLAB_EXCITATION[1:],
-    "pairs_gp": listing(p[1:] for p in designs.PAIRS), "df": designs.VLAB_RESOLUTION_HZ,
+    "probes_gp": listing(p[1:] for p in study.scenario.vlab_probes), "exc_gp": study.scenario.vlab_excitation[1:],
+    "pairs_gp": listing(p[1:] for p in ssclib.model.lab.PAIRS), "df": study.scenario.vlab_resolution_hz,
     "n_dof": n_dof, "lo_modes": f"1-{n_R}", "hi_modes": f"{n_R + 1}-{n_dof}",
-    "amp": float(paper.value("sensor amplifier gain")), "fs_drf": designs.DRF_RATE_HZ,
-    "fs_lqg": 1.0 / designs.LQG_DT, "delay": designs.PC1000_DELAY_STEPS, "hold": designs.HOLD_LAG_STEPS,
-    "f_out": designs.OUTPUT_FILTER_HZ, "zeta_paper": float(paper.value("higher-mode damping Table 3")),
+    "amp": float(paper.value("sensor amplifier gain")), "fs_drf": study.scenario.drf_rate_hz,
+    "fs_lqg": 1.0 / study.scenario.lqg_dt, "delay": study.scenario.pc1000_delay_steps, "hold": ssclib.study.digital.HOLD_LAG_STEPS,
+    "f_out": study.scenario.output_filter_hz, "zeta_paper": float(paper.value("higher-mode damping Table 3")),
     "spill_modes": listing(paper.value("LQG spillover modes")),
 }
 for k, v in facts.items():
@@ -59,9 +63,9 @@ print(facts)
 #
 # ## The virtual laboratory
 #
-# {func}`ssclib.experiment.virtual_lab` closes the loop of a continuous structure, the signal
-# chain and a digital controller, exactly in discrete time ({func}`ssclib.digital.sampled_closed_loop`),
-# and `ssclib.designs.vlab` applies it to the lab:
+# {func}`ssclib.experiment.vlab.virtual_lab` closes the loop of a continuous structure, the signal
+# chain and a digital controller, exactly in discrete time ({func}`ssclib.digital.sampled.sampled_closed_loop`),
+# and `study.vlab.lab` applies it to the lab:
 #
 # * the {glue:text}`n_dof:d`-DOF structure with the measured damping of modes
 #   {glue:text}`lo_modes` (Table 4) and a damping ratio of modes {glue:text}`hi_modes` that the
@@ -82,16 +86,16 @@ print(facts)
 # The chain is calibrated: the PC-1000's matrix works in in./s and lb, so the sensor coil and
 # converter scaling undo the amplifier's factor of {glue:text}`amp:.0f` and one pound of command
 # gives one pound of force. The gains stay explicit fields of
-# {class}`ssclib.experiment.SignalChain`, whose product is the loop gain; a mis-calibrated lab is
+# {class}`ssclib.experiment.vlab.SignalChain`, whose product is the loop gain; a mis-calibrated lab is
 # one field away.
 
 # %%
-chain = designs.lab_chain()
-glue("zeta_hi", designs.VLAB_HIGHER_MODE_DAMPING)
+chain = study.vlab.chain()
+glue("zeta_hi", study.scenario.vlab_higher_mode_damping)
 glue("fc_sensor", chain.sensor_filter_hz)
-glue("probe_noise_mil", designs.VLAB_PROBE_NOISE_RMS * 1e3)
-glue("exc_rms", designs.VLAB_EXCITATION_RMS)
-labs = {d: designs.vlab(d) for d in designs.VLAB_DESIGNS}
+glue("probe_noise_mil", study.scenario.vlab_probe_noise_rms * 1e3)
+glue("exc_rms", study.scenario.vlab_excitation_rms)
+labs = {d: study.vlab.lab(d) for d in ssclib.study.VLAB_DESIGNS}
 pd.DataFrame(
     {
         "samples/s": [lab.fs for lab in labs.values()],
@@ -102,19 +106,19 @@ pd.DataFrame(
 )
 
 # %% [markdown]
-# The DRF gains are this project's designs of chapter 3 ({func}`ssclib.designs.drf_design`;
-# `ssclib.designs.VLAB_DRF_SOURCE` is `'model'`; `'paper'` would run the published Table 1 gains).
+# The DRF gains are this project's designs of chapter 3 ({meth}`ssclib.study.drf.DRFDesigns.design`;
+# `study.scenario.vlab_drf_source` is `'model'`; `'paper'` would run the published Table 1 gains).
 # They are close to the published ones, and the last column shows what the difference does to
 # the four features of Fig. 5 (theory, MFDRF, grid point 6, in per cent).
 
 # %%
 # NBVAL_CHECK_OUTPUT
-print(f"DRF gains: {designs.VLAB_DRF_SOURCE!r}")
-for d in designs.DRF_DESIGNS:
-    D = designs.drf_gain(d, designs.VLAB_DRF_SOURCE)
+print(f"DRF gains: {study.scenario.vlab_drf_source!r}")
+for d in ssclib.study.DRF_DESIGNS:
+    D = study.drf.gain(d, study.scenario.vlab_drf_source)
     print(f"{d} D (lb-s/in.), rows/columns at grid points {facts['pairs_gp']}:\n{np.round(D, 4) + 0.0}")
-gain_effect = pd.DataFrame({s: designs.fig5_table(s)["model"] for s in ("model", "paper")})
-gain_effect.index = designs.fig5_table()["feature"] + ", " + designs.fig5_table()["quantity"]
+gain_effect = pd.DataFrame({s: study.vlab.fig5_table(s)["model"] for s in ("model", "paper")})
+gain_effect.index = study.vlab.fig5_table()["feature"] + ", " + study.vlab.fig5_table()["quantity"]
 gain_effect["model vs paper gains %"] = 100 * (gain_effect["model"] / gain_effect["paper"] - 1)
 print(gain_effect.round(4).to_string())
 
@@ -123,7 +127,7 @@ print(gain_effect.round(4).to_string())
 #
 # The theoretical DFRF is that of the continuous full-order closed loop, from the excitation
 # force at grid point {glue:text}`exc_gp` to the displacements
-# (`ssclib.designs.dfrf_theory`, {func}`ssclib.experiment.frf_theory`): the plant for the
+# (`ssclib.study.vlab.VirtualLabStudy.dfrf_theory`, {func}`ssclib.experiment.frf.frf_theory`): the plant for the
 # open loop, $A - BDC$ for the DRF laws (Eq. 31), and $A_E$ of Eq. (21) for the reduced LQG on the
 # full structure,
 #
@@ -137,11 +141,11 @@ print(gain_effect.round(4).to_string())
 
 # %%
 # NBVAL_CHECK_OUTPUT
-f_fine = np.arange(*designs.VLAB_BAND_HZ, designs.VLAB_FEATURE_STEP_HZ)
-H0 = designs.dfrf_theory("MFDRF", f_fine, higher_modes=0.0)[:, 1]
-Hz = designs.dfrf_theory("MFDRF", f_fine)[:, 1]
-t0 = designs.dfrf_features(f_fine, H0).set_index("feature")
-tz = designs.dfrf_features(f_fine, Hz).set_index("feature")
+f_fine = np.arange(*study.scenario.vlab_band_hz, study.scenario.vlab_feature_step_hz)
+H0 = study.vlab.dfrf_theory("MFDRF", f_fine, higher_modes=0.0)[:, 1]
+Hz = study.vlab.dfrf_theory("MFDRF", f_fine)[:, 1]
+t0 = study.vlab.dfrf_features(f_fine, H0).set_index("feature")
+tz = study.vlab.dfrf_features(f_fine, Hz).set_index("feature")
 damping_effect = pd.DataFrame({"f (Hz), zeta_hi = 0": t0["frequency"].round(3),
                                "|H|, zeta_hi = 0": t0["magnitude"].round(4),
                                "|H|, virtual lab damping": tz["magnitude"].round(4),
@@ -155,8 +159,8 @@ glue("max_damping_effect", damping_effect["change %"].abs().max())
 #
 # ## Measuring the DFRFs the paper's way
 #
-# {func}`ssclib.experiment.dfrf_single_period` excites the loop with one period of a
-# random-phase multisine ({func}`ssclib.experiment.band_limited_noise`, `kind='periodic'`):
+# {func}`ssclib.experiment.vlab.dfrf_single_period` excites the loop with one period of a
+# random-phase multisine ({func}`ssclib.experiment.simulate.band_limited_noise`, `kind='periodic'`):
 # every FFT bin from {glue:text}`band_lo:.2f` to {glue:text}`band_hi:.0f` Hz gets the same
 # amplitude and a random phase, {glue:text}`exc_rms:.2f` lb rms in all. Its period is
 # $N = f_s / \Delta f$ samples, {glue:text}`n_period:d` at {glue:text}`fs_drf:.0f` samples/s for
@@ -164,17 +168,17 @@ glue("max_damping_effect", damping_effect["change %"].abs().max())
 # whose period is the record, once the response is periodic, the ratio of FFTs is exact at every
 # excited bin: no leakage, so no window, and nothing to average but the probe noise. This is why
 # the paper could use one period. The loop is started in its periodic steady state
-# ({meth}`ssclib.experiment.VirtualLab.periodic_state`), as after a long wait; the effect of
+# ({meth}`ssclib.experiment.vlab.VirtualLab.periodic_state`), as after a long wait; the effect of
 # starting too soon is shown further down.
 
 # %%
-glue("band_lo", designs.VLAB_BAND_HZ[0])
-glue("band_hi", designs.VLAB_BAND_HZ[1])
-n_period = samples_for_resolution(designs.DRF_RATE_HZ, designs.VLAB_RESOLUTION_HZ)
+glue("band_lo", study.scenario.vlab_band_hz[0])
+glue("band_hi", study.scenario.vlab_band_hz[1])
+n_period = samples_for_resolution(study.scenario.drf_rate_hz, study.scenario.vlab_resolution_hz)
 glue("n_period", int(n_period), display=False)
-glue("t_period", n_period / designs.DRF_RATE_HZ)
+glue("t_period", n_period / study.scenario.drf_rate_hz)
 t_start = time.perf_counter()
-single = {d: designs.vlab_measurement(d, "single") for d in designs.VLAB_DESIGNS}
+single = {d: study.vlab.measurement(d, "single") for d in ssclib.study.VLAB_DESIGNS}
 wall = time.perf_counter() - t_start
 sim = sum(m.seconds for m in single.values())
 print(f"{len(single)} single-period measurements of {n_period} samples, {sim:.1f} s simulated in {wall:.2f} s wall")
@@ -189,11 +193,11 @@ print(f"{len(single)} single-period measurements of {n_period} samples, {sim:.1f
 # theory.
 
 # %%
-axes = plots.plot_dfrf_pairs(single, probe_index=designs.VLAB_PROBES.index("w6"))
+axes = plots.plot_dfrf_pairs(single, probe_index=study.scenario.vlab_probes.index("w6"))
 axes[0, 0].figure.suptitle(f"|DFRF| at grid point 6 due to excitation at grid point {facts['exc_gp']} "
                            "(virtual lab)", y=1.0)
 quoted = paper.fig5().pivot(index="feature", columns="quantity", values="paper")
-row = list(designs.VLAB_DESIGNS).index("MFDRF")
+row = list(ssclib.study.VLAB_DESIGNS).index("MFDRF")
 for col, quantity in ((0, "experiment magnitude"), (1, "theory magnitude")):
     axes[row, col].plot(quoted["frequency"], quoted[quantity], "o", mfc="none", color="tab:red",
                         label="paper (Sec. V)")
@@ -206,9 +210,9 @@ plt.show()
 
 # %%
 fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
-colors = dict(zip(designs.VLAB_DESIGNS, ["0.5", "tab:blue", "tab:green", "tab:red"]))
+colors = dict(zip(ssclib.study.VLAB_DESIGNS, ["0.5", "tab:blue", "tab:green", "tab:red"]))
 for ax, probe in zip(axes, ("w4", "w8")):
-    j = designs.VLAB_PROBES.index(probe)
+    j = study.scenario.vlab_probes.index(probe)
     for d, m in single.items():
         ax.semilogy(m.f, np.abs(m.H[:, j]), color=colors[d], lw=0.9, label=d)
         ax.semilogy(m.f, np.abs(m.theory[:, j]), color="k", lw=0.5, ls="--")
@@ -227,12 +231,12 @@ plt.show()
 # a {glue:text}`f_step:.3f` Hz grid), the experiment magnitude from the simulated single-period
 # measurement (on its {glue:text}`df:.4f` Hz grid, the extremum refined by a parabola through
 # three bins in dB). This is `fig5.csv` of `python -m ssclib reproduce`
-# (`ssclib.designs.fig5_table`).
+# (`study.vlab.fig5_table`).
 
 # %%
 # NBVAL_CHECK_OUTPUT
-glue("f_step", designs.VLAB_FEATURE_STEP_HZ)
-fig5 = designs.fig5_table()
+glue("f_step", study.scenario.vlab_feature_step_hz)
+fig5 = study.vlab.fig5_table()
 print(fig5.round({"paper": 4, "model": 4, "error %": 1}).to_string(index=False))
 for feat, qty, pub, model, err in fig5[["feature", "quantity", "paper", "model", "error %"]].itertuples(index=False):
     key = f"{feat}_{qty}".replace(" ", "_")
@@ -241,7 +245,7 @@ for feat, qty, pub, model, err in fig5[["feature", "quantity", "paper", "model",
     glue(f"fig5err_{key}", err)
 
 # %% [markdown]
-# The acceptance criteria of the reconstruction (`ssclib.designs.fig5_criteria`): each feature's
+# The acceptance criteria of the reconstruction (`study.vlab.fig5_criteria`): each feature's
 # frequency within {glue:text}`tol_f:.0f` % of the paper's; the theory magnitude within
 # {glue:text}`tol_th:.0f` % of the paper's (a factor of {glue:text}`tol_th2:.0f` at the second
 # peak, see below); the simulated measurement within {glue:text}`tol_meas:.0f` % of this
@@ -249,12 +253,12 @@ for feat, qty, pub, model, err in fig5[["feature", "quantity", "paper", "model",
 
 # %%
 # NBVAL_CHECK_OUTPUT
-crit = designs.fig5_criteria()
+crit = study.vlab.fig5_criteria()
 print(crit.round(3).to_string(index=False))
-glue("tol_f", 100 * designs.FIG5_FREQUENCY_TOL)
-glue("tol_th", 100 * (designs.FIG5_THEORY_TOL["first peak"] - 1))
-glue("tol_th2", designs.FIG5_THEORY_TOL["second peak"])
-glue("tol_meas", 100 * designs.FIG5_MEASUREMENT_TOL)
+glue("tol_f", 100 * study.scenario.fig5_frequency_tol)
+glue("tol_th", 100 * (dict(study.scenario.fig5_theory_tol)["first peak"] - 1))
+glue("tol_th2", dict(study.scenario.fig5_theory_tol)["second peak"])
+glue("tol_meas", 100 * study.scenario.fig5_measurement_tol)
 glue("max_f_err", crit["frequency error %"].abs().max())
 glue("max_th_err", 100 * (crit["theory ratio"].max() - 1))
 glue("max_meas_err", crit["measured vs theory %"].abs().max())
@@ -263,12 +267,12 @@ print(f"largest frequency error at the {crit.loc[crit['frequency error %'].abs()
 
 # %%
 # NBVAL_CHECK_OUTPUT
-A, _, _, tu = designs.theory_loop("MFDRF", 0.0)
-lam = np.linalg.eigvals(A) / tu
+loop = study.vlab.theory_loop("MFDRF", 0.0)
+lam = np.linalg.eigvals(loop.A) / loop.time_unit
 lam1 = min(lam[lam.imag > 0], key=abs)  # mode 1 under MFDRF, 1/s
 t4 = paper.table(4)
 fn1, z1, f1q = abs(lam1) / (2 * np.pi), -lam1.real / abs(lam1), quoted.loc["first peak", "frequency"]
-models = designs.lab_models()
+models = study.models()
 phi2 = models.modes.Phi[models.structure.index([f"w{g}" for g in range(1, 10)]), 1]
 extra = {"rp_model": lam1.real, "rp_paper": t4.query("mode == 1 and column == 'MFDRF RP'")["paper"].iloc[0],
          "fn1": fn1, "z1": z1, "f_peak1": fn1 * np.sqrt(1 - 2 * z1**2),
@@ -312,23 +316,23 @@ print({k: round(float(v), 2) for k, v in extra.items()})
 #
 # ## Where the simulated measurement departs from theory, and why
 #
-# Three curves take the measurement apart (`ssclib.designs.feature_comparison`): the
+# Three curves take the measurement apart (`study.vlab.feature_comparison`): the
 # continuous theory, the *exact* DFRF of the virtual lab (the discrete loop's frequency response,
-# {meth}`ssclib.experiment.VirtualLab.frf`: what a noise-free, settled, perfectly resolved
+# {meth}`ssclib.experiment.vlab.VirtualLab.frf`: what a noise-free, settled, perfectly resolved
 # measurement gives), and the estimate. Theory to exact is the hardware: hold, delay and filters
 # change the loop a little. Exact to estimate is the estimator: the {glue:text}`df:.4f` Hz grid,
 # the parabolic refinement of an extremum between bins, and the probe noise.
 
 # %%
 # NBVAL_CHECK_OUTPUT
-comp = designs.feature_comparison("MFDRF", "w6")
+comp = study.vlab.feature_comparison("MFDRF", "w6")
 print(comp.drop(columns="kind").round(4).to_string(index=False))
 glue("max_meas_vs_theory", comp["measured vs theory %"].abs().max())
 glue("max_meas_vs_exact", comp["measured vs exact %"].abs().max())
 worst = comp.loc[comp["measured vs exact %"].abs().idxmax(), "feature"]
 glue("worst_estimator_feature", str(worst), display=False)
 anti = comp.set_index("feature").loc["antiresonance"]
-glue("anti_bins", abs(anti["measured f"] - anti["lab exact f"]) / designs.VLAB_RESOLUTION_HZ)
+glue("anti_bins", abs(anti["measured f"] - anti["lab exact f"]) / study.scenario.vlab_resolution_hz)
 print(f"largest estimator error at the {worst}")
 
 # %% [markdown]
@@ -355,8 +359,8 @@ for d, m in single.items():
 print(pd.DataFrame(rows, columns=["law", "median vs exact %", "95th pct vs exact %",
                                   "median vs theory %", "median |H| vs theory %"]).round(2).to_string(index=False))
 f_lag = float(comp.set_index("feature").loc["antiresonance", "theory f"])
-for key, dt in (("lag_drf", 1 / designs.DRF_RATE_HZ), ("lag_lqg", designs.LQG_DT)):
-    ratio = designs.vlab("open loop", dt=dt).frf([f_lag])[0, 1] / designs.dfrf_theory("open loop", [f_lag])[0, 1]
+for key, dt in (("lag_drf", 1 / study.scenario.drf_rate_hz), ("lag_lqg", study.scenario.lqg_dt)):
+    ratio = study.vlab.lab("open loop", dt=dt).frf([f_lag])[0, 1] / study.vlab.dfrf_theory("open loop", [f_lag])[0, 1]
     glue(key, -np.degrees(np.angle(ratio)))
 glue("f_lag", f_lag)
 
@@ -374,20 +378,20 @@ glue("f_lag", f_lag)
 #
 # With ordinary random noise (not periodic) a single record leaks, so the usual estimate is
 # $H_1 = S_{xy} / S_{xx}$ averaged over windowed segments (Welch's method;
-# {func}`ssclib.experiment.frf_h1`, {func}`ssclib.experiment.dfrf_h1_averaged`), with the
+# {func}`ssclib.experiment.frf.frf_h1`, {func}`ssclib.experiment.vlab.dfrf_h1_averaged`), with the
 # coherence $\gamma^2 = |S_{xy}|^2 / (S_{xx} S_{yy})$ showing where the estimate can be trusted.
 # {glue:text}`h1_n:d` Hann-windowed segments of {glue:text}`df:.4f` Hz resolution with
 # {glue:text}`h1_overlap:.0f` % overlap take {glue:text}`h1_seconds:.1f` s of data.
 
 # %%
-h1 = designs.vlab_measurement("MFDRF", "h1")
+h1 = study.vlab.measurement("MFDRF", "h1")
 glue("h1_seconds", h1.seconds)
-glue("h1_n", int(designs.VLAB_H1_AVERAGES), display=False)
-glue("h1_overlap", 100 * designs.VLAB_H1_OVERLAP)
+glue("h1_n", int(study.scenario.vlab_h1_averages), display=False)
+glue("h1_overlap", 100 * study.scenario.vlab_h1_overlap)
 m1 = single["MFDRF"]
 fig, (ax, axc) = plt.subplots(2, 1, figsize=(9, 6), sharex=True, height_ratios=(3, 1))
 ax.semilogy(h1.f, np.abs(h1.H[:, 1]), color="tab:orange", lw=0.9,
-            label=f"H1, {designs.VLAB_H1_AVERAGES} averages, Hann")
+            label=f"H1, {study.scenario.vlab_h1_averages} averages, Hann")
 ax.semilogy(m1.f, np.abs(m1.H[:, 1]), color="tab:blue", lw=0.9, label="single period, no window")
 ax.semilogy(h1.f, np.abs(h1.theory[:, 1]), color="k", lw=0.6, ls="--", label="theory")
 ax.set_ylabel("|DFRF| (in./lb)")
@@ -403,9 +407,9 @@ plt.show()
 # %%
 # NBVAL_CHECK_OUTPUT
 rows = []
-for d in designs.VLAB_DESIGNS:
+for d in ssclib.study.VLAB_DESIGNS:
     for method in ("single", "h1"):
-        m = designs.vlab_measurement(d, method)
+        m = study.vlab.measurement(d, method)
         e = m.error("exact")[:, 1]
         rows.append((d, method, m.seconds, np.median(e) * 100, np.percentile(e, 95) * 100))
 est = pd.DataFrame(rows, columns=["law", "estimator", "record s", "median error %", "95th pct error %"])
@@ -445,7 +449,7 @@ glue("tau1", 1.0 / sigma1)
 # NBVAL_CHECK_OUTPUT
 rows = []
 for settle in (0, 1, 4):
-    m = designs.vlab_measurement("open loop", "single", settle_periods=settle)
+    m = study.vlab.measurement("open loop", "single", settle_periods=settle)
     e = m.error("exact")[:, 1]
     rows.append((settle, settle * m.seconds, np.median(e) * 100))
 m = single["open loop"]
@@ -461,26 +465,26 @@ print(pd.DataFrame(rows, columns=["settling periods", "settling s", "median erro
 # happened, which the paper ascribed to the real structure's damping of these modes. Two
 # thresholds tell how much damping it takes: the smallest uniform damping ratio of modes
 # {glue:text}`hi_modes` that stabilizes the continuous loop of Eq. (21)
-# (`ssclib.designs.stabilizing_higher_mode_damping`), and the same for the virtual lab's sampled
-# loop with the delay and the filters (`ssclib.designs.stabilizing_higher_mode_damping_digital`).
+# (`study.lq.stabilizing_higher_mode_damping`), and the same for the virtual lab's sampled
+# loop with the delay and the filters (`study.digital.stabilizing_higher_mode_damping`).
 
 # %%
 # NBVAL_CHECK_OUTPUT
-src = designs.VLAB_DRF_SOURCE
+src = study.scenario.vlab_drf_source
 thr = {
-    ("LQG", "continuous"): designs.stabilizing_higher_mode_damping("LQG"),
-    ("LQG", "virtual lab"): designs.stabilizing_higher_mode_damping_digital("LQG", drf_source=src),
-    ("MFDRF", "virtual lab"): designs.stabilizing_higher_mode_damping_digital("MFDRF", drf_source=src),
-    ("LQDRF", "virtual lab"): designs.stabilizing_higher_mode_damping_digital("LQDRF", drf_source=src),
+    ("LQG", "continuous"): study.lq.stabilizing_higher_mode_damping("LQG"),
+    ("LQG", "virtual lab"): study.digital.stabilizing_higher_mode_damping("LQG", drf_source=src),
+    ("MFDRF", "virtual lab"): study.digital.stabilizing_higher_mode_damping("MFDRF", drf_source=src),
+    ("LQDRF", "virtual lab"): study.digital.stabilizing_higher_mode_damping("LQDRF", drf_source=src),
 }
 print(pd.Series({f"{k[0]}, {k[1]}": round(v, 5) for k, v in thr.items()}, name="threshold damping ratio").to_string())
 for k, v in thr.items():
     glue(f"thr_{k[0]}_{k[1].replace(' ', '_')}", float(v))
     glue(f"thrpct_{k[0]}_{k[1].replace(' ', '_')}", float(100 * v))
-drf_thr = [v for k, v in thr.items() if k[0] in designs.DRF_DESIGNS]
+drf_thr = [v for k, v in thr.items() if k[0] in ssclib.study.DRF_DESIGNS]
 glue("thrpct_drf_min", 100 * min(drf_thr))
 glue("thrpct_drf_max", 100 * max(drf_thr))
-margin = designs.VLAB_HIGHER_MODE_DAMPING / max(thr.values())
+margin = study.scenario.vlab_higher_mode_damping / max(thr.values())
 glue("thr_margin", margin)
 print(f"virtual lab damping / largest threshold: {margin:.1f}")
 
@@ -506,7 +510,7 @@ print(f"virtual lab damping / largest threshold: {margin:.1f}")
 
 # %%
 zetas = np.linspace(0.0, 0.03, 31)
-sweep = designs.vlab_stability_sweep(zetas)
+sweep = study.vlab.stability_sweep(zetas)
 fig, ax = plt.subplots(figsize=(8, 4.5))
 for (d, loop), g in sweep.groupby(["design", "loop"]):
     ax.plot(g["higher_modes"], g["max real"], ls="-" if loop == "virtual lab" else "--",
@@ -514,7 +518,7 @@ for (d, loop), g in sweep.groupby(["design", "loop"]):
 for (d, loop), z in thr.items():
     ax.plot(z, 0.0, "o" if loop == "virtual lab" else "s", mfc="none", color=colors[d])
 ax.axhline(0, color="k", lw=0.8)
-ax.axvline(designs.VLAB_HIGHER_MODE_DAMPING, color="0.5", lw=0.8, ls=":")
+ax.axvline(study.scenario.vlab_higher_mode_damping, color="0.5", lw=0.8, ls=":")
 ax.set_xlabel(f"damping ratio of modes {facts['hi_modes']}")
 ax.set_ylabel("largest real part of the loop (1/s)")
 ax.set_title("Spillover margin against the inherent damping of the higher modes")
@@ -535,8 +539,8 @@ glue("lqg_tenfold", np.log(10) / s0)
 # %%
 pulse_lb = 1.0
 fig, ax = plt.subplots(figsize=(9, 4))
-for z, c in ((0.0, "tab:red"), (designs.VLAB_HIGHER_MODE_DAMPING, "tab:blue")):
-    t, dsp = designs.vlab_free_response("LQG", higher_modes=z, seconds=10.0, pulse_lb=pulse_lb)
+for z, c in ((0.0, "tab:red"), (study.scenario.vlab_higher_mode_damping, "tab:blue")):
+    t, dsp = study.vlab.free_response("LQG", higher_modes=z, seconds=10.0, pulse_lb=pulse_lb)
     ax.semilogy(t, np.abs(dsp[:, 1]), lw=0.4, color=c, label=f"higher-mode damping {z:.3f}")
 ax.set_title(f"LQG in the virtual lab after a {pulse_lb:g}-lb pulse at grid point {facts['exc_gp']}")
 ax.set_xlabel("time (s)")
@@ -547,8 +551,8 @@ plt.show()
 
 # %%
 # NBVAL_CHECK_OUTPUT
-for z in (0.0, designs.VLAB_HIGHER_MODE_DAMPING):
-    t, dsp = designs.vlab_free_response("LQG", higher_modes=z, seconds=10.0, pulse_lb=pulse_lb)
+for z in (0.0, study.scenario.vlab_higher_mode_damping):
+    t, dsp = study.vlab.free_response("LQG", higher_modes=z, seconds=10.0, pulse_lb=pulse_lb)
     n = t.size // 10
     ratio = np.abs(dsp[-n:, 1]).max() / np.abs(dsp[:n, 1]).max()
     print(f"zeta_hi = {z:.3f}: peak |w6| in the last second / in the first second = 10^{np.log10(ratio):.0f}")
