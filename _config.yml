@@ -9,6 +9,7 @@ exclude_patterns:
   - _build
   - .venv
   - .venv-ci
+  - .venv-oldest
   - README.md
   - results
   - tests
