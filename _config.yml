@@ -5,10 +5,9 @@ copyright: ssclib contributors
 
 # Only the files listed in _toc.yml are part of the book (README.md, tests, results stay out).
 only_build_toc_files: true
+# Virtual environments of any name (a folder holding pyvenv.cfg) are excluded by book/_ext/venvs.py.
 exclude_patterns:
   - _build
-  - .venv
-  - .venv-ci
   - README.md
   - results
   - tests
@@ -61,16 +60,47 @@ bibtex_bibfiles:
   - book/references.bib
 
 sphinx:
-  extra_extensions:
-    - sphinx.ext.autodoc
-    - sphinx.ext.napoleon
-    - sphinx.ext.mathjax
-    - sphinx.ext.viewcode
-  # book/_ext/reexports.py: a reference to a name that ssclib.designs re-exports (as the chapters
-  # write them, ssclib.designs.<name>) resolves to its documentation in the defining submodule.
+  # The book's own Sphinx extensions (book/_ext): this puts book/_ext on sys.path; the
+  # extensions themselves are listed in `extensions` below.
+  #   reexports.py: a reference to a name that ssclib.designs re-exports (as the chapters write
+  #     them, ssclib.designs.<name>) resolves to its documentation in the defining submodule.
+  #   venvs.py: a virtual environment of any name inside the repository is not read.
   local_extensions:
     reexports: book/_ext
+    venvs: book/_ext
   config:
+    # The complete extension list (it replaces Jupyter Book's): Jupyter Book 1.x's defaults
+    # (jupyter_book/config.py) without sphinx_thebe, which writes the address of a thebe script
+    # on a CDN into every page, and without sphinx.ext.intersphinx (the build is offline), plus
+    # the book's own. sphinx_jupyterbook_latex and sphinx_multitoc_numbering are still added by
+    # Jupyter Book after this list.
+    extensions:
+      - sphinx_togglebutton
+      - sphinx_copybutton
+      - myst_nb
+      - jupyter_book
+      - sphinx_comments
+      - sphinx_external_toc
+      - sphinx_design
+      - sphinx_book_theme
+      - sphinxcontrib.bibtex
+      - sphinx.ext.autodoc
+      - sphinx.ext.napoleon
+      - sphinx.ext.mathjax
+      - sphinx.ext.viewcode
+      # MathJax 3 (3.2.2) served from the site, not from a CDN, so equations render without
+      # a network: the extension sets mathjax_path to mathjax/tex-chtml.js (relative to
+      # _static/; TeX input, HTML output, its fonts in _static/mathjax/output/chtml/fonts) and
+      # copies MathJax into _build/html/_static/mathjax when a build succeeds. Its setup()
+      # sets mathjax_path itself, so the value cannot be changed here.
+      - sphinx-mathjax-offline
+      # {exercise} and {solution} directives (numbered, solutions can be hidden in a dropdown).
+      - sphinx_exercise
+      - reexports
+      - venvs
+    # myst-nb would load require.js and the ipywidgets bundle from CDNs on a page whose
+    # notebook stores widget state: none is loaded (the book uses no widgets).
+    nb_ipywidgets_js: {}
     # A failing notebook fails the build.
     nb_execution_raise_on_error: true
     # Equations and figures are numbered; equations keep the numbers of the paper via labels.

@@ -13,5 +13,6 @@ parts:
       - file: book/05-experiment
   - caption: Reference
     chapters:
+      - file: book/glossary
       - file: book/api
       - file: book/bibliography

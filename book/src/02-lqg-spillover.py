@@ -38,7 +38,6 @@ glue("kalman_v", float(designs.KALMAN_V), display=False)
 print(f"ssclib {ssclib.__version__}; Kalman alpha {designs.KALMAN_ALPHA} per cs, "
       f"W = {designs.KALMAN_W:g} I, V = {designs.KALMAN_V:g} I")
 
-
 # %% [markdown]
 # ## Formulation
 #
@@ -299,6 +298,7 @@ with pd.option_context("display.float_format", "{:.4g}".format):
 # NBVAL_CHECK_OUTPUT
 with pd.option_context("display.float_format", "{:.4g}".format):
     display(side_by_side(t4[t4.column.isin(["LQG full regulator RP", "LQG RP", "LQG 5-sensor RP"])], "column", 4))
+
 
 # %%
 # NBVAL_CHECK_OUTPUT

@@ -207,6 +207,7 @@ glue("mf_nstarts", int(len(starts)), display=False)
 glue("mf_nbest10", int((found & (starts.start < 10)).sum()), display=False)
 glue("gamma_paper", float(paper.mfdrf_gamma()), display=False)
 
+
 # %% [markdown]
 # The better optimum is reached by only {glue:text}`mf_nbest10` of the first ten starts, so the design uses
 # {glue:text}`mf_nstarts` starts ({glue:text}`mf_nbest` reach it; the starts are deterministic,
@@ -509,6 +510,7 @@ plt.show()
 t2 = designs.drf_table2()
 side_by_side(t2, "design", 4)
 
+
 # %%
 # NBVAL_CHECK_OUTPUT
 def max_abs_diff(df, design):
@@ -665,6 +667,7 @@ for name, d in (("MFDRF (SLSQP)", mf), ("LQDRF (interior penalty)", lq), ("LQDRF
                  f"{d.wall_time:.2f}"))
 pd.DataFrame(rows, columns=["design", "iterations", "evaluations", "gradients", "starts / cycles",
                             "active constraints", "time (s)"]).set_index("design")
+
 
 # %% [markdown]
 # ### Exact against finite-difference gradients

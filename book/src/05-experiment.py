@@ -27,8 +27,8 @@ from ssclib.experiment import samples_for_resolution
 pd.set_option("display.precision", 4)
 print(f"ssclib {ssclib.__version__}")
 
-# %%
 
+# %%
 def listing(items):
     """'4, 6 and 8' from ('4', '6', '8')."""
     items = [str(x) for x in items]
