@@ -13,6 +13,7 @@ parts:
       - file: book/05-experiment
   - caption: Reference
     chapters:
+      - file: book/glossary
       - file: book/api/index
         sections:
           - file: book/api/core

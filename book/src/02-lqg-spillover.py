@@ -42,7 +42,6 @@ glue("kalman_v", float(study.scenario.kalman_v), display=False)
 print(f"ssclib {ssclib.__version__}; Kalman alpha {study.scenario.kalman_alpha} per cs, "
       f"W = {study.scenario.kalman_w:g} I, V = {study.scenario.kalman_v:g} I")
 
-
 # %% [markdown]
 # ## Formulation
 #
@@ -303,6 +302,7 @@ with pd.option_context("display.float_format", "{:.4g}".format):
 # NBVAL_CHECK_OUTPUT
 with pd.option_context("display.float_format", "{:.4g}".format):
     display(side_by_side(t4[t4.column.isin(["LQG full regulator RP", "LQG RP", "LQG 5-sensor RP"])], "column", 4))
+
 
 # %%
 # NBVAL_CHECK_OUTPUT
