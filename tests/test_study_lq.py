@@ -45,29 +45,38 @@ def test_kalman_gain_matches_python_control_on_shifted_plant(study, models, mode
     p = {"full": models.full, "reduced": models.reduced_plant, "reduced5": models.reduced_plant5}[model]
     N, ns = p.n_states, p.C.shape[0]
     kf = study.lq.kalman(model)
-    As = p.A + study.scenario.kalman_alpha * np.eye(N)
+    As = p.A + study.lq.kalman_alpha() * np.eye(N)
     L, P, _ = control.lqe(As, np.eye(N), p.C, study.scenario.kalman_w * np.eye(N), study.scenario.kalman_v * np.eye(ns), method="scipy")
     np.testing.assert_allclose(kf.K, L, rtol=1e-6, atol=1e-9 * np.abs(L).max())
     Pe = sla.solve_continuous_are(As.T, p.C.T, study.scenario.kalman_w * np.eye(N), study.scenario.kalman_v * np.eye(ns))
     np.testing.assert_allclose(kf.Pe, Pe, rtol=1e-6, atol=1e-9 * np.abs(Pe).max())
     # every filter pole left of -alpha
-    assert np.linalg.eigvals(p.A - kf.K @ p.C).real.max() < -study.scenario.kalman_alpha
+    assert np.linalg.eigvals(p.A - kf.K @ p.C).real.max() < -study.lq.kalman_alpha()
 
 
 def test_filter_poles_near_minus_40_per_second(study):
+    """Held-out validation: the alpha shift comes from the paper's three-times rule, not from
+    Table 4's filter column, which the model's filter roots then meet within 15 %."""
     t4 = study.lq.table4()
     rp = t4.loc[t4.column == "LQG full filter RP", "model"].to_numpy()
-    alpha_s = study.scenario.kalman_alpha / ssclib.core.TIME_UNIT_CS
+    alpha_s = study.lq.kalman_alpha() / ssclib.core.TIME_UNIT_CS
     assert np.all(rp < -alpha_s)
     published = paper.table(4, wide=True)["LQG full filter RP"].to_numpy()
     # near the published -40 1/s: within 15 % of every published filter root
     assert _rel(rp, published).max() < 0.15
 
 
-def test_filter_to_regulator_ratio_about_three(study):
-    ratio = study.lq.filter_regulator_ratio()
+def test_the_alpha_shift_follows_the_papers_three_times_rule(study):
+    """The rule of Sec. III: the slowest filter real part is three times the fastest regulator's."""
     published = float(paper.value("Kalman filter to regulator real-part ratio"))
-    assert abs(ratio / published - 1) < 0.2
+    assert study.lq.filter_regulator_ratio() == pytest.approx(published, rel=1e-9)
+    # the rule is what sets alpha: a study with alpha given keeps it, and misses the ratio
+    other = study.with_changes(kalman_alpha=0.2)
+    assert other.lq.kalman_alpha() == 0.2
+    assert abs(other.lq.filter_regulator_ratio() - published) > 0.1
+    # with little process noise the filter mirrors the lightly damped poles about -alpha
+    rp = study.lq.filter_tracking().roots.real
+    assert np.all(np.abs(rp / (-2 * study.lq.kalman_alpha()) - 1) < 0.02)
 
 
 # --- loops against their definitions ------------------------------------------------------------
@@ -253,7 +262,7 @@ def test_tables_have_contract_form(study):
     assert set(t4.column) == set(paper.TABLE4_COLUMNS[:7]) and t4["mode"].nunique() == 19
     pr = study.lq.parameters().set_index("name")
     assert pr.loc["LQR R", "paper"] == paper.value("LQR R")
-    assert pr.loc["Kalman alpha shift", "model"] == pytest.approx(study.scenario.kalman_alpha / ssclib.core.TIME_UNIT_CS)
+    assert pr.loc["Kalman alpha shift", "model"] == pytest.approx(study.lq.kalman_alpha() / ssclib.core.TIME_UNIT_CS)
 
 
 def test_cached_loop_arrays_are_read_only(study):

@@ -7,12 +7,14 @@
 * :mod:`ssclib.control.ratefb`: direct rate feedback, its closed loop and stability guarantee
   (Eqs. 25-28, 31);
 * :mod:`ssclib.control.sensitivity`: tracked damping ratios and their exact gradients;
-* :mod:`ssclib.control.drfproblem`: the scaled MFDRF/LQDRF problem, its options and its result;
+* :mod:`ssclib.control.drfdesign`: the options of the MFDRF/LQDRF designs and their result;
+* :mod:`ssclib.control.drfproblem`: the scaled MFDRF/LQDRF problem and its starts;
 * :mod:`ssclib.control.drf`: the MFDRF (Eqs. 27-28) and LQDRF (Eqs. 33-35) designs.
 """
 
 from .drf import BarrierCycle, lqdrf, mfdrf
-from .drfproblem import DRFDesign, DRFOptions, diagonal_gain_estimate
+from .drfdesign import DRFDesign, DRFOptions
+from .drfproblem import diagonal_gain_estimate
 from .lq import (
     KalmanResult,
     LQRResult,

@@ -20,7 +20,7 @@ extended interior penalty method); ``method="interior-penalty"`` of :func:`lqdrf
 that kind (:mod:`ssclib.optim.sumt`), with the log barrier or NEWSUMT-A's quadratic extended
 interior penalty. The optimum of the problem does not depend on the method; on a flat objective
 the point where a penalty method stops does. Each design returns a
-:class:`ssclib.control.drfproblem.DRFDesign` with the evidence that it is a local optimum; a
+:class:`ssclib.control.drfdesign.DRFDesign` with the evidence that it is a local optimum; a
 failed or infeasible optimisation raises :class:`ssclib.optim.multistart.OptimizationError` and
 returns no gain.
 """
@@ -40,9 +40,8 @@ from ..optim.sumt import (
     minimise_penalty_function,
     penalty_multipliers,
 )
+from .drfdesign import DRFDesign, DRFOptions
 from .drfproblem import (
-    DRFDesign,
-    DRFOptions,
     _diagonal_estimate,
     _finish,
     _index_values,

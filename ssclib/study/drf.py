@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from ..control.drf import BarrierCycle, lqdrf, mfdrf
-from ..control.drfproblem import DRFDesign, DRFOptions
+from ..control.drfdesign import DRFDesign, DRFOptions
 from ..control.performance import rate_feedback_index_and_gradient
 from ..control.ratefb import closed_loop_matrix
 from ..core.statespace import TIME_UNIT_CS

@@ -121,7 +121,8 @@ class LQDesigns(LQTable5):
     """The LQ designs of chapter 2 for one :class:`~ssclib.study.Study` (``study.lq``).
 
     Every method's settings come from ``study.scenario``: ``lq_r`` (``R = r I``, the paper's
-    0.22), ``lq_target_zeta`` (the 3 % rule), ``kalman_alpha``, ``kalman_w``, ``kalman_v``,
+    0.22), ``lq_target_zeta`` (the 3 % rule), ``kalman_ratio`` and ``kalman_alpha`` (the alpha
+    shift, :meth:`kalman_alpha`), ``kalman_w``, ``kalman_v``,
     ``higher_mode_damping_table3``, ``table5_higher_modes`` and ``table5_r``.
     """
 
@@ -207,14 +208,45 @@ class LQDesigns(LQTable5):
             raise ValueError(f"model must be 'full' or 'reduced', got {model!r}.")
         return lqr(p, Q, rv * np.eye(p.B.shape[1]))
 
-    def _filter(self, p) -> KalmanResult:
+    def _filter(self, p, alpha: float | None = None) -> KalmanResult:
         sc = self.scenario
         N, ns = p.A.shape[0], p.C.shape[0]
-        return kalman_alpha_shift(p, sc.kalman_w * np.eye(N), sc.kalman_v * np.eye(ns), sc.kalman_alpha)
+        alpha = self.kalman_alpha() if alpha is None else alpha
+        return kalman_alpha_shift(p, sc.kalman_w * np.eye(N), sc.kalman_v * np.eye(ns), alpha)
+
+    @memo
+    def kalman_alpha(self) -> float:
+        """The alpha shift of every Kalman filter (1/cs): the scenario's ``kalman_alpha``, or, when
+        it is None (the default), the paper's rule.
+
+        The rule (Sec. III): the real parts of the filter poles about ``kalman_ratio`` (three)
+        times those of the regulator poles, read on the full-order design of Table 4: the
+        slowest real part of the full-order filter ``A - K C`` is ``kalman_ratio`` times the
+        fastest of the full-order regulator ``A - B F`` (``Q = I``, ``R = 0.22 I``, zero damping
+        in modes 7-19). Solved for alpha by ``scipy.optimize.brentq``; the filter's real parts
+        move with alpha (with little noise they sit near ``-2 alpha``), the regulator's do not.
+        The same alpha serves the reduced-model filters (the paper: "the same alpha shift").
+        """
+        sc = self.scenario
+        if sc.kalman_alpha is not None:
+            return float(sc.kalman_alpha)
+        m = self.study.models(0.0)
+        fastest = float(self.regulator_tracking(0.0).roots.real.min())
+
+        def excess(alpha):
+            K = self._filter(m.full, alpha).K
+            return float(m.track(m.full.A - K @ m.full.C).roots.real.max()) / fastest - sc.kalman_ratio
+
+        lo, hi = 1e-3, 1.0
+        if not (excess(lo) < 0 < excess(hi)):
+            raise ValueError(f"no alpha shift in [{lo}, {hi}] per cs gives a filter {sc.kalman_ratio:g} times "
+                             "faster than the regulator; give scenario.kalman_alpha explicitly.")
+        return float(brentq(excess, lo, hi, xtol=1e-12, rtol=4 * np.finfo(float).eps))
 
     @memo
     def kalman(self, model: str = "full", higher_modes: float = 0.0) -> KalmanResult:
-        """Alpha-shift Kalman filter (Eq. 11) with the scenario's alpha, ``W``, ``V`` (cs units).
+        """Alpha-shift Kalman filter (Eq. 11) with the alpha of :meth:`kalman_alpha` and the
+        scenario's ``W``, ``V`` (cs units).
 
         ``model``: ``'full'`` (unreduced model, 3 sensors), ``'reduced'`` (3 sensors at 5, 7, 9)
         or ``'reduced5'`` (5 sensors: 5, 7, 9, 1, 3), the same alpha and noise for all.
@@ -426,8 +458,10 @@ class LQDesigns(LQTable5):
             ("LQR R", sc.lq_r, self.control_weight_rule("identity").r,
              "1 (R = r I with Q = I, time unit 0.01 s)",
              f"model: r of the 3 % rule; the tables use the paper's {sc.lq_r:g}"),
-            ("Kalman alpha shift", np.nan, sc.kalman_alpha / TIME_UNIT_CS, "1/s",
-             f"{sc.kalman_alpha:g} per cs; W = {sc.kalman_w:g} I, V = {sc.kalman_v:g} I"),
+            ("Kalman alpha shift", np.nan, self.kalman_alpha() / TIME_UNIT_CS, "1/s",
+             f"{self.kalman_alpha():.6g} per cs"
+             + (" by the paper's rule" if sc.kalman_alpha is None else " (set in the scenario)")
+             + f"; W = {sc.kalman_w:g} I, V = {sc.kalman_v:g} I"),
             ("LQR R energy Q", np.nan, self.control_weight_rule("energy").r,
              "1 (R = r I with Q of Eq. 36)", "3 % rule with the energy weight (Table 5)"),
             ("Kalman filter to regulator real-part ratio", ratio_paper, self.filter_regulator_ratio(), "1",

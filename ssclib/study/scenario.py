@@ -70,10 +70,15 @@ class Scenario:
     lq_r: float = _from_paper("LQR R")
     lq_target_zeta: float = _from_paper(
         "zeta_L", note="Sec. III: R 'selected to just achieve 3% damping in the first six vibration modes'")
-    kalman_alpha: float = _choice(
-        0.2, "1/cs",
-        "the paper gives the rule (filter real parts about three times the regulator's) but not "
-        "the value; 0.2 per cs puts the filter real parts near -40 1/s")
+    kalman_ratio: float = _from_paper(
+        "Kalman filter to regulator real-part ratio",
+        note="Sec. III: the alpha shift makes 'the real parts of the filter poles about three times "
+             "larger than the real parts of the regulator poles'; the rule that sets the alpha shift")
+    kalman_alpha: float | None = field(default=None, metadata={
+        "source": "paper", "unit": "1/cs",
+        "note": "None: set by the paper's rule (the slowest real part of the full-order filter is "
+                "kalman_ratio times the fastest of the full-order regulator, "
+                "study.lq.kalman_alpha()); a number overrides the rule"})
     kalman_w: float = _choice(1e-4, "1 (times I)", "process-noise intensity on every state; the paper: "
                               "'the noise matrices had an insignificant influence'")
     kalman_v: float = _choice(1.0, "1 (times I)", "measurement-noise intensity")
@@ -145,7 +150,10 @@ class Scenario:
             v = getattr(self, f.name)
             if isinstance(v, (float, np.floating)) and not np.isfinite(v):
                 raise ValueError(f"scenario field {f.name} must be finite, got {v!r}.")
-        positive = ("lq_r", "lq_target_zeta", "kalman_alpha", "kalman_v", "zeta_l", "lqdrf_q_lower",
+        if self.kalman_alpha is not None and not (np.isfinite(self.kalman_alpha) and self.kalman_alpha > 0):
+            raise ValueError(f"scenario field kalman_alpha must be None (the paper's rule) or > 0, got "
+                             f"{self.kalman_alpha!r}.")
+        positive = ("lq_r", "lq_target_zeta", "kalman_ratio", "kalman_v", "zeta_l", "lqdrf_q_lower",
                     "drf_rate_hz", "lqg_dt", "output_filter_hz", "sensor_filter_hz", "vlab_resolution_hz",
                     "vlab_excitation_rms", "vlab_feature_step_hz", "sensor_amplifier")
         for name in positive:
