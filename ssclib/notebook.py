@@ -1,40 +1,164 @@
-"""Helpers the chapters use to put computed numbers into their prose.
+"""Helpers the chapters use to put computed numbers into their prose and tables.
 
-The narrative of a chapter quotes results through myst-nb's ``glue``; :func:`glue` rounds
-floating-point values to a fixed number of significant digits first, so that the stored outputs
-(which nbval compares) do not depend on rounding noise of a particular machine.
+The narrative of a chapter quotes results through myst-nb's ``glue``. :func:`glue` rounds
+floating-point values to a fixed number of significant digits first, and :func:`glue_all` glues
+a whole mapping at once, so the stored outputs (which nbval compares) do not depend on rounding
+noise of a particular machine. :func:`show` lays out a table for reading: chosen columns renamed
+with their units, numbers rounded, blanks as a dash, no row numbers. :func:`below` states a
+round-off-level quantity as a bound ("below 1e-12"), so that a checked cell prints the same on
+every machine.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
+import pandas as pd
 
 from .study.text import mode_numbers_text
 
-__all__ = ["glue", "mode_numbers_text", "side_by_side"]
+__all__ = ["glue", "glue_all", "below", "show", "side_by_side", "mode_numbers_text"]
 
 
-def glue(name: str, value, display: bool = False, sig: int = 6):
+def _rounded(value, sig: int):
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        if not np.isfinite(value):
+            raise ValueError(f"value is {value}; a chapter must not quote a non-finite number.")
+        return float(f"{float(value):.{int(sig)}g}")
+    return value
+
+
+def glue(name: str, value, display: bool = False, sig: int = 4) -> None:
     """Glue ``value`` under ``name`` for ``{glue:text}`` in a chapter's markdown.
 
-    Floats (and numpy floating scalars) are rounded to ``sig`` significant digits and integers
-    are stored as Python ints; strings and other objects are glued as they are. Requires myst-nb
-    (installed with the book's environment).
+    Floats (and numpy floating scalars) are rounded to ``sig`` significant digits (the prose
+    never shows more; fewer digits than the machine's noise keep nbval's comparison stable),
+    integers are stored as Python ints; strings and other objects are glued as they are.
+    Requires myst-nb (installed with the book's environment).
     """
     from myst_nb import glue as _glue
 
-    if isinstance(value, (bool, np.bool_)):
-        value = bool(value)
-    elif isinstance(value, (int, np.integer)):
-        value = int(value)
-    elif isinstance(value, (float, np.floating)):
-        if not np.isfinite(value):
-            raise ValueError(f"glue {name!r}: value is {value}; a chapter must not quote a non-finite number.")
-        value = float(f"{float(value):.{int(sig)}g}")
+    try:
+        value = _rounded(value, sig)
+    except ValueError as exc:
+        raise ValueError(f"glue {name!r}: {exc}") from None
     _glue(name, value, display=display)
 
 
-def side_by_side(df, key, digits=4):
+def glue_all(values: Mapping, prefix: str = "", sig: int = 4) -> None:
+    """:func:`glue` every ``name: value`` of ``values`` (names get ``prefix``), none displayed."""
+    for name, value in values.items():
+        glue(f"{prefix}{name}", value, display=False, sig=sig)
+
+
+def below(value: float, bound: float) -> str:
+    """``'below <bound>'`` when ``|value| < bound``, else the value itself (``'1.2e-06'``).
+
+    For round-off-level quantities (a constraint violation, a residual, a relative error of
+    order ``1e-15``) that change with the BLAS thread count and the library versions: the chapter
+    states the bound the physics supports, and a value that breaks it still shows.
+
+    Examples
+    --------
+    >>> below(3.1e-16, 1e-12)
+    'below 1e-12'
+    >>> below(2.5e-6, 1e-9)
+    '2.5e-06'
+    """
+    v, b = float(value), float(bound)
+    if not np.isfinite(v):
+        raise ValueError(f"value must be finite, got {value!r}.")
+    return f"below {b:g}" if abs(v) < b else f"{v:.2g}"
+
+
+class Table:
+    """A table laid out for reading, as :func:`show` returns it.
+
+    Shown as HTML in the book (rounded numbers, a dash for a blank, no row numbers) and as the
+    same text in a terminal or a text output (``repr``); both are the same on every run, so a
+    re-executed chapter does not change.
+    """
+
+    def __init__(self, frame: pd.DataFrame, formats: dict, show_index: bool):
+        self.frame = frame
+        self._formats = formats
+        self._show_index = show_index
+
+    def _cells(self) -> pd.DataFrame:
+        out = self.frame.copy()
+        for col, f in self._formats.items():
+            out[col] = [("–" if pd.isna(v) else f(v)) for v in out[col]]
+        return out.fillna("–")
+
+    def _repr_html_(self) -> str:
+        return self._cells().to_html(index=self._show_index, classes="dataframe", border=0,
+                                     justify="right")
+
+    def __repr__(self) -> str:
+        return self._cells().to_string(index=self._show_index)
+
+
+def show(df: pd.DataFrame, columns: Mapping | None = None, digits: int | Mapping = 4,
+         index: str | None = None) -> Table:
+    """A table laid out for reading: chosen columns renamed with their units, numbers rounded,
+    missing values as a dash, no meaningless row numbers.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+    columns : mapping, optional
+        ``{column: heading}`` of the columns to show, in order (headings carry units, e.g.
+        ``{"model": "model (rad/s)"}``); default every column as it is.
+    digits : int, str or mapping
+        Decimals of every float column (``"g3"``: three significant digits), or
+        ``{heading: decimals}`` per column (default 4).
+    index : str, optional
+        A column to show as the row labels (e.g. ``"mode"``); default none.
+
+    Returns
+    -------
+    Table
+        Displays as HTML in the book and as text elsewhere.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> t = pd.DataFrame({"mode": [1, 2], "paper": [12.0, None], "model": [11.93, 30.06]})
+    >>> show(t, {"mode": "mode", "paper": "paper (rad/s)", "model": "model (rad/s)"}, digits=1)
+     mode paper (rad/s) model (rad/s)
+        1          12.0          11.9
+        2             –          30.1
+    """
+    out = df.copy()
+    if columns is not None:
+        missing = [c for c in columns if c not in out.columns]
+        if missing:
+            raise KeyError(f"no columns {missing}; the table has {list(out.columns)}.")
+        out = out[list(columns)].rename(columns=dict(columns))
+    if index is not None:
+        if index not in out.columns:
+            raise KeyError(f"no column {index!r} for the row labels; the table has {list(out.columns)}.")
+        out = out.set_index(index)
+    formats = {}
+    for col in out.columns:
+        if not pd.api.types.is_float_dtype(out[col]):
+            continue
+        d = digits.get(col, 4) if isinstance(digits, Mapping) else digits
+        if isinstance(d, str):
+            if not (d.startswith("g") and d[1:].isdigit()):
+                raise ValueError(f"digits {d!r}: give a number of decimals or 'g<significant digits>'.")
+            formats[col] = lambda v, n=int(d[1:]): f"{v:.{n}g}"
+        else:
+            formats[col] = lambda v, n=int(d): f"{v:.{n}f}"
+    return Table(out, formats, index is not None)
+
+
+def side_by_side(df: pd.DataFrame, key: str, digits: int = 4) -> pd.DataFrame:
     """A tidy table (``mode``, ``key``, ``paper``, ``model``) as paper and model columns next to
     each other, one row per mode, rounded to ``digits`` (for reading, not for computing)."""
     wide = df.pivot(index="mode", columns=key, values=["paper", "model"]).swaplevel(axis=1)

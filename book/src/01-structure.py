@@ -10,39 +10,49 @@
 #
 # The paper gives the geometry and the element types, and the results of its model: the 19
 # natural frequencies (Table 4), the measured damping of the first six modes (Table 4), and the
-# closed-loop behaviour of two published feedback gains (Tables 1, 2 and 4). The model itself
-# (its Ref. 15) is not available. This chapter builds the finite elements, rebuilds the
-# structure from what the paper states, fits what it does not state, and shows how well the
-# reconstruction agrees.
+# closed-loop behaviour of two published direct rate feedback ({term}`DRF`) gains (Tables 1, 2
+# and 4). The model itself (its Ref. 15) is not available. This chapter builds the finite
+# elements, rebuilds the structure from what the paper states, fits what it does not state, and
+# shows how well the reconstruction agrees.
+#
+# **In this chapter you will learn**
+#
+# * how a beam, cables in tension and a spring-mass appendage become a 19-degree-of-freedom
+#   finite-element model, with the geometric stiffness of the tension;
+# * why natural frequencies alone cannot determine a structure's masses, and how the published
+#   feedback gains fix them;
+# * how to judge a reconstruction: the residuals, the parameters against physical bounds, the
+#   sensitivity of the fit to each parameter;
+# * what the reduced model of Eqs. (6)-(8) keeps of the full one.
 
 # %%
+import dataclasses
+import inspect
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
 import ssclib
-from ssclib.notebook import glue, mode_numbers_text
-
-from ssclib import calibration, plots
+from ssclib import calibration, plots, style
 from ssclib.model import lab, paper
+from ssclib.notebook import below, glue, glue_all, show
 from ssclib.study import Study
 
+style.use_book_style()
 study = Study()
-
-pd.set_option("display.precision", 4)
-print(f"ssclib {ssclib.__version__}")
 
 # %% [markdown]
 # ## The structure
 #
-# The figure redraws the paper's Figs. 1 and 2 with the reconstructed proportions (the cable
-# lengths and the crosspiece position are fitted below). Grid point 1 is the top of the beam,
-# grid point 9 the bottom, 10 in. apart. The model moves out of the plane of the drawing: each
-# grid point has a translation $w_i$ and a bending rotation $\theta_i$, and the crosspiece has
-# one degree of freedom of its own, its symmetric out-of-plane bending.
+# {numref}`fig-ch1-schematic` redraws the paper's Figs. 1 and 2 with the reconstructed
+# proportions (the cable lengths and the crosspiece position are fitted below). Grid point 1 is
+# the top of the beam, grid point 9 the bottom, 10 in. apart. The model moves out of the plane of
+# the drawing: each grid point has a translation $w_i$ and a bending rotation $\theta_i$, and the
+# crosspiece has one degree of freedom of its own, its symmetric out-of-plane bending.
 
-# %%
-fig, ax = plt.subplots(figsize=(7, 7))
+# %% mystnb={"figure": {"caption": "The laboratory structure seen from the side, with the reconstructed cable lengths and crosspiece position: the beam (grid points 1 to 9), the four cables, the crosspiece with its end magnets, the three sensor/actuator pairs and the two extra sensors of the five-sensor LQG design.", "name": "fig-ch1-schematic"}} tags=["hide-input"]
+fig, ax = plt.subplots(figsize=style.figsize(6.0))
 plots.draw_lab_schematic(lab.lab_parameters(), ax=ax)
 plt.show()
 
@@ -78,15 +88,15 @@ plt.show()
 # an effective mass on an effective spring attached to the beam at the clamp. The clamp adds a
 # lumped mass and rotary inertia there, and the coils (grid points 5, 7, 9) and the cable clamps
 # (1, 9) add lumped masses. That makes $n = 2 \times 9 + 1 = 19$ degrees of freedom. The
-# functions are {func}`ssclib.core.elements.beam_element`, {func}`ssclib.core.elements.string_element` and the
-# {class}`ssclib.core.assembly.Assembler`; a quick check that the beam element reproduces the
-# pinned-pinned beam under tension, $\omega_k^2 = (k\pi/L)^4 EI/\rho A + (k\pi/L)^2 N/\rho A$:
+# functions are {func}`ssclib.core.elements.beam_element`,
+# {func}`ssclib.core.elements.string_element` and the {class}`ssclib.core.assembly.Assembler`.
+# A first check: sixteen elements of a pinned-pinned beam under tension against the exact
+# $\omega_k^2 = (k\pi/L)^4 EI/\rho A + (k\pi/L)^2 N/\rho A$.
 
-# %%
-# NBVAL_CHECK_OUTPUT
-EI, rhoA, L, N, ne = 9.7e3, 1.83e-4, 80.0, 70.0, 16
+# %% tags=["nbval-check-output"]
+EI, rhoA, L, N, ne = 9.7e3, 1.83e-4, 80.0, 70.0, 16  # lb-in^2, lb-s^2/in^2, in, lb
 asm = ssclib.Assembler()
-for i in range(ne + 1):  # pinned ends: no translation DOF at the two end nodes
+for i in range(ne + 1):  # pinned ends: no translation at the two end nodes
     if 0 < i < ne:
         asm.add_dof(f"w{i}")
     asm.add_dof(f"t{i}")
@@ -105,61 +115,76 @@ print("exact (rad/s):", np.round(exact, 2))
 #
 # The quantities the paper does not give are the cable tensions and lengths, the lumped masses,
 # where the crosspiece is clamped, the crosspiece's effective spring and mass, the clamp's rotary
-# inertia, and the beam's Young's modulus (the paper says "steel" only). They are collected in
-# {class}`ssclib.model.lab.LabParameters` and bounded by physics: handbook ranges for the modulus,
-# cantilever theory for the crosspiece arms with magnets of plausible weight, lumped masses from
-# a few grams up (every bound is in the table below, from {data}`ssclib.calibration.fit.PARAMETER_BOUNDS`).
+# inertia, and the beam's Young's modulus (the paper says "steel" only): the
+# {glue:text}`n_params` fields of {class}`ssclib.model.lab.LabParameters`. They are bounded by
+# physics: handbook ranges for the modulus, cantilever theory for the crosspiece arms with
+# magnets of plausible weight, lumped masses from a few grams up (the bounds are in
+# {data}`ssclib.calibration.fit.PARAMETER_BOUNDS`, and in the table further down).
 #
 # Frequencies alone cannot fix the scale of the masses: multiply every mass and stiffness by the
-# same factor and they do not change. The published rate-feedback gains can. Under $u = -D\dot q$
-# a mode $i$ gains a decay rate of about $\tfrac12 \phi_i^T U D U^T \phi_i$, which depends on the
-# mass-normalized mode shapes at the actuators, that is, on the mass scale. So the fit uses:
+# same factor and they do not change ({numref}`ex-ch1-scale` tries it). The published
+# rate-feedback gains can. Under $u = -D\dot q$ a mode $i$ gains a decay rate of about
+# $\tfrac12 \phi_i^T U D U^T \phi_i$, which depends on the mass-normalized mode shapes at the
+# actuators, that is, on the mass scale. So the fit uses:
 #
 # * the 19 open-loop frequencies of Table 4;
 # * the two published gains of Table 1 with the closed-loop real parts of modes 1-6 they produce
 #   (Table 4, MFDRF and LQDRF columns) and their damping ratios (Table 2, same columns);
 # * the measured open-loop damping of modes 1-6 (Table 4) as the inherent damping.
 #
-# Every LQ result (the LQR and LQG columns of Tables 2-5) stays out of the fit: chapter 2 uses
-# them as the held-out test of the reconstruction. The residuals are logarithmic ratios, with
-# the six modelled frequencies weighted three times:
+# Every result of the linear quadratic designs ({term}`LQR` and {term}`LQG`, the LQ columns of
+# Tables 2-5) stays out of the fit: chapter 2 uses them as the held-out test of the
+# reconstruction. The residuals are logarithmic ratios $\ln(\text{model}/\text{paper})$, with the
+# six modelled frequencies weighted three times:
 
 # %%
-import inspect
-
-glue("n_starts", inspect.signature(calibration.fit_lab_parameters).parameters["n_starts"].default, display=False)
-glue("n_params", len(lab.LabParameters.names()), display=False)
-pd.Series(calibration.FIT_WEIGHTS, name="weight")
+weights = pd.DataFrame(list(calibration.FIT_WEIGHTS.items()),
+                       columns=["residual group", "weight"])
+show(weights, digits=1)
 
 # %% [markdown]
-# {func}`ssclib.calibration.fit.fit_lab_parameters` runs nonlinear least squares in the logarithms of the
-# parameters from {glue:text}`n_starts` quasi-random starts (a seeded Sobol sequence) and keeps
-# the best; it takes about a minute, and its result is stored in the package (`ssclib/data/lab_parameters.json`) so
-# that {func}`ssclib.model.lab.lab_structure` is instant and deterministic. The test suite re-runs the whole
-# multistart and checks that it reproduces the stored parameters. Here we refine from the stored
-# point only, which shows that it is a converged minimum:
+# {func}`ssclib.calibration.fit.fit_lab_parameters` runs nonlinear least squares in the
+# logarithms of the parameters from {glue:text}`n_starts` quasi-random starts (a seeded Sobol
+# sequence) and keeps the best; it takes about a minute, and its result is stored in the package
+# (`ssclib/data/lab_parameters.json`) so that {func}`ssclib.model.lab.lab_structure` is instant
+# and deterministic. The test suite re-runs the whole multistart and checks that it reproduces the
+# stored parameters. Here we refine from the stored point only, which shows that it is a
+# converged minimum:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 stored = lab.lab_parameters()
 refit = calibration.fit_lab_parameters(n_starts=0, x0=stored)
 change = np.abs(refit.parameters.to_vector() / stored.to_vector() - 1).max()
-print(f"fit cost {refit.cost:.5f}; every parameter moves by less than 0.1 % on refinement: {change < 1e-3}")
+print(f"fit cost {refit.cost:.4f}; largest change of a parameter on refinement: {below(change, 1e-3)}")
+
+# %% tags=["remove-input"]
+STEP = inspect.signature(calibration.fit_sensitivity).parameters["rel_step"].default
+bounds = calibration.bounds_report(stored)
+sens = calibration.fit_sensitivity(stored).sort_values("jacobian norm", ascending=False)
+on_bound = bounds.loc[bounds.at_bound != "", "parameter"].tolist()
+glue_all({
+    "n_starts": inspect.signature(calibration.fit_lab_parameters).parameters["n_starts"].default,
+    "n_params": len(lab.LabParameters.names()),
+    "on_bound": ", ".join(on_bound) or "no parameter",
+    "sharp": ", ".join(n.replace("_", " ") for n in sens["parameter"][:4]),
+    "loose": ", ".join(n.replace("_", " ") for n in sens["parameter"][-3:]),
+    "sens_step": 100 * STEP,
+})
 
 # %% [markdown]
-# The fitted parameters against their bounds (`position` 0 is the lower bound, 1 the upper, on a
-# logarithmic scale):
+# The fitted parameters against their bounds ({glue:text}`on_bound` lies on a bound; `position`
+# is 0 at the lower bound and 1 at the upper, on a logarithmic scale), in inches, pounds and
+# seconds (a mass in lb-s^2/in, a rotary inertia in lb-s^2-in):
 
 # %%
-# NBVAL_CHECK_OUTPUT
-bounds = calibration.bounds_report(stored)
-shown = bounds.copy()
-for c in ("lower", "value", "upper"):
-    shown[c] = shown[c].map(lambda v: f"{v:.4g}")
-shown.round(2)
+show(bounds, {"parameter": "parameter", "lower": "lower bound", "value": "fitted value",
+              "upper": "upper bound", "position": "position"}, digits={
+    "lower bound": "g4", "fitted value": "g4", "upper bound": "g4", "position": 2})
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% [markdown]
+# The same values in the units one would measure them in:
+
+# %% tags=["nbval-check-output"]
 p = stored
 info = lab.lab_structure().info
 print(f"Young's modulus {p.E_steel / 1e6:.2f} x 10^6 psi")
@@ -168,59 +193,74 @@ print(f"bottom cable tension {p.tension_bottom:.1f} lb, top {info['tension_top']
 print(f"cable lengths: top {p.cable_length_top:.1f} in., bottom {p.cable_length_bottom:.1f} in.")
 print(f"weights: coil {p.coil_mass * lab.G:.3f} lb, cable clamp {p.cable_clamp_mass * lab.G:.3f} lb, "
       f"crosspiece clamp {p.crosspiece_clamp_mass * lab.G:.3f} lb")
-print(f"crosspiece clamped {p.crosspiece_position:.1f} in. below grid point 1 "
-      f"(grid point 7 is at 60 in.)")
+print(f"crosspiece clamped {p.crosspiece_position:.1f} in. below grid point 1")
 print(f"crosspiece alone: {np.sqrt(p.crosspiece_stiffness / p.crosspiece_mass) / (2 * np.pi):.2f} Hz")
-print("parameters on a bound:", ", ".join(bounds.loc[bounds.at_bound != "", "parameter"]) or "none")
+
+# %% tags=["remove-input"]
+grid_xc = 1 + p.crosspiece_position / paper.value("beam element length")
+f_cross = np.sqrt(p.crosspiece_stiffness / p.crosspiece_mass) / (2 * np.pi)
+hz = lab.lab_structure().modes().hz
+glue_all({"xc": p.crosspiece_position, "xc_grid": round(grid_xc, 1), "f_cross": f_cross,
+          "f3": hz[2], "f4": hz[3]})
 
 # %% [markdown]
-# No parameter sits on a bound, and the values are physical: a modulus within the handbook
-# range for steel, a few pounds of hardware, cables a few feet long. The crosspiece lands
-# practically at grid point 7 (the fit places it freely along the beam), and on its own it would
-# vibrate between the structure's third and fourth modes, which is what makes them a close pair.
-# The residuals of every calibration quantity:
+# The values are physical: a modulus within the handbook range for steel, a few pounds of
+# hardware, cables a few feet long. The crosspiece lands {glue:text}`xc:.1f` in. below the top,
+# at grid point {glue:text}`xc_grid` (the fit places it freely along the beam); on its own it
+# would vibrate at {glue:text}`f_cross:.2f` Hz, between the structure's third and fourth modes
+# ({glue:text}`f3:.2f` and {glue:text}`f4:.2f` Hz), which is what makes them a close pair. The
+# largest residual of each group of calibration quantities:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 report = calibration.fit_report(stored)
-report.groupby("group")["error %"].agg(lambda e: np.abs(e).max()).rename("largest |error| %").round(2)
+largest = report.groupby("group", as_index=False)["error %"].agg(lambda e: np.abs(e).max())
+show(largest, {"group": "calibration quantities", "error %": "largest |model/paper - 1| (%)"}, digits=2)
+
+# %% [markdown]
+# and every quantity, the paper beside the model (frequencies in rad/s, real parts in 1/s,
+# damping ratios dimensionless):
 
 # %%
-report.round(4)
+show(report, {"quantity": "quantity", "paper": "paper", "model": "model", "error %": "error (%)"},
+     digits={"paper": "g4", "model": "g4", "error (%)": 2})
 
 # %% [markdown]
 # How sensitive is the fit to each parameter? The table gives the change in the fit cost when one
-# parameter alone moves by +-{glue:text}`sens_step:.0f` %, and the norm of the residuals' derivative with respect to its
-# logarithm. The crosspiece's position, spring and mass and the bottom cable tension are
-# sharply determined by the data; the clamp's rotary inertia and the small lumped masses are the
-# loosest, so their values matter little to anything that follows.
+# parameter alone moves by $\pm${glue:text}`sens_step:.0f` %, and the norm of the residuals'
+# derivative with respect to its logarithm. The data determine {glue:text}`sharp` most sharply;
+# {glue:text}`loose` are the loosest, so their values matter least to anything that follows.
 
 # %%
-# NBVAL_CHECK_OUTPUT
-glue("sens_step", 100 * inspect.signature(calibration.fit_sensitivity).parameters["rel_step"].default, display=False)
-sens = calibration.fit_sensitivity(stored).sort_values("jacobian norm", ascending=False)
-with pd.option_context("display.float_format", "{:.3g}".format):
-    display(sens)
+show(sens, {"parameter": "parameter", "cost change +": f"cost change, +{100 * STEP:g} %",
+            "cost change -": f"cost change, -{100 * STEP:g} %",
+            "jacobian norm": "|d residuals / d ln p|"}, digits="g3")
 
 # %% [markdown]
 # ## The 19 natural frequencies
 #
-# The model beside the paper's Table 4 (the paper's own finite-element frequencies, quoted to
-# three significant figures):
+# The model beside the paper's Table 4, the paper's own finite-element frequencies quoted to
+# three significant figures ({numref}`fig-ch1-frequencies`):
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 freq = study.tables.frequencies()
-freq.round(2)
+show(freq, {"mode": "mode", "paper": "paper (rad/s)", "model": "model (rad/s)", "model Hz": "model (Hz)",
+            "error %": "error (%)"}, digits={"paper (rad/s)": 1, "model (rad/s)": 2, "model (Hz)": 3,
+                                            "error (%)": 2}, index="mode")
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% mystnb={"figure": {"caption": "Error of the model's natural frequencies against the paper's Table 4. The six modelled modes (left of the dotted line) are fitted with three times the weight of the others.", "name": "fig-ch1-frequencies"}} tags=["hide-input"]
+fig, ax = plt.subplots(figsize=style.figsize(3.0))
+ax.bar(freq["mode"], freq["error %"], color=style.design_style("open loop")["color"])
+ax.axvline(6.5, color="0.4", ls=":")
+ax.axhline(0, color="k", lw=0.8)
+ax.set_xticks(freq["mode"])
+ax.set_xlabel("mode")
+ax.set_ylabel("model / paper - 1 (%)")
+plt.show()
+
+# %% tags=["remove-input"]
 err = freq["error %"].abs()
-print(f"largest error, modes 1-6: {err[:6].max():.2f} %; all 19 modes: {err.max():.2f} %")
-glue("err6", float(err[:6].max()), display=False)
-glue("err19", float(err.max()), display=False)
-drf_err = report.loc[report.group == "DRF root", "error %"].abs().max()
-glue("errdrf", float(drf_err), display=False)
+glue_all({"err6": err[:6].max(), "err19": err.max(),
+          "errdrf": report.loc[report.group == "DRF root", "error %"].abs().max()})
 
 # %% [markdown]
 # The first six modes agree within {glue:text}`err6:.2f` %, all nineteen within
@@ -229,15 +269,15 @@ glue("errdrf", float(drf_err), display=False)
 #
 # ## The first six mode shapes
 #
-# The paper's Fig. 2 shows the six lowest modes; here they are, with the model's frequency and
-# the paper's in parentheses. Modes 1 and 2 are the beam swinging and rocking on its cables;
-# modes 3 and 4 are the close pair in which the crosspiece moves against and with the beam.
+# The paper's Fig. 2 shows the six lowest modes; {numref}`fig-ch1-modes` shows them for the
+# model, with the model's frequency and the paper's in parentheses. Modes 1 and 2 are the beam
+# swinging and rocking on its cables; modes 3 and 4 are the close pair in which the crosspiece
+# moves against and with the beam.
 
-# %%
+# %% mystnb={"figure": {"caption": "The six lowest mode shapes: the beam's translations at grid points 1 to 9 (line) and the crosspiece's motion (square, at its clamp), each scaled to a largest translation of 1; frequencies of the model, the paper's in parentheses.", "name": "fig-ch1-modes"}} tags=["hide-input"]
 s = lab.lab_structure()
-fig, axes = plt.subplots(1, 6, figsize=(12, 4.2), sharey=True)
-plots.plot_mode_shapes(s, 6, axes=axes, omega_paper=freq["paper"].to_numpy())
-fig.suptitle("Mode shapes: beam translations (line) and crosspiece (square)")
+fig, axes = plt.subplots(2, 3, figsize=style.figsize(7.0), sharey=True)
+plots.plot_mode_shapes(s, 6, axes=axes.ravel(), omega_paper=freq["paper"].to_numpy())
 fig.tight_layout()
 plt.show()
 
@@ -249,15 +289,14 @@ plt.show()
 # for the performance indices of Table 3 it adds $\zeta = 0.001$ to the higher modes. Both
 # variants come from {func}`ssclib.model.lab.lab_damping_ratios`, and the damping matrix is built
 # mode by mode, $c = m\Phi\,\mathrm{diag}(2\zeta_i\omega_i)\,\Phi^T m$, so that it does not
-# couple the undamped modes (the assumption under Eq. 1).
+# couple the undamped modes (the assumption under Eq. 1). The damping ratios of the first eight
+# modes:
 
-# %%
-# NBVAL_CHECK_OUTPUT
-zeta = pd.DataFrame({
-    "paper analysis": lab.lab_damping_ratios(0.0),
-    "Table 3 variant": lab.lab_damping_ratios(lab.HIGHER_MODE_DAMPING_TABLE3),
-}, index=pd.RangeIndex(1, 20, name="mode"))
-zeta.iloc[:8].round(5)
+# %% tags=["nbval-check-output"]
+z3 = study.scenario.higher_mode_damping_table3
+zeta = {"mode": np.arange(1, 9), "paper's analysis": lab.lab_damping_ratios(0.0)[:8],
+        f"Table 3 variant ({z3:g} in modes 7-19)": lab.lab_damping_ratios(z3)[:8]}
+show(pd.DataFrame(zeta), digits=4, index="mode")
 
 # %% [markdown]
 # ## The reduced model (Eqs. 6-8)
@@ -274,29 +313,136 @@ zeta.iloc[:8].round(5)
 # $$
 #
 # By construction the reduced model has exactly the six frequencies, damping ratios and mode
-# shapes (at the retained DOF) of the full model. {func}`ssclib.core.reduction.reduce_model` builds it, and the
-# check is direct:
+# shapes (at the retained DOF) of the full model. {func}`ssclib.core.reduction.reduce_model`
+# builds it, and the check is direct (errors at the level of rounding are printed as a bound):
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 sd = lab.damped_lab_structure()
 red = ssclib.reduce_model(sd, lab.REDUCED_DOF, lab.lab_damping_ratios()[:6])
-A_R, _ = ssclib.core.first_order(red.MinvC, red.MinvK, red.MinvU(lab.PAIRS))
+A_R, _ = ssclib.first_order(red.MinvC, red.MinvK, red.MinvU(lab.PAIRS))
 lam = np.linalg.eigvals(A_R)
 lam = lam[lam.imag > 0][np.argsort(lam[lam.imag > 0].imag)]
 full = sd.modes()
-print("frequency error (relative):", f"{np.abs(np.abs(lam) / full.omega[:6] - 1).max():.1e}")
-print("damping error:", f"{np.abs(-lam.real / np.abs(lam) - lab.lab_damping_ratios()[:6]).max():.1e}")
+print("frequency error (relative):", below(np.abs(np.abs(lam) / full.omega[:6] - 1).max(), 1e-12))
+print("damping error:", below(np.abs(-lam.real / np.abs(lam) - lab.lab_damping_ratios()[:6]).max(), 1e-12))
 shape_err = np.linalg.norm(red.MinvK @ red.Phi_R - red.Phi_R * full.omega[:6] ** 2) / np.linalg.norm(red.MinvK)
-print(f"mode-shape residual |m_R^-1 k_R Phi_R - Phi_R diag(w^2)|: {shape_err:.1e}")
+print("mode-shape residual |m_R^-1 k_R Phi_R - Phi_R diag(w^2)| / |m_R^-1 k_R|:", below(shape_err, 1e-12))
 
 # %% [markdown]
-# ## Summary
+# ## Try it
+#
+# The reconstruction is a set of numbers a reader can change. {func}`ssclib.model.lab.build_lab_structure`
+# assembles the model for any {class}`~ssclib.model.lab.LabParameters`; a changed copy is
+# `dataclasses.replace(lab.lab_parameters(), crosspiece_position=40.0)`. The same parameters
+# drive every later chapter through the study's scenario:
+# `Study(Scenario(lab=...))` (or `study.with_changes(lab=...)`) recomputes every design and table
+# for another structure. The bounds of the fit are
+# {data}`ssclib.calibration.fit.PARAMETER_BOUNDS`, and
+# `calibration.fit_lab_parameters(n_starts=8, seed=1)` repeats the fit from other starts in a few
+# seconds per start.
+#
+# ## Exercises
+#
+# ```{exercise} The mass scale
+# :label: ex-ch1-scale
+#
+# Multiply the mass and the stiffness matrices of the lab structure by the same factor 2. Predict
+# what happens to the natural frequencies and to the mass-normalized mode shapes, then check with
+# {class}`ssclib.core.structure.Structure`. Why does this make the published rate-feedback roots
+# (Table 4) necessary for the fit?
+# ```
+#
+# ```{solution-start} ex-ch1-scale
+# :class: dropdown
+# ```
+#
+# The eigenproblem $k\phi = \omega^2 m\phi$ is unchanged by a common factor, so the frequencies
+# stay; mass-normalized shapes ($\phi^T m \phi = 1$) shrink by $1/\sqrt{2}$, and with them the
+# modal force of a rate gain, $\phi^T U D U^T \phi$, halves. Only feedback sees the mass scale.
+
+# %%
+s = lab.lab_structure()
+s2 = ssclib.Structure(2 * s.M, 2 * s.K, s.dof_labels)
+w, w2 = s.modes().omega, s2.modes().omega
+print(f"largest frequency change: {below(np.abs(w2 / w - 1).max(), 1e-12)}")
+print(f"shape ratio: {np.abs(s2.modes().Phi[:, 0]).max() / np.abs(s.modes().Phi[:, 0]).max():.4f}")
+
+# %% [markdown]
+# ```{solution-end}
+# ```
+#
+# ```{exercise} Move the crosspiece
+# :label: ex-ch1-crosspiece
+#
+# Clamp the crosspiece at grid point 5 (40 in. below the top) instead of near grid point 7.
+# Before computing: which modes do you expect to change most, and will modes 3 and 4 stay a close
+# pair? Then compute the first six frequencies of the changed structure.
+# ```
+#
+# ```{solution-start} ex-ch1-crosspiece
+# :class: dropdown
+# ```
+#
+# The crosspiece couples to the modes that move at its clamp; at grid point 5 (a node of mode 2
+# nearby) the coupling with modes 3 and 4 changes and so does their spacing.
+
+# %%
+moved = lab.build_lab_structure(dataclasses.replace(lab.lab_parameters(), crosspiece_position=40.0))
+print("Hz, clamp near grid point 7:", np.round(lab.lab_structure().modes().hz[:6], 2))
+print("Hz, clamp at grid point 5:  ", np.round(moved.modes().hz[:6], 2))
+
+# %% [markdown]
+# ```{solution-end}
+# ```
+#
+# ```{exercise} The cable tension
+# :label: ex-ch1-tension
+#
+# The bottom cables' tension is one of the sharply determined parameters. Raise it by 20 % and
+# lower it by 20 %. Which modes move most, and why those? Compare with the sensitivity table above.
+# ```
+#
+# ```{solution-start} ex-ch1-tension
+# :class: dropdown
+# ```
+#
+# The tension stiffens the cables and, through the geometric stiffness, the beam: the modes in
+# which the beam swings and rocks on its cables (1 and 2) move most.
+
+# %%
+for factor in (0.8, 1.2):
+    q = dataclasses.replace(lab.lab_parameters(), tension_bottom=factor * lab.lab_parameters().tension_bottom)
+    change = 100 * (lab.build_lab_structure(q).modes().hz[:6] / lab.lab_structure().modes().hz[:6] - 1)
+    print(f"tension x {factor}: frequency change (%)", np.round(change, 1))
+
+# %% [markdown]
+# ```{solution-end}
+# ```
+#
+# ```{exercise} A refit from other starts
+# :label: ex-ch1-refit
+#
+# Run `calibration.fit_lab_parameters(n_starts=4, seed=7)` (about ten seconds). Does it find
+# the stored minimum, a different one, or none better? What does the answer say about how
+# unique the reconstruction is? (Chapter 7 asks the same question of the whole book.)
+# ```
+#
+# ```{solution} ex-ch1-refit
+# :class: dropdown
+#
+# Compare its `cost` and `parameters` with `lab.lab_parameters()`: a start that ends at a higher
+# cost is a different local minimum, one at the same cost the same reconstruction. The fitted
+# frequencies and roots leave some parameters loose (the sensitivity table), so nearby parameter
+# sets fit almost as well: the reconstruction is one plausible structure, not the only one.
+# ```
+#
+# ## What you learned
 #
 # * The finite-element model has the 19 DOF of the paper: eight beam elements with geometric
 #   stiffness, four cables as strings in tension, the crosspiece as a spring-mass, lumped masses.
-# * {glue:text}`n_params` unstated quantities were fitted, within physical bounds and none on a bound, to the 19
-#   frequencies and to the closed-loop roots that the published DRF gains produce.
+# * {glue:text}`n_params` unstated quantities were fitted, within physical bounds
+#   ({glue:text}`on_bound` on a bound), to the 19 frequencies and to the closed-loop roots the
+#   published DRF gains produce: frequencies alone cannot fix the mass scale.
 # * Frequencies: modes 1-6 within {glue:text}`err6:.2f` %, all 19 within
 #   {glue:text}`err19:.2f` % of Table 4. The published gains give the Table 4 real parts of
 #   modes 1-6 within {glue:text}`errdrf:.2f` %.
