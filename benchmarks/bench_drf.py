@@ -15,9 +15,9 @@ import time
 
 import numpy as np
 
-from ssclib import drf
-from ssclib.plant import TIME_UNIT_CS, plant
-from ssclib.structure import Structure
+from ssclib.control import DRFOptions, lqdrf, mfdrf
+from ssclib.core import TIME_UNIT_CS, Structure, plant
+from ssclib.optim import SUMTOptions
 
 
 def toy_problem():
@@ -38,17 +38,10 @@ def toy_problem():
 
 def lab_problem():
     """The paper's problem on the reconstructed laboratory structure."""
-    from ssclib import paper
-    from ssclib.lab import PAIRS
+    from ssclib.model import paper
+    from ssclib.model.lab import PAIRS, damped_lab_structure
 
-    try:
-        from ssclib.lab import damped_lab_structure
-
-        s = damped_lab_structure()
-    except ImportError:  # older lab module: first six modes damped from Table 4
-        from ssclib.lab import lab_structure
-
-        s = lab_structure().with_modal_damping(paper.open_loop_damping()[:6])
+    s = damped_lab_structure()
     return {"name": "lab structure (19 DOF)", "structure": s, "pairs": PAIRS, "zeta_L": paper.value("zeta_L"),
             "modes": range(6), "n_f": 6, "R": paper.value("LQR R"), "q_min": paper.value("LQDRF q")}
 
@@ -60,17 +53,18 @@ def run(problem, repeat):
     pc = p.in_time_unit(TIME_UNIT_CS)
     n2 = pc.n_states
     Q, R = np.eye(n2), problem["R"] * np.eye(len(problem["pairs"]))
+    qb = (problem["q_min"], 1e2)
+
+    def lq(g, **kw):
+        return lqdrf(pc, md.Phi, problem["zeta_L"], Q, R, problem["modes"], x0=problem["n_f"], M=s.M, q_bounds=qb,
+                     options=DRFOptions(gradient=g, local_samples=0, **kw))
+
     designs = {
-        "MFDRF": lambda g: drf.mfdrf(p, md.Phi, problem["zeta_L"], problem["modes"], M=s.M, gradient=g,
-                                     local_samples=0),
-        "LQDRF": lambda g: drf.lqdrf(pc, md.Phi, problem["zeta_L"], Q, R, problem["modes"], n_f=problem["n_f"],
-                                     M=s.M, q_bounds=(problem["q_min"], 1e2), gradient=g, local_samples=0),
-        "LQDRF-IP": lambda g: drf.lqdrf(pc, md.Phi, problem["zeta_L"], Q, R, problem["modes"], n_f=problem["n_f"],
-                                        M=s.M, q_bounds=(problem["q_min"], 1e2), gradient=g, local_samples=0,
-                                        method="interior-penalty"),
-        "LQDRF-EP": lambda g: drf.lqdrf(pc, md.Phi, problem["zeta_L"], Q, R, problem["modes"], n_f=problem["n_f"],
-                                        M=s.M, q_bounds=(problem["q_min"], 1e2), gradient=g, local_samples=0,
-                                        method="interior-penalty", sumt=drf.SUMTOptions(penalty="extended")),
+        "MFDRF": lambda g: mfdrf(p, md.Phi, problem["zeta_L"], problem["modes"], M=s.M,
+                                 options=DRFOptions(gradient=g, local_samples=0)),
+        "LQDRF": lambda g: lq(g),
+        "LQDRF-IP": lambda g: lq(g, method="interior-penalty"),
+        "LQDRF-EP": lambda g: lq(g, method="interior-penalty", sumt=SUMTOptions(penalty="extended")),
     }
     rows = []
     for name, design in designs.items():

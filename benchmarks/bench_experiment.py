@@ -95,7 +95,7 @@ def main(argv=None):
         ("auto + states", dict(method="auto", return_states=True)),
     ]
     for name, kw in cases:
-        t, out = timed(lambda: simulate_discrete(Ad, Bd, Cd, Dd, u, **kw), args.repeat)
+        t, out = timed(lambda: simulate_discrete((Ad, Bd, Cd, Dd), u, **kw), args.repeat)
         y = out[0] if isinstance(out, tuple) else out
         rows.append((name, t, np.abs(y - y_ref).max() / scale))
     print(f"{'method':28s} {'wall s':>8s} {'x real time':>12s} {'max rel err vs dlsim':>22s}")
@@ -107,7 +107,7 @@ def main(argv=None):
     B = np.vstack([np.zeros((25, 1)), np.ones((25, 1))])
     C = np.hstack([np.ones((3, 25)), np.zeros((3, 25))])
     for method in ("eig", "solve"):
-        t, _ = timed(lambda: frf_theory(A, B, C, None, f, method=method), args.repeat)
+        t, _ = timed(lambda: frf_theory((A, B, C), f, method=method), args.repeat)
         print(f"frf_theory 50 states, 2000 frequencies, method={method!r}: {1e3 * t:.1f} ms")
 
 
