@@ -12,82 +12,13 @@
 * :mod:`ssclib.control.drf`: the MFDRF (Eqs. 27-28) and LQDRF (Eqs. 33-35) designs.
 """
 
-from .drf import BarrierCycle, lqdrf, mfdrf
-from .drfdesign import DRFDesign, DRFOptions
-from .drfproblem import diagonal_gain_estimate
-from .lq import (
-    KalmanResult,
-    LQRResult,
-    WeightSelection,
-    kalman_alpha_shift,
-    lqg_full_matrices,
-    lqg_full_x0,
-    lqr,
-    observer_controller,
-    reduced_lqg_matrices,
-    reduced_lqg_x0,
-    select_control_weight,
-)
-from .performance import (
-    RateFeedbackIndex,
-    UnstableLoopError,
-    check_stable,
-    lyapunov_cost_matrix,
-    mode_shape_initial_conditions,
-    quadratic_form,
-    quadratic_index,
-    rate_feedback_index,
-    rate_feedback_index_and_gradient,
-    rate_feedback_loop,
-    strain_energy_weight,
-)
-from .ratefb import (
-    GainParameterisation,
-    check_gain_shape,
-    check_positive_definite_gain,
-    closed_loop_matrix,
-    is_colocated,
-    min_eigenvalue_and_gradient,
-    smooth_abs,
-)
-from .sensitivity import damping_and_gradient, tracked_roots
+from . import drf, drfdesign, drfproblem, lq, performance, ratefb, sensitivity
+from .drf import *  # noqa: F403
+from .drfdesign import *  # noqa: F403
+from .drfproblem import *  # noqa: F403
+from .lq import *  # noqa: F403
+from .performance import *  # noqa: F403
+from .ratefb import *  # noqa: F403
+from .sensitivity import *  # noqa: F403
 
-__all__ = [
-    "LQRResult",
-    "KalmanResult",
-    "lqr",
-    "kalman_alpha_shift",
-    "lqg_full_matrices",
-    "lqg_full_x0",
-    "observer_controller",
-    "reduced_lqg_matrices",
-    "reduced_lqg_x0",
-    "WeightSelection",
-    "select_control_weight",
-    "UnstableLoopError",
-    "check_stable",
-    "lyapunov_cost_matrix",
-    "quadratic_form",
-    "quadratic_index",
-    "RateFeedbackIndex",
-    "rate_feedback_loop",
-    "rate_feedback_index",
-    "rate_feedback_index_and_gradient",
-    "mode_shape_initial_conditions",
-    "strain_energy_weight",
-    "is_colocated",
-    "check_gain_shape",
-    "closed_loop_matrix",
-    "check_positive_definite_gain",
-    "GainParameterisation",
-    "smooth_abs",
-    "min_eigenvalue_and_gradient",
-    "tracked_roots",
-    "damping_and_gradient",
-    "DRFOptions",
-    "diagonal_gain_estimate",
-    "DRFDesign",
-    "mfdrf",
-    "lqdrf",
-    "BarrierCycle",
-]
+__all__ = [*drf.__all__, *drfdesign.__all__, *drfproblem.__all__, *lq.__all__, *performance.__all__, *ratefb.__all__, *sensitivity.__all__]

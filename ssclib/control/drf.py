@@ -34,7 +34,7 @@ import numpy as np
 
 from ..core._checks import check_finite, check_positive, readonly
 from ..core.statespace import Plant
-from ..optim.multistart import MultistartResult, OptimizationError, multistart
+from ..optim.multistart import MultistartResult, OptimizationError, solve_multistart
 from ..optim.sumt import (
     extended_penalty,
     minimise_penalty_function,
@@ -153,7 +153,7 @@ def mfdrf(plant: Plant, Phi, zeta_floor: float, modes=range(6), *, M=None,
         pr = build(max(np.abs(D).max(), 1e-300))
         return pr, z_of(pr, D)
 
-    out = multistart(make_problem, starts, opts.gradient, opts.method, opts.tol, opts.maxiter, opts.feas_tol,
+    out = solve_multistart(make_problem, starts, opts.gradient, opts.method, opts.tol, opts.maxiter, opts.feas_tol,
                      opts.screen_tol)
     return _finish("MFDRF", plant, out.problem, out.z, out, opts, opts.method,
                    {"abs_eps": eps, "pd_floor": pdf, "diagonal_estimate": note, "dropped_starts": 0}, made)
@@ -283,7 +283,7 @@ def lqdrf(plant: Plant, Phi, zeta_floor: float, Q, R, modes=range(6), *, x0=6, q
         D = problem.gain(z)
         return z_of(max(np.abs(D).max(), 1e-300), D, z[problem.P + 1])
 
-    out = multistart(make_problem, starts, opts.gradient, opts.method, opts.tol, opts.maxiter, opts.feas_tol,
+    out = solve_multistart(make_problem, starts, opts.gradient, opts.method, opts.tol, opts.maxiter, opts.feas_tol,
                      opts.screen_tol)
     return _finish("LQDRF", plant, out.problem, out.z, out, opts, opts.method,
                    {"pd_floor": pdf, "q_bounds": (qlo, qhi), "diagonal_estimate": note, "dropped_starts": dropped},

@@ -11,37 +11,13 @@
 Nothing here imports from another subpackage of ssclib.
 """
 
-from .assembly import Assembler
-from .closedloop import ClosedLoop, Controller, feedback, system_matrices
-from .elements import beam_element, hermite_shape, string_element
-from .reduction import ReducedModel, reduce_model, reduced_stiffness, retained_stiffness
-from .statespace import TIME_UNIT_CS, Plant, first_order, plant, reduced_plant
-from .structure import Modes, Structure, modal_damping_matrix
-from .tracking import ModeTracking, associate_roots, damping_ratio, track_modes
+from . import assembly, closedloop, elements, reduction, statespace, structure, tracking
+from .assembly import *  # noqa: F403
+from .closedloop import *  # noqa: F403
+from .elements import *  # noqa: F403
+from .reduction import *  # noqa: F403
+from .statespace import *  # noqa: F403
+from .structure import *  # noqa: F403
+from .tracking import *  # noqa: F403
 
-__all__ = [
-    "beam_element",
-    "string_element",
-    "hermite_shape",
-    "Assembler",
-    "Modes",
-    "Structure",
-    "modal_damping_matrix",
-    "ReducedModel",
-    "reduce_model",
-    "reduced_stiffness",
-    "retained_stiffness",
-    "TIME_UNIT_CS",
-    "Plant",
-    "plant",
-    "reduced_plant",
-    "first_order",
-    "Controller",
-    "ClosedLoop",
-    "feedback",
-    "system_matrices",
-    "ModeTracking",
-    "track_modes",
-    "associate_roots",
-    "damping_ratio",
-]
+__all__ = [*assembly.__all__, *closedloop.__all__, *elements.__all__, *reduction.__all__, *statespace.__all__, *structure.__all__, *tracking.__all__]

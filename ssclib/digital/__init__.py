@@ -6,56 +6,10 @@
 * :mod:`ssclib.digital.sampled`: the sampled-data closed loop.
 """
 
-from .discretize import (
-    AliasingWarning,
-    DelayedZOH,
-    PoleCheck,
-    map_to_s,
-    pole_check,
-    zoh,
-    zoh_with_delay,
-)
-from .pc1000 import (
-    PC1000,
-    PC1000_INPUTS,
-    PC1000_OUTPUTS,
-    PC1000_RATE_RANGE,
-    PC1000_STATES,
-    first_order_lowpass,
-)
-from .sampled import SampledClosedLoop, closed_loop_roots_s, sampled_closed_loop
-from .series import (
-    SeriesAccuracyWarning,
-    SeriesError,
-    expm_series,
-    expm_series_scaled,
-    integral_of_expm,
-    integral_of_expm_eq39,
-    series_error,
-)
+from . import discretize, pc1000, sampled, series
+from .discretize import *  # noqa: F403
+from .pc1000 import *  # noqa: F403
+from .sampled import *  # noqa: F403
+from .series import *  # noqa: F403
 
-__all__ = [
-    "SeriesAccuracyWarning",
-    "expm_series",
-    "expm_series_scaled",
-    "SeriesError",
-    "series_error",
-    "integral_of_expm",
-    "integral_of_expm_eq39",
-    "AliasingWarning",
-    "zoh",
-    "DelayedZOH",
-    "zoh_with_delay",
-    "map_to_s",
-    "PoleCheck",
-    "pole_check",
-    "PC1000_INPUTS",
-    "PC1000_OUTPUTS",
-    "PC1000_STATES",
-    "PC1000_RATE_RANGE",
-    "first_order_lowpass",
-    "PC1000",
-    "SampledClosedLoop",
-    "sampled_closed_loop",
-    "closed_loop_roots_s",
-]
+__all__ = [*discretize.__all__, *pc1000.__all__, *sampled.__all__, *series.__all__]

@@ -5,40 +5,9 @@
 * :mod:`ssclib.experiment.vlab`: the virtual laboratory and its DFRF measurements.
 """
 
-from .frf import (
-    Feature,
-    frf_discrete,
-    frf_error,
-    frf_h1,
-    frf_single_record,
-    frf_theory,
-    peak_features,
-)
-from .simulate import band_limited_noise, samples_for_resolution, simulate_discrete
-from .vlab import (
-    LabRecord,
-    SignalChain,
-    VirtualLab,
-    dfrf_h1_averaged,
-    dfrf_single_period,
-    virtual_lab,
-)
+from . import frf, simulate, vlab
+from .frf import *  # noqa: F403
+from .simulate import *  # noqa: F403
+from .vlab import *  # noqa: F403
 
-__all__ = [
-    "frf_theory",
-    "frf_discrete",
-    "frf_single_record",
-    "frf_h1",
-    "Feature",
-    "peak_features",
-    "frf_error",
-    "samples_for_resolution",
-    "band_limited_noise",
-    "simulate_discrete",
-    "SignalChain",
-    "LabRecord",
-    "VirtualLab",
-    "virtual_lab",
-    "dfrf_single_period",
-    "dfrf_h1_averaged",
-]
+__all__ = [*frf.__all__, *simulate.__all__, *vlab.__all__]

@@ -8,38 +8,7 @@ Above :mod:`ssclib.core`, below the control methods. The fit of the unknown para
 closes a rate feedback loop, is :mod:`ssclib.calibration`.
 """
 
-from . import paper
-from .lab import (
-    EXTRA_SENSORS,
-    GEOMETRY,
-    GRID_LABELS,
-    HIGHER_MODE_DAMPING_TABLE3,
-    N_R,
-    PAIRS,
-    REDUCED_DOF,
-    G,
-    LabParameters,
-    build_lab_structure,
-    damped_lab_structure,
-    lab_damping_ratios,
-    lab_parameters,
-    lab_structure,
-)
+from . import lab, paper
+from .lab import *  # noqa: F403
 
-__all__ = [
-    "paper",
-    "G",
-    "GEOMETRY",
-    "GRID_LABELS",
-    "PAIRS",
-    "EXTRA_SENSORS",
-    "REDUCED_DOF",
-    "N_R",
-    "LabParameters",
-    "build_lab_structure",
-    "lab_parameters",
-    "lab_structure",
-    "HIGHER_MODE_DAMPING_TABLE3",
-    "lab_damping_ratios",
-    "damped_lab_structure",
-]
+__all__ = ["paper", *lab.__all__]

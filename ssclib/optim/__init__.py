@@ -6,32 +6,8 @@
   NEWSUMT-A's extended interior penalty (the paper's optimizer, Sec. II).
 """
 
-from .multistart import (
-    MultistartResult,
-    OptimizationError,
-    max_violation,
-    multistart,
-    optimum_evidence,
-    solve_local,
-)
-from .sumt import (
-    PENALTIES,
-    SUMTOptions,
-    extended_penalty,
-    minimise_penalty_function,
-    penalty_multipliers,
-)
+from . import multistart, sumt
+from .multistart import *  # noqa: F403
+from .sumt import *  # noqa: F403
 
-__all__ = [
-    "OptimizationError",
-    "MultistartResult",
-    "solve_local",
-    "max_violation",
-    "multistart",
-    "optimum_evidence",
-    "SUMTOptions",
-    "PENALTIES",
-    "extended_penalty",
-    "penalty_multipliers",
-    "minimise_penalty_function",
-]
+__all__ = [*multistart.__all__, *sumt.__all__]

@@ -24,7 +24,7 @@ __all__ = [
     "MultistartResult",
     "solve_local",
     "max_violation",
-    "multistart",
+    "solve_multistart",
     "optimum_evidence",
 ]
 
@@ -39,7 +39,7 @@ class OptimizationError(RuntimeError, ValueError):
 
 @dataclass(frozen=True)
 class MultistartResult:
-    """The winner of :func:`multistart`.
+    """The winner of :func:`solve_multistart`.
 
     Attributes
     ----------
@@ -136,7 +136,7 @@ def max_violation(problem, z) -> float:
     return v
 
 
-def multistart(make_problem, starts, gradient, method, tol, maxiter, feas_tol, screen_tol) -> MultistartResult:
+def solve_multistart(make_problem, starts, gradient, method, tol, maxiter, feas_tol, screen_tol) -> MultistartResult:
     """Screen every start with a loose tolerance, then polish the best ones (rescaled) tightly.
 
     Parameters

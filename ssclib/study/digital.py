@@ -26,7 +26,7 @@ from ..digital.pc1000 import PC1000, first_order_lowpass
 from ..digital.sampled import SampledClosedLoop, sampled_closed_loop
 from ..model import paper
 from ..model.lab import PAIRS
-from .study import memo
+from .study import StudyPart, memo
 
 __all__ = ["DIGITAL_DESIGNS", "HOLD_LAG_STEPS", "LQGControllerDesign", "DigitalRoots", "DigitalDesigns"]
 
@@ -155,20 +155,13 @@ def _steps(delay_steps) -> float:
     return steps
 
 
-class DigitalDesigns:
+class DigitalDesigns(StudyPart):
     """The digital implementation of chapter 4 for one :class:`~ssclib.study.Study`
     (``study.digital``).
 
     Settings from ``study.scenario``: ``drf_rate_hz``, ``lqg_dt``, ``pc1000_delay_steps``,
     ``output_filter_hz``, ``sensor_filter_hz``, ``series_terms``.
     """
-
-    def __init__(self, study):
-        self.study = study
-
-    @property
-    def scenario(self):
-        return self.study.scenario
 
     @property
     def cases(self) -> dict:

@@ -25,7 +25,7 @@ from ..model import paper
 from ..model.lab import PAIRS
 from ..optim.sumt import SUMTOptions
 from ._rows import extra_rows, paper_rows, per_mode, with_error
-from .study import memo
+from .study import StudyPart, memo
 
 __all__ = ["DRF_DESIGNS", "DRFDesigns"]
 
@@ -37,20 +37,13 @@ DRF_DESIGNS = ("MFDRF", "LQDRF")
 LQDRF_PENALTY_PATHS = {"log": (-1.5, -6.0), "extended": (-1.5, -9.0)}
 
 
-class DRFDesigns:
+class DRFDesigns(StudyPart):
     """The DRF designs of chapter 3 for one :class:`~ssclib.study.Study` (``study.drf``).
 
     Settings from ``study.scenario``: ``zeta_l`` and ``n_m`` (the damping floors), ``lq_r``
     (``R = 0.22 I``), ``lqdrf_n_f`` and ``lqdrf_n_f_checks``, ``lqdrf_q_lower`` and
     ``lqdrf_q_upper`` (the search range of ``q``), ``mfdrf_starts``, ``lqdrf_sumt``.
     """
-
-    def __init__(self, study):
-        self.study = study
-
-    @property
-    def scenario(self):
-        return self.study.scenario
 
     @property
     def modes(self) -> tuple:

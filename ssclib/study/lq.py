@@ -39,7 +39,7 @@ from ..core.tracking import ModeTracking
 from ..model import paper
 from ._rows import extra_rows, paper_rows, per_mode, with_error
 from .lq_table5 import LQTable5
-from .study import LabModels, memo
+from .study import LabModels, StudyPart, memo
 
 __all__ = ["LQ_WEIGHTS", "LQ_DESIGNS", "LQLoop", "LQDesigns"]
 
@@ -117,7 +117,7 @@ class LQLoop:
         return quadratic_index(self.A_cl, self.Q_cl, self.x0)
 
 
-class LQDesigns(LQTable5):
+class LQDesigns(LQTable5, StudyPart):
     """The LQ designs of chapter 2 for one :class:`~ssclib.study.Study` (``study.lq``).
 
     Every method's settings come from ``study.scenario``: ``lq_r`` (``R = r I``, the paper's
@@ -125,13 +125,6 @@ class LQDesigns(LQTable5):
     shift, :meth:`kalman_alpha`), ``kalman_w``, ``kalman_v``,
     ``higher_mode_damping_table3``, ``table5_higher_modes`` and ``table5_r``.
     """
-
-    def __init__(self, study):
-        self.study = study
-
-    @property
-    def scenario(self):
-        return self.study.scenario
 
     # -- weights
     def state_weight(self, weight: str, models: LabModels, reduced: bool = False) -> np.ndarray:

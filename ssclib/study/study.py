@@ -49,7 +49,7 @@ from ..model.lab import (
 )
 from .scenario import Scenario
 
-__all__ = ["LabModels", "Study", "memo"]
+__all__ = ["LabModels", "Study", "StudyPart", "memo"]
 
 
 @dataclass(frozen=True)
@@ -98,6 +98,22 @@ class LabModels:
     def track(self, A_cl) -> ModeTracking:
         """Closed-loop roots of ``A_cl`` (cs units, full-plant state first) per structural mode."""
         return track_modes(A_cl, self.modes.Phi, M=self.structure.M, omega_open=self.omega_cs)
+
+
+class StudyPart:
+    """A part of a :class:`Study` (``study.lq``, ``study.drf`` ...): the results of one chapter.
+
+    Its methods read the settings from :attr:`scenario` and cache their results in the study
+    (:func:`memo`).
+    """
+
+    def __init__(self, study: "Study"):
+        self.study = study
+
+    @property
+    def scenario(self):
+        """The settings of the study this part belongs to."""
+        return self.study.scenario
 
 
 def _key_value(v):

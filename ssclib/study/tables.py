@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from ..model import paper
+from .study import StudyPart
 
 __all__ = ["CONTRACT_TABLES", "Tables"]
 
@@ -38,11 +39,8 @@ def _join(*parts) -> pd.DataFrame:
     return pd.concat(parts, ignore_index=True, sort=False)
 
 
-class Tables:
+class Tables(StudyPart):
     """The reproduced tables of one :class:`~ssclib.study.Study` (``study.tables``)."""
-
-    def __init__(self, study):
-        self.study = study
 
     def compute(self, name: str):
         """The table of the contract file ``name`` (a DataFrame, or an array for ``pc1000_*``)."""

@@ -28,7 +28,7 @@ from ..experiment.vlab import (
 from ..model import paper
 from ..model.lab import PAIRS
 from .digital import DIGITAL_DESIGNS
-from .study import memo
+from .study import StudyPart, memo
 
 __all__ = ["VLAB_DESIGNS", "TheoryLoop", "VlabMeasurement", "VirtualLabStudy"]
 
@@ -105,7 +105,7 @@ class VlabMeasurement:
         return frf_error(self.H, ref)
 
 
-class VirtualLabStudy:
+class VirtualLabStudy(StudyPart):
     """The virtual laboratory of chapter 5 for one :class:`~ssclib.study.Study` (``study.vlab``).
 
     Settings from ``study.scenario``: ``vlab_higher_mode_damping``, ``vlab_probes``,
@@ -115,13 +115,6 @@ class VirtualLabStudy:
     signal chain of chapter 4 (``sensor_amplifier``, ``sensor_filter_hz``, ``output_filter_hz``,
     ``pc1000_delay_steps``).
     """
-
-    def __init__(self, study):
-        self.study = study
-
-    @property
-    def scenario(self):
-        return self.study.scenario
 
     def _defaults(self, higher_modes, drf_source):
         sc = self.scenario
