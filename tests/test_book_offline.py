@@ -186,6 +186,7 @@ def _files(site: Path, suffix: str) -> list[Path]:
     return sorted(p for p in site.rglob(f"*{suffix}") if p.is_file())
 
 
+@pytest.mark.slow
 def test_no_page_loads_a_resource_from_another_host(site):
     pages = _files(site, ".html")
     assert len(pages) > 10
@@ -197,6 +198,7 @@ def test_no_page_loads_a_resource_from_another_host(site):
     assert offenders == {}
 
 
+@pytest.mark.slow
 def test_no_stylesheet_loads_from_another_host(site):
     sheets = _files(site, ".css")
     assert sheets
@@ -205,6 +207,7 @@ def test_no_stylesheet_loads_from_another_host(site):
     assert {k: v for k, v in offenders.items() if v} == {}
 
 
+@pytest.mark.slow
 def test_no_script_loads_from_another_host(site):
     scripts = _files(site, ".js")
     assert scripts
@@ -213,6 +216,7 @@ def test_no_script_loads_from_another_host(site):
     assert {k: v for k, v in offenders.items() if v} == {}
 
 
+@pytest.mark.slow
 def test_equations_are_typeset_by_mathjax_from_the_site(site):
     page = site / "book" / "02-lqg-spillover.html"
     text = page.read_text(encoding="utf-8")
@@ -228,6 +232,7 @@ def test_equations_are_typeset_by_mathjax_from_the_site(site):
     assert len(fonts) > 10
 
 
+@pytest.mark.slow
 def test_every_page_with_equations_loads_mathjax(site):
     for page in _files(site, ".html"):
         text = page.read_text(encoding="utf-8", errors="replace")
@@ -236,6 +241,7 @@ def test_every_page_with_equations_loads_mathjax(site):
             assert any("_static/mathjax/" in s for s in scripts), page.relative_to(site)
 
 
+@pytest.mark.slow
 def test_search_index_is_part_of_the_site(site):
     search = (site / "search.html").read_text(encoding="utf-8")
     _, scripts = html_external(search)

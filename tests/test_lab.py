@@ -201,6 +201,7 @@ def test_fit_needs_a_start():
         fit_lab_parameters(n_starts=0)
 
 
+@pytest.mark.slow
 def test_full_multistart_fit_reproduces_stored_parameters():
     # Slow by design: the full 32-start multistart fit takes one to two minutes. It is the
     # evidence that ssclib/data/lab_parameters.json is reproducible from the published data.

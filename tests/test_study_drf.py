@@ -62,6 +62,7 @@ def test_lqdrf_interior_design_q_and_path(study, lq):
     assert np.linalg.norm(lq.D) > np.linalg.norm(mf.D)
 
 
+@pytest.mark.slow
 def test_both_penalty_functions_end_at_the_exact_optimum_with_the_standard_settings(study):
     ex = study.drf.variant("LQDRF (exact optimum)")
     ext = study.drf.extended_design()
