@@ -1,5 +1,5 @@
-"""Tests of ssclib._checks: the shared input validation (read-only results, relative
-semidefiniteness, complex input, symmetry, matrix shapes)."""
+"""Tests of ssclib.core._checks: the shared input validation (read-only results, relative
+semidefiniteness, complex input, symmetry, matrix shapes, scalars, counts, choices, labels)."""
 
 import numpy as np
 import pytest
@@ -7,9 +7,19 @@ import pytest
 from ssclib.core._checks import (
     as_matrix,
     as_square,
+    as_vector,
+    check_bool,
+    check_callable,
+    check_choice,
+    check_count,
     check_finite,
+    check_in_range,
+    check_labels,
+    check_nonnegative,
+    check_positive,
     check_positive_definite,
     check_positive_semidefinite,
+    check_real,
     check_symmetric,
     readonly,
 )
@@ -213,3 +223,165 @@ def test_as_matrix_shape_errors(shape, rows, cols, message):
 def test_as_matrix_rejects_nan():
     with pytest.raises(ValueError, match="B contains NaN"):
         as_matrix([[1.0, np.nan]], "B")
+
+
+@pytest.mark.parametrize("bad", [[True, False], ["1.0", "2.0"], [None, 1.0], [[1.0, 2.0], [3.0]]])
+def test_check_finite_rejects_bools_strings_none_and_ragged(bad):
+    with pytest.raises(ValueError, match="x must be numeric"):
+        check_finite(bad, "x")
+
+
+# --------------------------------------------------------------------------------------------
+# scalars: check_real, check_positive, check_nonnegative, check_in_range
+# --------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("good, expected", [(2, 2.0), (2.5, 2.5), (np.float32(0.5), 0.5), (np.int64(3), 3.0),
+                                            (np.array(1.5), 1.5), (-4.0, -4.0)])
+def test_check_real_accepts_real_numbers(good, expected):
+    out = check_real(good, "x")
+    assert type(out) is float and out == expected
+
+
+@pytest.mark.parametrize("bad", [True, np.bool_(False), "1.0", None, 1 + 2j, np.array([1.0, 2.0]), [1.0]])
+@pytest.mark.parametrize("check", [check_real, check_positive, check_nonnegative])
+def test_scalar_checks_refuse_what_is_not_a_real_number(check, bad):
+    with pytest.raises(TypeError, match="gain must be a real number"):
+        check(bad, "gain")
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+@pytest.mark.parametrize("check", [check_real, check_positive, check_nonnegative])
+def test_scalar_checks_refuse_nan_and_inf(check, bad):
+    with pytest.raises(ValueError, match="gain must be a .*finite number"):
+        check(bad, "gain")
+
+
+@pytest.mark.parametrize("bad", [0.0, -1e-300, -3])
+def test_check_positive_refuses_zero_and_negative(bad):
+    with pytest.raises(ValueError, match="time_unit must be a positive finite number"):
+        check_positive(bad, "time_unit")
+
+
+def test_check_nonnegative_accepts_zero_and_refuses_negative():
+    assert check_nonnegative(0, "pd_floor") == 0.0
+    assert str(check_nonnegative(-0.0, "pd_floor")) == "0.0"
+    with pytest.raises(ValueError, match=r"pd_floor must be a finite number >= 0, got -1"):
+        check_nonnegative(-1, "pd_floor")
+
+
+@pytest.mark.parametrize(
+    "value, low, high, lo_open, hi_open, message",
+    [
+        (0.0, 0.0, 1.0, True, True, r"factor must lie in \(0, 1\), got 0.0"),
+        (1.0, 0.0, 1.0, False, True, r"factor must lie in \[0, 1\), got 1.0"),
+        (1.5, 0.0, 1.0, False, False, r"factor must lie in \[0, 1\], got 1.5"),
+        (-1.0, 0.0, None, False, False, r"factor must lie in \[0, inf\), got -1.0"),
+        (2.0, None, 1.0, False, False, r"factor must lie in \(-inf, 1\], got 2.0"),
+    ],
+)
+def test_check_in_range_bounds(value, low, high, lo_open, hi_open, message):
+    with pytest.raises(ValueError, match=message):
+        check_in_range(value, "factor", low, high, low_open=lo_open, high_open=hi_open)
+
+
+def test_check_in_range_accepts_the_closed_bounds():
+    assert check_in_range(0, "xi", 0.0, 1.0) == 0.0
+    assert check_in_range(1, "xi", 0.0, 1.0) == 1.0
+    assert check_in_range(0.5, "xi", 0.0, 1.0, low_open=True, high_open=True) == 0.5
+
+
+# --------------------------------------------------------------------------------------------
+# counts, flags, choices, labels, callables, vectors
+# --------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("good", [0, 3, np.int32(3), np.int64(7), np.array(4)])
+def test_check_count_accepts_integers(good):
+    out = check_count(good, "n")
+    assert type(out) is int and out == int(good)
+
+
+@pytest.mark.parametrize("bad", [2.5, 2.0, np.float64(3.0), True, np.bool_(True), "3", None, [3]])
+def test_check_count_refuses_non_integers_instead_of_truncating(bad):
+    with pytest.raises(TypeError, match="n_starts must be an integer, got"):
+        check_count(bad, "n_starts")
+
+
+def test_check_count_range():
+    assert check_count(1, "n_starts", minimum=1) == 1
+    with pytest.raises(ValueError, match="n_starts must be an integer >= 1, got 0"):
+        check_count(0, "n_starts", minimum=1)
+    with pytest.raises(ValueError, match="n_modes must be an integer between 1 and 19, got 20"):
+        check_count(20, "n_modes", minimum=1, maximum=19)
+
+
+@pytest.mark.parametrize("bad", [0, 1, "yes", None, np.array([True])])
+def test_check_bool_refuses_what_is_not_a_bool(bad):
+    with pytest.raises(TypeError, match="wide must be True or False"):
+        check_bool(bad, "wide")
+
+
+def test_check_bool_accepts_bools():
+    assert check_bool(np.bool_(True), "wide") is True
+    assert check_bool(False, "wide") is False
+
+
+def test_check_choice():
+    assert check_choice("guyan", "method", ("partition", "guyan")) == "guyan"
+    assert check_choice(-1, "sign", (-1, 1)) == -1
+    assert check_choice(np.int64(1), "sign", (-1, 1)) == 1
+    with pytest.raises(ValueError, match=r"method must be one of 'partition', 'guyan'; got 'guyen' \(did you mean 'guyan'\?\)"):
+        check_choice("guyen", "method", ("partition", "guyan"))
+
+
+@pytest.mark.parametrize("bad", [True, "1", 1.5, None, np.array([1, -1])])
+def test_check_choice_refuses_lookalikes(bad):
+    with pytest.raises(ValueError, match="sign must be one of -1, 1; got"):
+        check_choice(bad, "sign", (-1, 1))
+
+
+def test_check_labels():
+    assert check_labels("w5", "sensors") == ("w5",)
+    assert check_labels(iter(["w5", "w7"]), "sensors", {"w5", "w7"}) == ("w5", "w7")
+    assert check_labels([], "sensors", allow_empty=True) == ()
+    assert check_labels(["w5", "w5"], "x", unique=False) == ("w5", "w5")
+
+
+@pytest.mark.parametrize(
+    "bad, error, message",
+    [
+        (5, TypeError, "sensors must be a string or a sequence of strings"),
+        ([5], TypeError, "sensors must be strings, got 5"),
+        (["w5", ""], ValueError, "sensors must be non-empty strings"),
+        ([], ValueError, "sensors must name at least one label"),
+        (["w5", "w7", "w5"], ValueError, "sensors must be unique; repeated: w5"),
+        (["w5", "w4"], KeyError, "sensors: unknown label.*'w4'; known: w5, w7"),
+    ],
+)
+def test_check_labels_errors(bad, error, message):
+    with pytest.raises(error, match=message):
+        check_labels(bad, "sensors", ("w5", "w7"))
+
+
+def test_check_callable():
+    assert check_callable(print, "progress") is print
+    assert check_callable(None, "progress", optional=True) is None
+    with pytest.raises(TypeError, match="progress must be callable or None, got 3"):
+        check_callable(3, "progress", optional=True)
+    with pytest.raises(TypeError, match="progress must be callable, got None"):
+        check_callable(None, "progress")
+
+
+def test_as_vector():
+    np.testing.assert_array_equal(as_vector(2.0, "zeta"), [2.0])
+    assert as_vector([1, 2], "zeta", 2).dtype == float
+    assert as_vector([1j], "poles", complex_ok=True).dtype == complex
+    with pytest.raises(ValueError, match="zeta must be a vector"):
+        as_vector(np.ones((2, 2)), "zeta")
+    with pytest.raises(ValueError, match="zeta must have 3 entries, got 2"):
+        as_vector([1, 2], "zeta", 3)
+    with pytest.raises(ValueError, match="zeta must not be empty"):
+        as_vector([], "zeta", allow_empty=False)
+    with pytest.raises(ValueError, match="zeta contains NaN"):
+        as_vector([np.nan], "zeta")
