@@ -1,4 +1,4 @@
-"""Tests of ssclib.fe: beam and string elements, Hermite shapes and the named-DOF assembler.
+"""Tests of ssclib.core.elements and ssclib.core.assembly: beam and string elements, Hermite shapes and the named-DOF assembler.
 
 Every check is against a closed form: the taut string, the pinned-pinned beam under axial
 force (and its Euler buckling load), the free-free beam, and the polynomial fields the
@@ -396,9 +396,9 @@ def test_assembler_duplicate_label_rejected():
         asm.add_dof("b")
 
 
-@pytest.mark.parametrize("label", ["", None, 3])
-def test_assembler_bad_label(label):
-    with pytest.raises(ValueError, match="non-empty string"):
+@pytest.mark.parametrize("label, error", [("", ValueError), (None, TypeError), (3, TypeError)])
+def test_assembler_bad_label(label, error):
+    with pytest.raises(error, match="non-empty string"):
         Assembler().add_dof(label)
 
 
@@ -484,3 +484,73 @@ def test_lumped_mass_bad_input(mass):
 def test_spring_bad_stiffness(k):
     with pytest.raises(ValueError, match="spring stiffness"):
         _three_dof().add_spring("a", "b", k)
+
+
+@pytest.mark.parametrize("bad", [True, "1.0", None, 1 + 1j, np.ones(2)])
+@pytest.mark.parametrize(
+    "call, name",
+    [
+        (lambda v: beam_element(v, 1.0, 1.0), "beam element length"),
+        (lambda v: beam_element(1.0, v, 1.0), "EI"),
+        (lambda v: beam_element(1.0, 1.0, v), "mass per length"),
+        (lambda v: beam_element(1.0, 1.0, 1.0, axial_force=v), "axial force"),
+        (lambda v: string_element(v, 1.0, 1.0), "string length"),
+        (lambda v: string_element(1.0, v, 1.0), "string tension"),
+        (lambda v: string_element(1.0, 1.0, v), "string mass per length"),
+        (lambda v: hermite_shape(v, 1.0), "xi"),
+        (lambda v: hermite_shape(0.5, v), "element length"),
+        (lambda v: _three_dof().add_mass("a", v), "lumped mass"),
+        (lambda v: _three_dof().add_spring("a", "b", v), "spring stiffness"),
+    ],
+)
+def test_element_arguments_that_are_not_real_numbers(call, name, bad):
+    # a bool, a string, None, a complex number or an array is refused, not converted
+    with pytest.raises(TypeError, match=f"{name} must be a real number"):
+        call(bad)
+
+
+@pytest.mark.parametrize("xi, match", [(-0.1, r"lie in \[0, 1\]"), (1.5, r"lie in \[0, 1\]"),
+                                       (np.nan, "be a finite number")])
+def test_hermite_shape_outside_the_element(xi, match):
+    with pytest.raises(ValueError, match=f"xi must {match}"):
+        hermite_shape(xi, 1.0)
+
+
+def test_assembler_labels_given_as_a_string_are_refused():
+    # list("ab") would be ['a', 'b']: a string where a sequence of labels is wanted is an error
+    asm = _three_dof()
+    with pytest.raises(TypeError, match="element labels must be a sequence of labels.*not the string 'ab'"):
+        asm.add("ab", np.eye(2))
+    with pytest.raises(TypeError, match="element labels must be strings"):
+        asm.add(["a", 2], np.eye(2))
+    with pytest.raises(TypeError, match="label .*must be a degree-of-freedom label"):
+        asm.add_mass(["a"], 1.0)
+    with pytest.raises(TypeError, match="label_a must be a degree-of-freedom label"):
+        asm.add_spring(["a"], "b", 1.0)
+    with pytest.raises(TypeError, match="label_b must be a degree-of-freedom label or None"):
+        asm.add_spring("a", 3, 1.0)
+
+
+@pytest.mark.parametrize("bad, error, match", [(["a", "a"], ValueError, "must be unique"),
+                                               ([""], ValueError, "must be non-empty"),
+                                               ([1], TypeError, "must be strings")])
+def test_assembler_initial_labels_checked(bad, error, match):
+    with pytest.raises(error, match=f"degree-of-freedom labels {match}"):
+        Assembler(labels=bad)
+
+
+def test_assembler_shape_vectors_checked():
+    asm = _three_dof()
+    with pytest.raises(ValueError, match="shape must have 2 entries, got 3"):
+        asm.add_mass(["a", "b"], 1.0, shape=[0.5, 0.5, 0.0])
+    with pytest.raises(ValueError, match="shape_a must have 2 entries, got 1"):
+        asm.add_spring(["a", "b"], "c", 1.0, shape_a=[1.0])
+    with pytest.raises(ValueError, match="shape contains NaN"):
+        asm.add_mass(["a", "b"], 1.0, shape=[np.nan, 0.5])
+    with pytest.raises(ValueError, match="element stiffness k must be numeric"):
+        asm.add(["a", "b"], [["x", "y"], ["z", "w"]])
+    with pytest.raises(ValueError, match="element stiffness k must be a square matrix"):
+        asm.add(["a", "b"], np.ones(2))
+    # nothing was added by the refused calls
+    np.testing.assert_array_equal(asm.K, np.zeros((3, 3)))
+    np.testing.assert_array_equal(asm.M, np.zeros((3, 3)))

@@ -1,4 +1,5 @@
-"""Tests of ssclib.core.statespace: the state space of Eqs. (2)-(5) and the design time unit (cs)."""
+"""Tests of ssclib.core.statespace and ssclib.core.closedloop: the state space of Eqs. (2)-(5), the
+design time unit (cs), the one loop-closing function, and the errors of bad input."""
 
 import control
 import numpy as np
@@ -7,11 +8,16 @@ import scipy.linalg as sla
 
 from ssclib.core import (
     TIME_UNIT_CS,
+    ClosedLoop,
+    Controller,
+    Plant,
     Structure,
+    feedback,
     first_order,
     plant,
     reduce_model,
     reduced_plant,
+    system_matrices,
 )
 from ssclib.model.lab import (
     PAIRS,
@@ -294,3 +300,152 @@ def test_plant_keeps_a_copy_of_the_callers_matrices(p):
     assert A.flags.writeable
     assert q.A[0, 0] == p.A[0, 0]
     assert q.dof_labels == p.dof_labels and isinstance(q.actuators, tuple)
+
+
+# --------------------------------------------------------------------------------------------
+# bad input: the plant
+# --------------------------------------------------------------------------------------------
+
+
+def _plant_args(p, **change):
+    args = dict(A=p.A, B=p.B, C=p.C, time_unit=p.time_unit, dof_labels=p.dof_labels, actuators=p.actuators,
+                sensors=p.sensors)
+    args.update(change)
+    return args
+
+
+@pytest.mark.parametrize("change, error, match", [
+    ({"A": "nan"}, ValueError, "plant matrix A"),
+    ({"time_unit": 0.0}, ValueError, r"time_unit \(seconds per time unit\) must be a positive finite number"),
+    ({"time_unit": -0.01}, ValueError, "time_unit"),
+    ({"time_unit": np.inf}, ValueError, "time_unit"),
+    ({"time_unit": True}, TypeError, "time_unit .* must be a real number"),
+    ({"time_unit": "0.01"}, TypeError, "time_unit .* must be a real number"),
+    ({"dof_labels": ("w1",)}, ValueError, "has 8 DOF"),
+    ({"actuators": ("w2",)}, ValueError, "1 actuator labels for 2 inputs"),
+    ({"actuators": ("w2", "w9")}, KeyError, "plant actuators: unknown label.*'w9'"),
+    ({"sensors": ("w4", "w3", 2)}, TypeError, "plant sensors must be strings"),
+    ({"sensors": ("w4", "w4", "w2")}, ValueError, "plant sensors must be unique"),
+])
+def test_plant_refuses_bad_fields(p, change, error, match):
+    if change.get("A") == "nan":
+        A = np.array(p.A)
+        A[0, 0] = np.nan
+        change = {"A": A}
+        match = "plant matrix A contains NaN"
+    with pytest.raises(error, match=match):
+        Plant(**_plant_args(p, **change))
+
+
+def test_plant_function_bad_arguments(structure):
+    with pytest.raises(TypeError, match="structure must be a Structure, got tuple"):
+        plant((structure.M, structure.K), ACT, SEN)
+    # True == 1.0, but a bool is no time unit: it used to give a plant in seconds
+    with pytest.raises(TypeError, match="time_unit must be a real number, got True"):
+        plant(structure, ACT, SEN, time_unit=True)
+    with pytest.raises(ValueError, match="time_unit must be a positive finite number, got 0"):
+        plant(structure, ACT, SEN, time_unit=0)
+    with pytest.raises(ValueError, match="actuator labels must be unique"):
+        plant(structure, ("w2", "w2"), SEN)
+    # one label as a string is that label
+    np.testing.assert_array_equal(plant(structure, "w2", "w4").B, plant(structure, ["w2"], ["w4"]).B)
+
+
+def test_reduced_plant_bad_arguments(lab_reduced, structure):
+    _, red, _ = lab_reduced
+    with pytest.raises(TypeError, match="reduced must be a ReducedModel, got Structure"):
+        reduced_plant(structure, PAIRS, PAIRS)
+    with pytest.raises(ValueError, match="time_unit must be a positive finite number"):
+        reduced_plant(red, PAIRS, PAIRS, time_unit=-1.0)
+
+
+def test_first_order_refuses_vectors_and_empty_models():
+    with pytest.raises(ValueError, match="m\\^-1 k must be an n x n matrix with n >= 1"):
+        first_order([1.0], [2.0], [[1.0]])
+    with pytest.raises(ValueError, match="m\\^-1 k must be an n x n matrix with n >= 1"):
+        first_order(np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 1)))
+    with pytest.raises(ValueError, match="m\\^-1 U n x n_c; got .*\\(2,\\)"):
+        first_order(np.eye(2), np.eye(2), np.ones(2))
+
+
+def test_rate_gain_and_per_second_bad_input(p):
+    with pytest.raises(ValueError, match="rate gain D must be 2 x 3, got 3 x 3"):
+        p.rate_gain(np.eye(3))
+    with pytest.raises(ValueError, match="rate gain D must be a matrix"):
+        p.rate_gain(1.0)
+    with pytest.raises(ValueError, match="eigenvalues lam contains NaN"):
+        p.per_second([1j, np.nan])
+    with pytest.raises(TypeError, match="time unit must be a real number"):
+        p.in_time_unit("cs")
+
+
+def test_output_rows_bad_labels(p):
+    with pytest.raises(TypeError, match="sensor DOF labels must be strings"):
+        p.velocity_rows([1])
+    with pytest.raises(TypeError, match="probe DOF labels must be a string or a sequence"):
+        p.displacement_rows(None)
+    np.testing.assert_array_equal(p.velocity_rows("w1"), p.velocity_rows(["w1"]))
+
+
+# --------------------------------------------------------------------------------------------
+# the loop-closing function
+# --------------------------------------------------------------------------------------------
+
+
+def test_feedback_agrees_with_python_control(p):
+    # a dynamic controller (first-order filter on each sensor, then a gain) closed both ways
+    rng = np.random.default_rng(1)
+    ny, nu = p.C.shape[0], p.B.shape[1]
+    ctrl = Controller(-3.0 * np.eye(ny), 3.0 * np.eye(ny), 0.2 * rng.standard_normal((nu, ny)), np.zeros((nu, ny)))
+    ours = np.sort_complex(np.linalg.eigvals(feedback(p, ctrl).A))
+    sys = control.ss(p.A, p.B, p.C, 0)
+    theirs = np.sort_complex(control.feedback(sys, control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D)).poles())
+    assert_same_eigs(ours, theirs, rtol=1e-8)
+
+
+@pytest.mark.parametrize("sign", [True, 1.5, "1", 0, 2])
+def test_feedback_sign_must_be_plus_or_minus_one(p, sign):
+    # True == 1 used to be taken as positive feedback
+    with pytest.raises(ValueError, match="sign .* must be one of -1, 1"):
+        feedback(p, np.zeros((2, 3)), sign=sign)
+
+
+def test_feedback_bad_gains_and_plants(p):
+    with pytest.raises(ValueError, match="feedback gain contains NaN"):
+        feedback(p, np.full((2, 3), np.nan))
+    with pytest.raises(ValueError, match="feedback gain must be numeric"):
+        feedback(p, [["a", "b", "c"]] * 2)
+    with pytest.raises(ValueError, match="the gain must be 2 x 3 .output feedback., got shape \\(3, 2\\)"):
+        feedback(p, np.zeros((3, 2)))
+    with pytest.raises(TypeError, match="state must be True or False, got 'yes'"):
+        feedback(p, np.zeros((2, 16)), state="yes")
+    with pytest.raises(ValueError, match="plant A contains NaN"):
+        feedback((np.full((2, 2), np.nan), np.ones((2, 1)), np.ones((1, 2))), [[1.0]])
+    with pytest.raises(ValueError, match="plant A must be square"):
+        feedback((np.ones((2, 3)), np.ones((2, 1)), np.ones((1, 3))), [[1.0]])
+    with pytest.raises(TypeError, match="the system must be an ssclib Plant"):
+        feedback("plant", [[1.0]])
+    with pytest.raises(ValueError, match="controller A must be square"):
+        feedback(p, _FakeController(np.ones((2, 3))))
+
+
+class _FakeController:
+    """A system-like object with a non-square A (what a Controller refuses at construction)."""
+
+    def __init__(self, A):
+        self.A, self.B, self.C, self.D = A, np.zeros((2, 3)), np.zeros((2, 2)), np.zeros((2, 3))
+
+
+def test_controller_and_closed_loop_check_their_matrices():
+    with pytest.raises(ValueError, match="controller feedthrough D must be 1 x 2, got 2 x 2"):
+        Controller(np.eye(1), np.ones((1, 2)), np.ones((1, 1)), np.ones((2, 2)))
+    with pytest.raises(ValueError, match="closed-loop matrix A must be a square matrix"):
+        ClosedLoop(np.ones((2, 3)), np.ones((2, 1)), np.ones((1, 2)), 2)
+    with pytest.raises(ValueError, match="n_plant must be an integer between 0 and 2, got 3"):
+        ClosedLoop(np.eye(2), np.ones((2, 1)), np.ones((1, 2)), 3)
+    with pytest.raises(TypeError, match="n_plant must be an integer, got 2.0"):
+        ClosedLoop(np.eye(2), np.ones((2, 1)), np.ones((1, 2)), 2.0)
+    with pytest.raises(ValueError, match="sampling period dt must be a positive finite number"):
+        ClosedLoop(np.eye(2), np.ones((2, 1)), np.ones((1, 2)), 2, dt=0.0)
+    with pytest.raises(TypeError, match="feedthrough must be True or False"):
+        system_matrices((np.eye(2), np.ones((2, 1)), np.ones((1, 2))), feedthrough=1)

@@ -1,4 +1,4 @@
-"""Tests of ssclib.core.structure and ssclib.core.reduction: modes, modal damping (Eq. 1) and the reduced model (Eqs. 6-8)."""
+"""Tests of ssclib.core.structure and ssclib.core.reduction: modes, modal damping (Eq. 1), the reduced model (Eqs. 6-8) and the errors of bad input."""
 
 import numpy as np
 import pytest
@@ -6,10 +6,14 @@ import scipy.linalg as sla
 
 from ssclib.core import (
     Assembler,
+    Modes,
+    ReducedModel,
     Structure,
     first_order,
     modal_damping_matrix,
     reduce_model,
+    reduced_stiffness,
+    retained_stiffness,
     string_element,
 )
 from ssclib.model.lab import REDUCED_DOF, lab_damping_ratios, lab_structure
@@ -310,3 +314,122 @@ def test_reduced_model_arrays_are_read_only(reduced):
         assert not arr.flags.writeable, name
         with pytest.raises(ValueError, match="read-only"):
             arr *= 2
+
+
+# --------------------------------------------------------------------------------------------
+# bad input: labels, modes, modal damping, the reduced model
+# --------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("labels, error, match", [
+    ((0, 1), TypeError, "DOF labels dof_labels must be strings, got 0"),
+    (("a", ""), ValueError, "DOF labels dof_labels must be non-empty strings"),
+    ("ab", ValueError, "1 DOF labels given for 2"),  # a string is one label, not two
+    (None, TypeError, "DOF labels dof_labels must be a string or a sequence of strings"),
+])
+def test_structure_labels_must_be_non_empty_strings(labels, error, match):
+    # (0, 1) used to be accepted and to fail later in modes() with an AttributeError
+    with pytest.raises(error, match=match):
+        Structure(M2, K2, labels)
+
+
+def test_structure_refuses_an_empty_model_and_a_bad_info():
+    with pytest.raises(ValueError, match="mass matrix M must have at least one degree of freedom"):
+        Structure(np.zeros((0, 0)), np.zeros((0, 0)), ())
+    with pytest.raises(TypeError, match="info must be a dict, got list"):
+        Structure(M2, K2, AB, info=[1])
+
+
+def test_structure_index_and_load_matrix_bad_labels(beam):
+    with pytest.raises(TypeError, match="DOF labels must be strings, got 3"):
+        beam.index([3])
+    with pytest.raises(TypeError, match="DOF labels must be a string or a sequence of strings, got 3"):
+        beam.index(3)
+    with pytest.raises(KeyError, match="actuator labels: unknown label.*'w9'"):
+        beam.load_matrix(["w1", "w9"])
+    with pytest.raises(ValueError, match="actuator labels must be unique; repeated: w1"):
+        beam.load_matrix(["w1", "w1"])
+    # one label as a string is that label (it used to be read as its characters)
+    np.testing.assert_array_equal(beam.load_matrix("w2"), beam.load_matrix(["w2"]))
+
+
+@pytest.mark.parametrize("omega, Phi, match", [
+    ([1.0, np.nan], np.eye(2), "natural frequencies omega contains NaN"),
+    ([-1.0, 2.0], np.eye(2), "natural frequencies omega must be >= 0"),
+    ([1.0, 2.0], np.eye(3), "mode shapes Phi must be any x 2, got 3 x 3"),
+    (np.ones((2, 2)), np.eye(2), "natural frequencies omega must be a vector"),
+])
+def test_modes_bad_input(omega, Phi, match):
+    with pytest.raises(ValueError, match=match):
+        Modes(omega, Phi)
+
+
+def test_modal_damping_matrix_needs_one_frequency_per_mode(beam):
+    # too few omega used to be broadcast silently (one frequency reused for every mode)
+    modes = beam.modes()
+    with pytest.raises(ValueError, match="natural frequencies omega must have one entry per mode.*got 1"):
+        modal_damping_matrix(beam.M, modes.Phi, modes.omega[:1], [0.01, 0.02])
+    with pytest.raises(ValueError, match="mode shapes Phi must be 8 x any"):
+        modal_damping_matrix(beam.M, modes.Phi[:3], modes.omega, [0.01])
+    with pytest.raises(ValueError, match="mass matrix M must be a square matrix"):
+        modal_damping_matrix(beam.M[:2], modes.Phi, modes.omega, [0.01])
+    with pytest.raises(ValueError, match="damping ratios zeta must be a vector"):
+        modal_damping_matrix(beam.M, modes.Phi, modes.omega, np.full((2, 2), 0.01))
+
+
+def test_reduce_model_refuses_negative_damping(lab):
+    # a negative ratio used to give an unstable reduced model without a word
+    z = lab_damping_ratios()[:6]
+    z[2] = -0.01
+    with pytest.raises(ValueError, match="damping ratios zeta must be >= 0.*unstable"):
+        reduce_model(lab, REDUCED_DOF, z)
+
+
+@pytest.mark.parametrize("retained, zeta, error, match", [
+    ([], [], ValueError, "retained DOF must name at least one label"),  # used to fail inside numpy
+    (("w1", "w1"), [0.01, 0.01], ValueError, "retained DOF must be unique; repeated: w1"),
+    ("w1", [0.01], None, None),  # one label as a string
+    ((1, 2), [0.01, 0.01], TypeError, "retained DOF must be strings"),
+])
+def test_reduce_model_retained_labels(lab, retained, zeta, error, match):
+    if error is None:
+        assert reduce_model(lab, retained, zeta).dof_labels == ("w1",)
+        return
+    with pytest.raises(error, match=match):
+        reduce_model(lab, retained, zeta)
+
+
+def test_reduce_model_other_bad_arguments(lab):
+    z = lab_damping_ratios()[:6]
+    with pytest.raises(TypeError, match="structure must be a Structure, got tuple"):
+        reduce_model((lab.M, lab.K), REDUCED_DOF, z)
+    with pytest.raises(TypeError, match="n_modes must be an integer, got 6.0"):
+        reduce_model(lab, REDUCED_DOF, z, n_modes=6.0)
+    assert reduce_model(lab, REDUCED_DOF, z, n_modes=np.int64(6)).omega.size == 6
+
+
+def test_retained_and_reduced_stiffness_bad_arguments(lab, reduced):
+    with pytest.raises(ValueError, match="method must be 'partition' or 'guyan', got 'modal'"):
+        retained_stiffness(lab, REDUCED_DOF, "modal")
+    with pytest.raises(ValueError, match="retained DOF must name at least one label"):
+        retained_stiffness(lab, [], "partition")
+    with pytest.raises(KeyError, match="retained DOF: unknown label.*'w10'"):
+        retained_stiffness(lab, ["w1", "w10"])
+    with pytest.raises(TypeError, match="reduced must be a ReducedModel, got Structure"):
+        reduced_stiffness(lab)
+    with pytest.raises(KeyError, match="'w2'.*not retained"):
+        reduced.MinvU(["w2"])
+    np.testing.assert_array_equal(reduced.MinvU("w5"), reduced.MinvU(["w5"]))
+
+
+def test_reduced_model_checks_its_arrays(reduced):
+    good = {f: getattr(reduced, f) for f in ("dof_labels", "MinvC", "MinvK", "Phi_R", "omega", "zeta")}
+    np.testing.assert_array_equal(ReducedModel(**good).MinvK, reduced.MinvK)
+    with pytest.raises(ValueError, match=r"m_R\^-1 k_R \(MinvK\) must be 6 x 6"):
+        ReducedModel(**{**good, "MinvK": np.eye(5)})
+    with pytest.raises(ValueError, match="zeta must have 6 entries, got 5"):
+        ReducedModel(**{**good, "zeta": good["zeta"][:5]})
+    with pytest.raises(ValueError, match="damping ratios zeta must be >= 0"):
+        ReducedModel(**{**good, "zeta": -good["zeta"]})
+    with pytest.raises(ValueError, match="Phi_R contains NaN"):
+        ReducedModel(**{**good, "Phi_R": np.full((6, 6), np.nan)})

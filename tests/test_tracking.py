@@ -196,3 +196,38 @@ def test_complex_modal_matrix_is_rejected():
     lam, V = sla.eig(plant(s, ["w1"], ["w1"]).A)
     with pytest.raises(ValueError, match="modal matrix Phi must be real"):
         associate_roots(lam, V, modes.Phi * (1 + 1j))
+
+
+def test_n_dof_must_be_an_integer():
+    # int(2.5) used to truncate to 2 without a word
+    s = chain(3)
+    lam, V = sla.eig(plant(s, ["w1"], ["w1"]).A)
+    with pytest.raises(TypeError, match="n_dof must be an integer, got 2.5"):
+        associate_roots(lam, V, s.modes().Phi, n_dof=2.5)
+    with pytest.raises(ValueError, match="n_dof must be an integer >= 1, got 0"):
+        track_modes(plant(s, ["w1"], ["w1"]).A, s.modes().Phi, n_dof=0)
+    assert associate_roots(lam, V, s.modes().Phi, n_dof=np.int64(3)).n_modes == 3
+
+
+@pytest.mark.parametrize("bad, match", [([1j, np.nan], "roots lam contains NaN"), (["a"], "roots lam must be numeric")])
+def test_damping_ratio_refuses_nan_and_non_numbers(bad, match):
+    # NaN used to come back as a NaN damping ratio
+    with pytest.raises(ValueError, match=match):
+        damping_ratio(bad)
+
+
+def test_associate_roots_bad_eigenpairs():
+    with pytest.raises(ValueError, match="eigenvalues and eigvecs must be numeric"):
+        associate_roots(["a", "b"], np.eye(2), np.eye(1))
+    with pytest.raises(ValueError, match="eigvecs must be 2 x 2 for 2 eigenvalues"):
+        associate_roots([1j, -1j], np.eye(3), np.eye(1))
+    with pytest.raises(ValueError, match="omega_open needs one frequency per column of Phi"):
+        associate_roots([1j, -1j], np.eye(2), np.eye(1), omega_open=[1.0, 2.0])
+
+
+def test_mode_tracking_checks_its_per_mode_arrays():
+    s = chain(3)
+    tr = track_modes(plant(s, ["w1"], ["w1"]).A, s.modes().Phi)
+    fields = {f: getattr(tr, f) for f in tr.__dataclass_fields__}
+    with pytest.raises(ValueError, match="per-mode arrays of a ModeTracking must have one length"):
+        type(tr)(**{**fields, "zeta": fields["zeta"][:2]})

@@ -24,10 +24,20 @@ another time unit than seconds is converted by the caller (:meth:`Plant.rate_gai
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ._checks import as_matrix, as_square, readonly
+from ._checks import as_matrix, as_square, check_bool, check_choice, check_count, check_finite, check_positive, readonly
+
+if TYPE_CHECKING:
+    import control
+
+    from .statespace import Plant
+
+    #: What :func:`feedback` and :func:`system_matrices` take as a system.
+    System = Union[Plant, control.StateSpace, tuple]
 
 __all__ = ["Controller", "ClosedLoop", "feedback", "system_matrices"]
 
@@ -42,6 +52,11 @@ class Controller:
     ----------
     A, B, C, D : ndarray
         ``n_c x n_c``, ``n_c x n_y``, ``n_u x n_c``, ``n_u x n_y`` (read-only).
+
+    Raises
+    ------
+    ValueError
+        A matrix is not finite or of a shape that does not fit the others.
     """
 
     A: np.ndarray
@@ -49,7 +64,7 @@ class Controller:
     C: np.ndarray
     D: np.ndarray
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         A = as_square(self.A, "controller matrix A")
         n = A.shape[0]
         B = as_matrix(self.B, "controller input matrix B", n)
@@ -75,6 +90,14 @@ class ClosedLoop:
         Number of plant states (the rest are the controller's).
     dt : float or None
         Sampling period of a discrete loop (None: continuous).
+
+    Raises
+    ------
+    ValueError
+        A matrix is not finite or of a shape that does not fit ``A``; ``n_plant`` is not
+        between 0 and the order of ``A``; ``dt`` is not ``None`` or a finite number > 0.
+    TypeError
+        ``n_plant`` is not an integer, ``dt`` not a number.
     """
 
     A: np.ndarray
@@ -83,7 +106,17 @@ class ClosedLoop:
     n_plant: int
     dt: float | None = None
 
-    def to_statespace(self):
+    def __post_init__(self) -> None:
+        A = as_square(self.A, "closed-loop matrix A")
+        N = A.shape[0]
+        object.__setattr__(self, "A", A)
+        object.__setattr__(self, "B", as_matrix(self.B, "closed-loop input matrix B", N))
+        object.__setattr__(self, "C", as_matrix(self.C, "closed-loop output matrix C", None, N))
+        object.__setattr__(self, "n_plant", check_count(self.n_plant, "n_plant", 0, N))
+        if self.dt is not None:
+            object.__setattr__(self, "dt", check_positive(self.dt, "sampling period dt"))
+
+    def to_statespace(self) -> control.StateSpace:
         """The loop as a python-control ``StateSpace`` from ``e`` to ``y``."""
         import control
 
@@ -93,7 +126,7 @@ class ClosedLoop:
         return control.ss(self.A, self.B, self.C, D, self.dt)
 
 
-def system_matrices(plant, feedthrough: bool = False) -> tuple:
+def system_matrices(plant: System, feedthrough: bool = False) -> tuple:
     """``(A, B, C)`` (or ``(A, B, C, D)``) of a system given as a Plant, a python-control
     ``StateSpace`` or a tuple ``(A, B, C)`` / ``(A, B, C, D)``.
 
@@ -106,8 +139,16 @@ def system_matrices(plant, feedthrough: bool = False) -> tuple:
     Raises
     ------
     TypeError
-        ``plant`` is none of these, or a tuple of the wrong length.
+        ``plant`` is none of these, or a tuple of the wrong length; ``feedthrough`` is not a
+        bool.
+
+    Examples
+    --------
+    >>> A, B, C = np.zeros((2, 2)), np.ones((2, 1)), np.ones((1, 2))
+    >>> len(system_matrices((A, B, C))), system_matrices((A, B, C), feedthrough=True)[3] is None
+    (3, True)
     """
+    feedthrough = check_bool(feedthrough, "feedthrough")
     if isinstance(plant, tuple):
         if len(plant) not in (3, 4) or (len(plant) == 4 and not feedthrough):
             want = "(A, B, C) or (A, B, C, D)" if feedthrough else "(A, B, C)"
@@ -125,7 +166,8 @@ def system_matrices(plant, feedthrough: bool = False) -> tuple:
     return abc + (getattr(plant, "D", None),) if feedthrough else abc
 
 
-def feedback(plant, controller, *, sign: int = -1, state: bool = False) -> ClosedLoop:
+def feedback(plant: System, controller: ArrayLike | Controller | Any, *, sign: int = -1,
+             state: bool = False) -> ClosedLoop:
     """Close ``plant`` with ``controller``: the closed-loop matrices (Eqs. 15, 21, 31, 37).
 
     Parameters
@@ -153,9 +195,10 @@ def feedback(plant, controller, *, sign: int = -1, state: bool = False) -> Close
     Raises
     ------
     ValueError
-        Shapes that do not fit, ``sign`` not +-1, ``state=True`` with a dynamic controller.
+        Matrices that are not finite or whose shapes do not fit, ``sign`` not +-1,
+        ``state=True`` with a dynamic controller.
     TypeError
-        A plant of another kind.
+        A plant of another kind; ``state`` not a bool.
 
     Examples
     --------
@@ -167,15 +210,15 @@ def feedback(plant, controller, *, sign: int = -1, state: bool = False) -> Close
     array([[-2., -1.],
            [ 1.,  0.]])
     """
-    if sign not in (-1, 1):
-        raise ValueError(f"sign must be -1 (negative feedback) or +1, got {sign!r}.")
+    check_choice(sign, "sign (-1: negative feedback, +1: positive)", (-1, 1))
+    state = check_bool(state, "state")
     A, B, C = system_matrices(plant)
     dt = getattr(plant, "dt", None)
     dt = None if not dt else float(dt)  # python-control: 0 (or None) is continuous
-    A = np.asarray(A, dtype=float)
-    B = np.asarray(B, dtype=float)
-    C = np.asarray(C, dtype=float)
-    n = A.shape[0]
+    A = check_finite(A, "plant A")
+    B = check_finite(B, "plant B")
+    C = check_finite(C, "plant C")
+    n = A.shape[0] if A.ndim else 0
     if A.ndim != 2 or A.shape[1] != n or B.ndim != 2 or B.shape[0] != n:
         raise ValueError(f"plant A must be square and B have {n} rows; got {A.shape} and {B.shape}.")
     if C.ndim != 2 or C.shape[1] != n:
@@ -184,11 +227,13 @@ def feedback(plant, controller, *, sign: int = -1, state: bool = False) -> Close
     if all(hasattr(controller, k) for k in "ABCD"):
         if state:
             raise ValueError("state=True is for static state-feedback gains, not for a dynamic controller.")
-        Ac = np.asarray(controller.A, dtype=float)
-        Bc = np.asarray(controller.B, dtype=float)
-        Cc = np.asarray(controller.C, dtype=float)
-        Dc = np.asarray(controller.D, dtype=float)
-        nc = Ac.shape[0]
+        Ac = check_finite(controller.A, "controller A")
+        Bc = check_finite(controller.B, "controller B")
+        Cc = check_finite(controller.C, "controller C")
+        Dc = check_finite(controller.D, "controller D")
+        nc = Ac.shape[0] if Ac.ndim else 0
+        if Ac.shape != (nc, nc):
+            raise ValueError(f"controller A must be square, got shape {Ac.shape}.")
         if Bc.shape != (nc, C.shape[0]) or Cc.shape != (nu, nc) or Dc.shape != (nu, C.shape[0]):
             raise ValueError(
                 f"the controller must map {C.shape[0]} plant outputs to {nu} inputs through {nc} "
@@ -199,7 +244,7 @@ def feedback(plant, controller, *, sign: int = -1, state: bool = False) -> Close
         B_cl = np.vstack([B, np.zeros((nc, nu))])
         C_cl = np.hstack([C, np.zeros((C.shape[0], nc))])
         return ClosedLoop(A_cl, B_cl, C_cl, n, dt)
-    K = np.asarray(controller, dtype=float)
+    K = check_finite(controller, "feedback gain")
     want = (nu, n) if state else (nu, C.shape[0])
     if K.shape != want:
         raise ValueError(f"the gain must be {want[0]} x {want[1]} ({'state' if state else 'output'} feedback), "

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._checks import check_finite, check_positive
+from ._checks import check_in_range, check_nonnegative, check_positive, check_real
 
 __all__ = [
     "beam_element",
@@ -25,7 +25,8 @@ __all__ = [
 ]
 
 
-def beam_element(length, EI, mass_per_length, axial_force=0.0):
+def beam_element(length: float, EI: float, mass_per_length: float,
+                 axial_force: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Stiffness and consistent mass of a 2-node Euler-Bernoulli beam element.
 
     Degrees of freedom are ``[w1, theta1, w2, theta2]`` with ``theta = dw/dx``.
@@ -46,11 +47,31 @@ def beam_element(length, EI, mass_per_length, axial_force=0.0):
     -------
     k, m : ndarray, shape (4, 4)
         Element stiffness (elastic plus geometric) and consistent mass matrices.
+
+    Raises
+    ------
+    TypeError
+        An argument is not a real number.
+    ValueError
+        ``length``, ``EI`` or ``mass_per_length`` is not finite and > 0, or ``axial_force`` is
+        not finite.
+
+    Examples
+    --------
+    A 10-in. element of a steel strip 2 x 1/8 in. (``EI`` about 9,440 lb-in^2, 1.83e-4
+    lb-s^2/in^2): ``12 EI / L^3`` and ``4 EI / L`` on the diagonal.
+
+    >>> k, m = beam_element(10.0, 9440.0, 1.83e-4)
+    >>> round(float(k[0, 0]), 2), round(float(k[1, 1]), 1)
+    (113.28, 3776.0)
+    >>> k, _ = beam_element(10.0, 9440.0, 1.83e-4, axial_force=30.0)   # tension stiffens
+    >>> round(float(k[0, 0]), 2)
+    116.88
     """
     L = check_positive(length, "beam element length")
     EI = check_positive(EI, "beam bending stiffness EI")
     rho = check_positive(mass_per_length, "beam mass per length")
-    N = float(check_finite(axial_force, "beam axial force"))
+    N = check_real(axial_force, "beam axial force")
     ke = EI / L**3 * np.array(
         [
             [12.0, 6 * L, -12.0, 6 * L],
@@ -78,7 +99,7 @@ def beam_element(length, EI, mass_per_length, axial_force=0.0):
     return ke + kg, me
 
 
-def string_element(length, tension, mass_per_length):
+def string_element(length: float, tension: float, mass_per_length: float) -> tuple[np.ndarray, np.ndarray]:
     """Stiffness and consistent mass of a 2-node string in tension (a cable).
 
     Degrees of freedom are the transverse displacements ``[w1, w2]`` of its ends.
@@ -96,25 +117,63 @@ def string_element(length, tension, mass_per_length):
     -------
     k, m : ndarray, shape (2, 2)
         ``T/L [[1, -1], [-1, 1]]`` and ``rho L / 6 [[2, 1], [1, 2]]``.
+
+    Raises
+    ------
+    TypeError
+        An argument is not a real number.
+    ValueError
+        ``length`` or ``tension`` is not finite and > 0, or ``mass_per_length`` is negative or
+        not finite.
+
+    Examples
+    --------
+    >>> k, m = string_element(20.0, 10.0, 0.0)
+    >>> k
+    array([[ 0.5, -0.5],
+           [-0.5,  0.5]])
     """
     L = check_positive(length, "string length")
     T = check_positive(tension, "string tension")
-    rho = float(check_finite(mass_per_length, "string mass per length"))
-    if rho < 0:
-        raise ValueError(f"string mass per length must be >= 0, got {rho!r}.")
+    rho = check_nonnegative(mass_per_length, "string mass per length")
     k = T / L * np.array([[1.0, -1.0], [-1.0, 1.0]])
     m = rho * L / 6.0 * np.array([[2.0, 1.0], [1.0, 2.0]])
     return k, m
 
 
-def hermite_shape(xi, length):
+def hermite_shape(xi: float, length: float) -> np.ndarray:
     """Cubic Hermite shape functions of the beam element at ``xi = x / L`` in [0, 1].
 
     ``w(x) = N @ [w1, theta1, w2, theta2]``; used to attach a mass or a spring between nodes.
+
+    Parameters
+    ----------
+    xi : float
+        Position along the element as a fraction of its length, in [0, 1].
+    length : float
+        Element length (in), > 0.
+
+    Returns
+    -------
+    ndarray, shape (4,)
+        ``N`` at ``xi``.
+
+    Raises
+    ------
+    TypeError
+        An argument is not a real number.
+    ValueError
+        ``xi`` is outside [0, 1] or ``length`` is not finite and > 0.
+
+    Examples
+    --------
+    Half way along, the translation is the mean of the nodes' and the rotations weigh in by
+    ``+-L / 8``:
+
+    >>> hermite_shape(0.5, 10.0)
+    array([ 0.5 ,  1.25,  0.5 , -1.25])
     """
-    xi = float(xi)
-    if not 0.0 <= xi <= 1.0:
-        raise ValueError(f"xi must lie in [0, 1], got {xi}.")
+    xi = check_in_range(xi, "xi", 0.0, 1.0)
     L = check_positive(length, "element length")
     return np.array(
         [

@@ -9,14 +9,18 @@ assumption under Eq. 1).
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg as sla
+from numpy.typing import ArrayLike
 
 from ._checks import (
+    as_matrix,
     as_square,
-    check_finite,
+    as_vector,
+    check_labels,
     check_positive_definite,
     check_positive_semidefinite,
     readonly,
@@ -42,13 +46,23 @@ class Modes:
         entry is positive.
 
     Both arrays are read-only.
+
+    Raises
+    ------
+    ValueError
+        ``omega`` is not a finite vector of frequencies >= 0, or ``Phi`` is not a finite
+        matrix with one column per frequency.
     """
 
     omega: np.ndarray
     Phi: np.ndarray
 
-    def __post_init__(self):
-        omega, Phi = readonly(self.omega, self.Phi)
+    def __post_init__(self) -> None:
+        omega = as_vector(self.omega, "natural frequencies omega")
+        if np.any(omega < 0):
+            raise ValueError("natural frequencies omega must be >= 0.")
+        Phi = as_matrix(self.Phi, "mode shapes Phi", None, omega.size)
+        omega, Phi = readonly(omega, Phi)
         object.__setattr__(self, "omega", omega)
         object.__setattr__(self, "Phi", Phi)
 
@@ -71,8 +85,28 @@ class Structure:
         One unique name per degree of freedom.
     C : array_like, shape (n, n), optional
         Inherent damping matrix (symmetric positive semidefinite); zero if omitted.
+    info : dict, optional
+        Anything the builder of the structure records about it (not compared).
 
     ``M``, ``K`` and ``C`` are stored as read-only (symmetrized) copies.
+
+    Raises
+    ------
+    ValueError
+        A matrix is not finite, square, of order ``n``, symmetric, or definite as required;
+        the labels are not one unique non-empty string per degree of freedom.
+    TypeError
+        A label is not a string; ``info`` is not a dict.
+
+    Examples
+    --------
+    Two unit masses joined by a spring of 3 lb/in., the first grounded by one of 1 lb/in.:
+
+    >>> s = Structure(np.eye(2), [[4.0, -3.0], [-3.0, 3.0]], ("w1", "w2"))
+    >>> s.modes().omega.round(4)
+    array([0.6772, 2.5576])
+    >>> s.index("w2"), s.load_matrix(["w2"]).ravel().tolist()
+    (1, [0.0, 1.0])
     """
 
     M: np.ndarray
@@ -81,15 +115,17 @@ class Structure:
     C: np.ndarray | None = None
     info: dict = field(default_factory=dict, compare=False)
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         M = check_positive_definite(self.M, "mass matrix M")
         n = M.shape[0]
+        if n == 0:
+            raise ValueError("mass matrix M must have at least one degree of freedom, got 0 x 0.")
         K = check_positive_semidefinite(as_square(self.K, "stiffness matrix K", n), "stiffness matrix K")
-        labels = tuple(self.dof_labels)
+        labels = check_labels(self.dof_labels, "DOF labels dof_labels", allow_empty=True)
         if len(labels) != n:
             raise ValueError(f"{len(labels)} DOF labels given for {n} degrees of freedom.")
-        if len(set(labels)) != n:
-            raise ValueError("DOF labels must be unique.")
+        if not isinstance(self.info, Mapping):
+            raise TypeError(f"info must be a dict, got {type(self.info).__name__}.")
         C = None
         if self.C is not None:
             C = check_positive_semidefinite(as_square(self.C, "damping matrix C", n), "damping matrix C")
@@ -109,8 +145,16 @@ class Structure:
         """The damping matrix ``C`` (zeros when the structure is undamped)."""
         return np.zeros_like(self.M) if self.C is None else self.C
 
-    def index(self, labels):
-        """Index (or list of indices) of named degrees of freedom."""
+    def index(self, labels: str | Iterable[str]) -> int | list[int]:
+        """Index (or list of indices) of named degrees of freedom.
+
+        Raises
+        ------
+        TypeError
+            ``labels`` is not a string or an iterable of strings.
+        KeyError
+            A label is not a degree of freedom; the message lists the known ones.
+        """
         if isinstance(labels, str):
             try:
                 return self.dof_labels.index(labels)
@@ -118,7 +162,7 @@ class Structure:
                 raise KeyError(
                     f"no degree of freedom named {labels!r}; known: {', '.join(self.dof_labels)}"
                 ) from None
-        return [self.index(lab) for lab in labels]
+        return [self.index(lab) for lab in check_labels(labels, "DOF labels", allow_empty=True, unique=False)]
 
     def modes(self) -> Modes:
         """Undamped, mass-normalized modes (``scipy.linalg.eigh(K, M)``)."""
@@ -132,37 +176,79 @@ class Structure:
                 Phi[:, j] *= -1
         return Modes(np.sqrt(lam), Phi)
 
-    def load_matrix(self, labels) -> np.ndarray:
-        """Load distribution ``U`` (n x n_c) of unit forces at the named DOF (Eq. 1)."""
-        idx = self.index(list(labels))
+    def load_matrix(self, labels: str | Iterable[str]) -> np.ndarray:
+        """Load distribution ``U`` (n x n_c) of unit forces at the named DOF (Eq. 1).
+
+        Raises
+        ------
+        TypeError, ValueError
+            ``labels`` is not one label or a sequence of distinct labels.
+        KeyError
+            A label is not a degree of freedom.
+        """
+        idx = self.index(check_labels(labels, "actuator labels", self.dof_labels, allow_empty=True))
         U = np.zeros((self.n, len(idx)))
         U[idx, range(len(idx))] = 1.0
         return U
 
-    def with_modal_damping(self, zeta) -> "Structure":
+    def with_modal_damping(self, zeta: ArrayLike) -> Structure:
         """A copy whose damping gives ratio ``zeta[i]`` to mode ``i`` (the rest undamped).
 
         ``zeta`` may be shorter than ``n``: higher modes get no damping, as in the paper.
+
+        Raises
+        ------
+        ValueError
+            ``zeta`` is not a finite vector of at most ``n`` ratios >= 0.
         """
         modes = self.modes()
         return replace(self, C=modal_damping_matrix(self.M, modes.Phi, modes.omega, zeta))
 
 
-def modal_damping_matrix(M, Phi, omega, zeta) -> np.ndarray:
+def modal_damping_matrix(M: ArrayLike, Phi: ArrayLike, omega: ArrayLike, zeta: ArrayLike) -> np.ndarray:
     """Damping matrix that gives mode ``i`` the ratio ``zeta[i]`` without coupling the modes.
 
     ``C = M Phi_d diag(2 zeta_i omega_i) Phi_d^T M`` over the first ``len(zeta)`` mass-normalized
     modes, so ``Phi^T C Phi = diag(2 zeta omega)`` (the assumption under Eq. 1 that ``c`` does
     not couple the undamped modes).
+
+    Parameters
+    ----------
+    M : array_like, shape (n, n)
+        Mass matrix.
+    Phi : array_like, shape (n, k)
+        Its mass-normalized mode shapes (columns).
+    omega : array_like, shape (k,)
+        Their natural frequencies (rad/s), one per column of ``Phi``.
+    zeta : array_like, shape (nd,)
+        Damping ratios (>= 0) of the first ``nd <= k`` modes.
+
+    Raises
+    ------
+    ValueError
+        A non-finite or badly shaped input, a negative damping ratio, more ratios than modes,
+        or not one frequency per mode.
+
+    Examples
+    --------
+    >>> modal_damping_matrix(np.eye(2), np.eye(2), [1.0, 2.0], [0.05])
+    array([[0.1, 0. ],
+           [0. , 0. ]])
     """
-    zeta = check_finite(zeta, "damping ratios zeta").ravel()
+    zeta = as_vector(zeta, "damping ratios zeta")
     if np.any(zeta < 0):
-        raise ValueError("damping ratios must be >= 0.")
-    M = np.asarray(M, float)
-    Phi = np.asarray(Phi, float)
+        raise ValueError("damping ratios zeta must be >= 0.")
+    M = as_square(M, "mass matrix M")
+    Phi = as_matrix(Phi, "mode shapes Phi", M.shape[0])
+    omega = as_vector(omega, "natural frequencies omega")
+    if omega.size != Phi.shape[1]:
+        raise ValueError(
+            f"natural frequencies omega must have one entry per mode (column of Phi, {Phi.shape[1]}), "
+            f"got {omega.size}."
+        )
     nd = zeta.size
     if nd > Phi.shape[1]:
         raise ValueError(f"{nd} damping ratios given for {Phi.shape[1]} modes.")
     P = M @ Phi[:, :nd]
-    C = P @ np.diag(2 * zeta * np.asarray(omega)[:nd]) @ P.T
+    C = P @ np.diag(2 * zeta * omega[:nd]) @ P.T
     return 0.5 * (C + C.T)

@@ -53,20 +53,38 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 import scipy.linalg as sla
+from numpy.typing import ArrayLike
 from scipy.optimize import linear_sum_assignment
 
-from ._checks import as_square, check_finite, readonly
+from ._checks import as_square, check_count, check_finite, readonly
 
 __all__ = ["ModeTracking", "track_modes", "associate_roots", "damping_ratio"]
 
 
-def damping_ratio(lam) -> np.ndarray:
+def damping_ratio(lam: ArrayLike) -> np.ndarray | float:
     """Damping ratio ``zeta = -Re(lambda) / |lambda|`` of (an array of) roots.
 
     A root at the origin has ``zeta = 0`` (undamped rigid-body motion); a stable real root has
     ``zeta = 1`` and an unstable one ``zeta < 0``. Unit-free.
+
+    Returns
+    -------
+    ndarray or float
+        An array shaped like ``lam``, a float for a single root.
+
+    Raises
+    ------
+    ValueError
+        ``lam`` is not numeric or holds NaN or inf.
+
+    Examples
+    --------
+    >>> damping_ratio(-0.6 + 0.8j)
+    0.6
+    >>> damping_ratio([-2.0, 0.0, 1.0]).tolist()
+    [1.0, 0.0, -1.0]
     """
-    lam = np.asarray(lam, dtype=complex)
+    lam = check_finite(lam, "roots lam", complex_ok=True).astype(complex)
     mag = np.abs(lam)
     with np.errstate(invalid="ignore", divide="ignore"):
         z = np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), 0.0)
@@ -111,7 +129,12 @@ class ModeTracking:
     candidate_index : ndarray of int
         Positions in ``eigenvalues`` of the candidate roots (``Im >= 0``).
 
-    Every array is read-only.
+    Every array is read-only. Built by :func:`associate_roots` and :func:`track_modes`.
+
+    Raises
+    ------
+    ValueError
+        The per-mode arrays (``roots`` to ``partner_index``) are not all of one length.
     """
 
     roots: np.ndarray
@@ -129,8 +152,12 @@ class ModeTracking:
     scores: np.ndarray
     candidate_index: np.ndarray
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         names = [f.name for f in fields(self)]
+        per_mode = ("roots", "zeta", "omega", "content", "plant_fraction", "runner_up", "index", "partner_index")
+        sizes = {n: np.size(getattr(self, n)) for n in per_mode}
+        if len(set(sizes.values())) > 1:
+            raise ValueError(f"the per-mode arrays of a ModeTracking must have one length; got {sizes}.")
         for name, arr in zip(names, readonly(*(getattr(self, n) for n in names))):
             object.__setattr__(self, name, arr)
 
@@ -143,6 +170,7 @@ class ModeTracking:
 
     @property
     def n_modes(self) -> int:
+        """Number of tracked modes (columns of ``Phi``)."""
         return self.roots.size
 
     @property
@@ -151,7 +179,7 @@ class ModeTracking:
         return bool(np.all(self.eigenvalues.real < 0))
 
 
-def _modal_transform(Phi, M):
+def _modal_transform(Phi: np.ndarray, M: ArrayLike | None) -> tuple:
     n, k = Phi.shape
     if M is not None:
         M = as_square(M, "mass matrix M", n)
@@ -171,7 +199,8 @@ def _modal_transform(Phi, M):
     return np.linalg.pinv(Phi), None
 
 
-def associate_roots(eigenvalues, eigvecs, Phi, n_dof=None, *, M=None, omega_open=None) -> ModeTracking:
+def associate_roots(eigenvalues: ArrayLike, eigvecs: ArrayLike, Phi: ArrayLike, n_dof: int | None = None, *,
+                    M: ArrayLike | None = None, omega_open: ArrayLike | None = None) -> ModeTracking:
     """Assign given closed-loop eigenpairs to the modes in ``Phi`` (see the module docstring).
 
     Parameters
@@ -190,9 +219,20 @@ def associate_roots(eigenvalues, eigvecs, Phi, n_dof=None, *, M=None, omega_open
     omega_open : array_like, shape (k,), optional
         Open-loop frequencies of the modes in the time unit of the eigenvalues, for the
         energy weighting; default ``|lambda|`` of each root.
+
+    Raises
+    ------
+    ValueError
+        Non-finite or inconsistent eigenpairs, ``Phi`` or ``omega_open``; ``n_dof`` < 1;
+        fewer candidate roots than modes; a ``Phi`` that is not mass-normalized for ``M``.
+    TypeError
+        ``n_dof`` is not an integer.
     """
-    lam = np.asarray(eigenvalues, dtype=complex).ravel()
-    V = np.asarray(eigvecs, dtype=complex)
+    try:
+        lam = np.asarray(eigenvalues, dtype=complex).ravel()
+        V = np.asarray(eigvecs, dtype=complex)
+    except (TypeError, ValueError):
+        raise ValueError("eigenvalues and eigvecs must be numeric arrays.") from None
     if not (np.all(np.isfinite(lam)) and np.all(np.isfinite(V))):
         raise ValueError("the closed-loop eigenvalues or eigenvectors contain NaN or inf.")
     N = lam.size
@@ -201,7 +241,7 @@ def associate_roots(eigenvalues, eigvecs, Phi, n_dof=None, *, M=None, omega_open
     Phi = check_finite(Phi, "modal matrix Phi")
     if Phi.ndim != 2:
         raise ValueError(f"Phi must be a matrix (n x k), got shape {Phi.shape}.")
-    n = Phi.shape[0] if n_dof is None else int(n_dof)
+    n = Phi.shape[0] if n_dof is None else check_count(n_dof, "n_dof", minimum=1)
     k = Phi.shape[1]
     if Phi.shape[0] != n:
         raise ValueError(f"Phi has {Phi.shape[0]} rows but the plant has n_dof = {n} DOF.")
@@ -303,7 +343,8 @@ def associate_roots(eigenvalues, eigvecs, Phi, n_dof=None, *, M=None, omega_open
     )
 
 
-def track_modes(A_cl, Phi, n_dof=None, *, M=None, omega_open=None) -> ModeTracking:
+def track_modes(A_cl: ArrayLike, Phi: ArrayLike, n_dof: int | None = None, *, M: ArrayLike | None = None,
+                omega_open: ArrayLike | None = None) -> ModeTracking:
     """Closed-loop root of each open-loop structural mode, by eigenvector content.
 
     Parameters
@@ -332,6 +373,21 @@ def track_modes(A_cl, Phi, n_dof=None, *, M=None, omega_open=None) -> ModeTracki
     ------
     ValueError
         Non-square or non-finite ``A_cl``, ``Phi`` inconsistent with ``n_dof`` or ``A_cl``.
+    TypeError
+        ``n_dof`` is not an integer.
+
+    Examples
+    --------
+    Two uncoupled unit masses on springs of 1 and 4 lb/in., damped by rate feedback
+    ``u = -diag(0.2, 0.8) v``: each root goes to its mode, whatever order ``eig`` returns them
+    in, with ``zeta_i = d_i / (2 omega_i)``.
+
+    >>> from ssclib.core import Structure, feedback, plant
+    >>> s = Structure(np.eye(2), np.diag([1.0, 4.0]), ("w1", "w2"))
+    >>> p = plant(s, ["w1", "w2"], ["w1", "w2"])
+    >>> tr = track_modes(feedback(p, np.diag([0.2, 0.8])).A, s.modes().Phi)
+    >>> tr.omega.round(6).tolist(), tr.zeta.round(6).tolist(), round(tr.min_content, 6)
+    ([1.0, 2.0], [0.1, 0.2], 1.0)
     """
     A_cl = as_square(A_cl, "closed-loop matrix A_cl")
     lam, V = sla.eig(A_cl)
