@@ -260,7 +260,7 @@ def test_fit_residuals_reject_non_finite_model_values(monkeypatch, bad):
     monkeypatch.setattr(fit, "_labelled_model_values", lambda p, data: rows)
     v = np.log(lab_parameters().to_vector())
     with pytest.raises(ValueError, match="'MFDRF RP 1' is (nan|inf)"):
-        fit_residuals(v, data={})
+        fit_residuals(v, data=fit.calibration_data())
 
 
 def test_fit_residuals_of_the_stored_fit_are_finite():
@@ -286,13 +286,156 @@ def test_damped_lab_structure(s, higher):
 
 @pytest.mark.parametrize("x", [-1.0, paper.value("beam length") + 1.0, np.nan])
 def test_crosspiece_outside_beam(x):
-    p = dataclasses.replace(lab_parameters(), crosspiece_position=x)
     L = paper.value("beam length")
     with pytest.raises(ValueError, match=f"crosspiece position must lie on the beam \\(0 to {L:g} in"):
-        build_lab_structure(p)
+        dataclasses.replace(lab_parameters(), crosspiece_position=x)
 
 
 def test_crosspiece_at_beam_ends_is_accepted():
     for x in (0.0, paper.value("beam length")):
         s = build_lab_structure(dataclasses.replace(lab_parameters(), crosspiece_position=x))
         np.linalg.cholesky(s.M)
+
+
+# --------------------------------------------------------------------------------------------
+# bad input: the parameters, the fit, the damping
+# --------------------------------------------------------------------------------------------
+
+POSITIVE = ("E_steel", "tension_bottom", "cable_length_top", "cable_length_bottom", "crosspiece_stiffness",
+            "crosspiece_mass")
+NONNEGATIVE = ("coil_mass", "cable_clamp_mass", "crosspiece_clamp_mass", "crosspiece_clamp_inertia")
+
+
+def test_every_parameter_has_a_range():
+    assert set(POSITIVE) | set(NONNEGATIVE) | {"crosspiece_position"} == set(LabParameters.names())
+
+
+@pytest.mark.parametrize("name", POSITIVE + NONNEGATIVE)
+@pytest.mark.parametrize("bad", [-1.0, np.nan, np.inf])
+def test_lab_parameters_refuse_unphysical_values(name, bad):
+    # a negative crosspiece inertia, for one, used to be ignored without a word
+    with pytest.raises(ValueError, match=f"LabParameters.{name} must be a .*finite number"):
+        dataclasses.replace(lab_parameters(), **{name: bad})
+
+
+@pytest.mark.parametrize("name", POSITIVE)
+def test_lab_parameters_refuse_zero_where_it_is_not_physical(name):
+    with pytest.raises(ValueError, match=f"LabParameters.{name} must be a positive finite number, got 0"):
+        dataclasses.replace(lab_parameters(), **{name: 0.0})
+
+
+@pytest.mark.parametrize("name", NONNEGATIVE)
+def test_lab_parameters_accept_zero_masses(name):
+    p = dataclasses.replace(lab_parameters(), **{name: 0})
+    assert getattr(p, name) == 0.0 and isinstance(getattr(p, name), float)
+    np.linalg.cholesky(build_lab_structure(p).M)
+
+
+@pytest.mark.parametrize("bad", ["29e6", None, True])
+def test_lab_parameters_refuse_what_is_not_a_number(bad):
+    with pytest.raises(TypeError, match="LabParameters.E_steel must be a real number"):
+        dataclasses.replace(lab_parameters(), E_steel=bad)
+
+
+def test_lab_parameters_from_vector_checks_its_length():
+    v = lab_parameters().to_vector()
+    assert LabParameters.from_vector(v[:-1]).crosspiece_clamp_inertia == 0.0
+    with pytest.raises(ValueError, match="parameter vector v must have 11 entries .10 without the clamp inertia., got 9"):
+        LabParameters.from_vector(v[:-2])
+    with pytest.raises(ValueError, match="parameter vector v contains NaN"):
+        LabParameters.from_vector(np.full(11, np.nan))
+
+
+def test_model_functions_refuse_other_types():
+    p = lab_parameters()
+    with pytest.raises(TypeError, match="p must be LabParameters, got dict"):
+        build_lab_structure(dataclasses.asdict(p))
+    with pytest.raises(TypeError, match="p must be LabParameters, got ndarray"):
+        fit_report(p.to_vector())
+    with pytest.raises(TypeError, match="p must be LabParameters"):
+        bounds_report(None)
+    with pytest.raises(TypeError, match="n_modes must be an integer, got 7.5"):
+        lab_damping_ratios(n_modes=7.5)  # used to be truncated to 7
+    with pytest.raises(TypeError, match="higher_modes must be a real number"):
+        lab_damping_ratios(higher_modes="0.001")
+
+
+@pytest.mark.parametrize("kwargs, error, match", [
+    ({"n_starts": 2.5}, TypeError, "n_starts must be an integer, got 2.5"),
+    ({"n_starts": -1}, ValueError, "n_starts must be an integer >= 0"),
+    ({"seed": 1.5}, TypeError, "seed must be an integer"),
+    ({"x0": {"E_steel": 29e6}}, TypeError, "p must be LabParameters, got dict"),
+    ({"progress": "yes"}, TypeError, "progress must be callable or None"),
+])
+def test_fit_arguments_checked_before_fitting(kwargs, error, match):
+    with pytest.raises(error, match=match):
+        fit_lab_parameters(**kwargs)
+
+
+def test_fit_records_the_starts_it_skips(monkeypatch):
+    # a start whose model is not physical is skipped: it counts in `starts` and is recorded with why
+    import scipy.optimize
+
+    calls = []
+
+    def fake_least_squares(fun, v0, **kwargs):
+        calls.append(v0)
+        if len(calls) == 2:
+            raise ValueError("the model value of 'omega 1' is nan (slack cable)")
+        if len(calls) == 3:
+            raise np.linalg.LinAlgError("singular matrix")
+        return scipy.optimize.OptimizeResult(x=np.asarray(v0), cost=float(len(calls)), nfev=5)
+
+    monkeypatch.setattr(scipy.optimize, "least_squares", fake_least_squares)
+    seen = []
+    f = fit_lab_parameters(n_starts=4, x0=lab_parameters(), progress=lambda k, n, c: seen.append((k, n, c)))
+    assert f.starts == 5 and f.best_start == 0 and f.nfev == 15
+    assert f.n_failed == 2
+    assert f.failed_starts == ((1, "ValueError: the model value of 'omega 1' is nan (slack cable)"),
+                               (2, "LinAlgError: singular matrix"))
+    assert "2 of 5 failed and were skipped" in f.summary() and "start 1: ValueError" in f.summary()
+    assert [k for k, _, _ in seen] == [1, 2, 3, 4, 5]  # progress after every start, failed ones too
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        f.cost = 0.0
+
+
+def test_fit_fails_with_every_reason_when_every_start_fails(monkeypatch):
+    import scipy.optimize
+
+    def failing(fun, v0, **kwargs):
+        raise ValueError("not physical")
+
+    monkeypatch.setattr(scipy.optimize, "least_squares", failing)
+    with pytest.raises(RuntimeError, match="every start of the lab fit failed.*start 0: ValueError: not physical"):
+        fit_lab_parameters(n_starts=0, x0=lab_parameters())
+
+
+def test_fit_residuals_and_sensitivity_bad_arguments():
+    v = np.log(lab_parameters().to_vector())
+    with pytest.raises(ValueError, match="log-parameters v must have 11 entries, got 10"):
+        fit_residuals(v[:-1])
+    with pytest.raises(KeyError, match="data lacks omega"):
+        fit_residuals(v, data={k: val for k, val in fit.calibration_data().items() if k != "omega"})
+    with pytest.raises(TypeError, match="data must be a dict"):
+        fit_residuals(v, data=[1, 2])
+    with pytest.raises(ValueError, match=r"rel_step must lie in \(0, 1\)"):
+        fit.fit_sensitivity(lab_parameters(), rel_step=0.0)
+    with pytest.raises(ValueError, match=r"rtol must lie in \[0, 0.5\]"):
+        bounds_report(lab_parameters(), rtol=-1e-3)
+    with pytest.raises(TypeError, match="fit must be a LabFit"):
+        fit.save_lab_parameters(lab_parameters())
+
+
+def test_drf_modal_roots_bad_arguments(s):
+    D = paper.table1("MFDRF")
+    zeta = paper.open_loop_damping()[:N_R]
+    with pytest.raises(TypeError, match="structure must be a Structure"):
+        drf_modal_roots(None, D, zeta)
+    with pytest.raises(ValueError, match="zeta_open must be >= 0"):
+        drf_modal_roots(s, D, -zeta)
+    with pytest.raises(ValueError, match="zeta_open must be >= 0, at most one per mode .19.; got 20"):
+        drf_modal_roots(s, D, np.full(20, 0.01))
+    with pytest.raises(ValueError, match="n_modes must be an integer between 1 and 19, got 20"):
+        drf_modal_roots(s, D, zeta, n_modes=20)
+    with pytest.raises(TypeError, match="n_modes must be an integer, got 6.0"):
+        drf_modal_roots(s, D, zeta, n_modes=6.0)

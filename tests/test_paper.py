@@ -289,3 +289,27 @@ def test_checks_catch_typos(data):
     ip[3], ip[4] = ip[4], ip[3]
     with pytest.raises(AssertionError):
         check_table4_open_loop(bad)
+
+
+@pytest.mark.parametrize("n", [2.5, 2.0, True, "2", None])
+def test_table_number_must_be_an_integer(n):
+    with pytest.raises(TypeError, match="table number n must be an integer"):
+        paper.table(n)
+
+
+@pytest.mark.parametrize("n", [0, 6, -1])
+def test_table_number_out_of_range(n):
+    with pytest.raises(ValueError, match="The paper has Tables 1 to 5"):
+        paper.table(n)
+
+
+def test_names_must_be_strings():
+    with pytest.raises(TypeError, match="wide must be True or False, got 'yes'"):
+        paper.table(2, wide="yes")
+    with pytest.raises(TypeError, match=r"design must be a string, got \['MFDRF'\]"):
+        paper.table1(["MFDRF"])
+    with pytest.raises(TypeError, match="fact name must be a string, got 3"):
+        paper.fact(3)
+    with pytest.raises(TypeError, match="fact name must be a string"):
+        paper.value(("LQR R",))
+    assert paper.table(np.int64(2)).equals(paper.table(2))

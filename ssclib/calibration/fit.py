@@ -15,11 +15,22 @@ The fit sits above the control methods in the package (it closes the rate feedba
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass
+import os
+from collections.abc import Callable, Mapping
+from dataclasses import asdict, dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..control.ratefb import closed_loop_matrix
+from ..core._checks import (
+    as_matrix,
+    as_vector,
+    check_callable,
+    check_count,
+    check_in_range,
+)
 from ..core.statespace import plant
 from ..core.structure import Structure
 from ..core.tracking import track_modes
@@ -33,6 +44,9 @@ from ..model.lab import (
     _data_path,
     build_lab_structure,
 )
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "PARAMETER_BOUNDS",
@@ -49,7 +63,7 @@ __all__ = [
 ]
 
 
-def _crosspiece_bounds():
+def _crosspiece_bounds() -> tuple[tuple[float, float], tuple[float, float]]:
     """Bounds of the crosspiece's spring and mass from cantilever theory (both arms)."""
     g = GEOMETRY
     E_al = 10.0e6
@@ -96,6 +110,12 @@ def calibration_data() -> dict:
       MFDRF and LQDRF columns, 1/s) and damping ratios (Table 2, MFDRF and LQDRF columns).
 
     The LQR and LQG columns of Tables 2-5 are deliberately left out: they validate the model.
+
+    Examples
+    --------
+    >>> data = calibration_data()
+    >>> sorted(data), data["omega"].size, data["D"]["LQDRF"].shape
+    (['D', 'drf_rp', 'drf_zeta', 'omega', 'zeta_open'], 19, (3, 3))
     """
     t4 = paper.table(4, wide=True)
     t2 = paper.table(2, wide=True)
@@ -108,16 +128,57 @@ def calibration_data() -> dict:
     }
 
 
-def drf_modal_roots(structure: Structure, D, zeta_open, n_modes=None):
+def drf_modal_roots(structure: Structure, D: ArrayLike, zeta_open: ArrayLike,
+                    n_modes: int | None = None) -> np.ndarray:
     """Closed-loop roots (1/s) of modes ``1..n_modes`` under ``u = -D qdot`` at the pairs.
 
     The structure gets the inherent damping ``zeta_open`` (modes beyond it undamped); the loop
-    is :func:`ssclib.drf.closed_loop_matrix` (Eqs. 25-26) in seconds, and its roots are
-    associated to modes by eigenvector content (:func:`ssclib.modes.track_modes`).
+    is :func:`ssclib.control.ratefb.closed_loop_matrix` (Eqs. 25-26) in seconds, and its roots
+    are associated to modes by eigenvector content (:func:`ssclib.core.tracking.track_modes`).
     ``n_modes`` defaults to ``n_R`` (:data:`N_R`).
-    """
 
-    n_modes = N_R if n_modes is None else int(n_modes)
+    Parameters
+    ----------
+    structure : Structure
+        A structure with the sensor/actuator pairs :data:`~ssclib.model.lab.PAIRS` (the lab's).
+    D : array_like, shape (3, 3)
+        Rate gains (lb-s/in), actuators by rows, sensors by columns.
+    zeta_open : array_like
+        Inherent damping ratios (>= 0) of the lowest modes, at most one per mode.
+    n_modes : int, optional
+        Number of modes whose roots are returned, 1 to ``structure.n``.
+
+    Returns
+    -------
+    ndarray of complex, shape (n_modes,)
+
+    Raises
+    ------
+    TypeError
+        ``structure`` is not a Structure, ``n_modes`` not an integer.
+    ValueError
+        ``D`` not a finite 3 x 3 matrix; ``zeta_open`` negative, not finite or longer than the
+        number of modes; ``n_modes`` out of range.
+    KeyError
+        The structure has no DOF of the pairs.
+
+    Examples
+    --------
+    >>> from ssclib.model.lab import lab_structure
+    >>> r = drf_modal_roots(lab_structure(), paper.table1("MFDRF"), paper.open_loop_damping()[:N_R])
+    >>> r.size, bool(np.all(r.real < 0))
+    (6, True)
+    """
+    if not isinstance(structure, Structure):
+        raise TypeError(f"structure must be a Structure, got {type(structure).__name__}.")
+    as_matrix(D, "rate gain D", len(PAIRS), len(PAIRS))
+    zeta_open = as_vector(zeta_open, "inherent damping ratios zeta_open")
+    if np.any(zeta_open < 0) or zeta_open.size > structure.n:
+        raise ValueError(
+            f"inherent damping ratios zeta_open must be >= 0, at most one per mode ({structure.n}); "
+            f"got {zeta_open.size} ratios, smallest {zeta_open.min() if zeta_open.size else 0.0:g}."
+        )
+    n_modes = N_R if n_modes is None else check_count(n_modes, "n_modes", 1, structure.n)
     modes = structure.modes()
     zeta = np.zeros(structure.n)
     zeta[: len(zeta_open)] = zeta_open
@@ -128,7 +189,27 @@ def drf_modal_roots(structure: Structure, D, zeta_open, n_modes=None):
     return tr.roots[:n_modes]
 
 
-def _labelled_model_values(p: LabParameters, data: dict):
+_DATA_KEYS = ("omega", "zeta_open", "D", "drf_rp", "drf_zeta")
+
+
+def _check_data(data: object) -> dict:
+    """``data`` as :func:`calibration_data` returns it, or a ``KeyError`` naming what is missing."""
+    if not isinstance(data, Mapping):
+        raise TypeError(f"data must be a dict like calibration_data() returns, got {type(data).__name__}.")
+    missing = [k for k in _DATA_KEYS if k not in data]
+    if missing:
+        raise KeyError(f"data lacks {', '.join(missing)}; it must have the keys of calibration_data(): "
+                       f"{', '.join(_DATA_KEYS)}")
+    return data
+
+
+def _check_parameters(p: object) -> LabParameters:
+    if not isinstance(p, LabParameters):
+        raise TypeError(f"p must be LabParameters, got {type(p).__name__}.")
+    return p
+
+
+def _labelled_model_values(p: LabParameters, data: dict) -> list[tuple]:
     """(group, label, paper, model) rows of every calibration quantity for parameters ``p``."""
     s = build_lab_structure(p)
     w = s.modes().omega
@@ -145,15 +226,27 @@ def _labelled_model_values(p: LabParameters, data: dict):
     return rows
 
 
-def fit_residuals(v, data=None) -> np.ndarray:
+def fit_residuals(v: ArrayLike, data: dict | None = None) -> np.ndarray:
     """Weighted log-ratio residuals ``w * ln(model / paper)`` at log-parameters ``v``.
+
+    Parameters
+    ----------
+    v : array_like, shape (11,)
+        Natural logarithms of the parameters, in the order of :meth:`~ssclib.model.lab.LabParameters.names`.
+    data : dict, optional
+        The targets, :func:`calibration_data` (read if omitted).
 
     Raises
     ------
     ValueError
-        A model value is NaN or infinite (a model that is not physical at ``v``).
+        ``v`` is not a finite vector of one entry per parameter (or gives a parameter outside
+        its physical range); a model value is NaN or infinite (a model that is not physical at
+        ``v``).
+    KeyError
+        ``data`` lacks a key of :func:`calibration_data`.
     """
-    data = calibration_data() if data is None else data
+    data = calibration_data() if data is None else _check_data(data)
+    v = as_vector(v, "log-parameters v", len(LabParameters.names()))
     p = LabParameters.from_vector(np.exp(v))
     rows = _labelled_model_values(p, data)
     out = []
@@ -168,7 +261,7 @@ def fit_residuals(v, data=None) -> np.ndarray:
     return np.array(out)
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class LabFit:
     """Result of :func:`fit_lab_parameters` with its evidence.
 
@@ -182,35 +275,95 @@ class LabFit:
     bounds : pandas.DataFrame
         Each parameter against its bounds, with ``at_bound`` flags.
     starts : int
-        Number of starting points tried; ``best_start`` the one that won.
+        Number of starting points tried, failed ones included; ``best_start`` the one that won.
     nfev : int
-        Residual evaluations of all starts together.
+        Residual evaluations of the starts that finished.
+    failed_starts : tuple of (int, str)
+        The starts that were skipped, each with its index and why (the error its model raised,
+        for instance a parameter set that is not physical); they count in ``starts``.
     """
 
     parameters: LabParameters
     cost: float
-    residuals: object
-    bounds: object
+    residuals: pd.DataFrame
+    bounds: pd.DataFrame
     starts: int
     best_start: int
     nfev: int
+    failed_starts: tuple = field(default=())
+
+    @property
+    def n_failed(self) -> int:
+        """Number of starts that failed (``len(failed_starts)``)."""
+        return len(self.failed_starts)
+
+    def summary(self) -> str:
+        """One line on the fit: the best start, its cost, and how many starts failed and why.
+
+        Examples
+        --------
+        >>> from ssclib.model.lab import lab_parameters
+        >>> fit = fit_lab_parameters(n_starts=0, x0=lab_parameters())
+        >>> print(fit.summary())  # doctest: +ELLIPSIS
+        best of 1 start(s): start 0, cost 0.0...; no start failed
+        """
+        line = f"best of {self.starts} start(s): start {self.best_start}, cost {self.cost:.6g}"
+        if not self.failed_starts:
+            return line + "; no start failed"
+        why = "; ".join(f"start {k}: {msg}" for k, msg in self.failed_starts)
+        return line + f"; {self.n_failed} of {self.starts} failed and were skipped ({why})"
 
 
-def fit_report(p: LabParameters, data=None):
-    """Residual table of parameters ``p`` against the calibration data (a DataFrame)."""
+def fit_report(p: LabParameters, data: dict | None = None) -> pd.DataFrame:
+    """Residual table of parameters ``p`` against the calibration data (a DataFrame).
+
+    Columns ``group``, ``quantity``, ``paper``, ``model``, ``error %``.
+
+    Raises
+    ------
+    TypeError
+        ``p`` is not :class:`~ssclib.model.lab.LabParameters`.
+    KeyError
+        ``data`` lacks a key of :func:`calibration_data`.
+
+    Examples
+    --------
+    >>> from ssclib.model.lab import lab_parameters
+    >>> report = fit_report(lab_parameters())
+    >>> len(report), list(report.columns)
+    (43, ['group', 'quantity', 'paper', 'model', 'error %'])
+    """
     import pandas as pd
 
-    data = calibration_data() if data is None else data
+    _check_parameters(p)
+    data = calibration_data() if data is None else _check_data(data)
     rows = _labelled_model_values(p, data)
     df = pd.DataFrame(rows, columns=["group", "quantity", "paper", "model"])
     df["error %"] = 100 * (df["model"] / df["paper"] - 1)
     return df
 
 
-def bounds_report(p: LabParameters, rtol=1e-3):
-    """Each parameter with its bounds; ``at_bound`` when within ``rtol`` (in log) of one."""
+def bounds_report(p: LabParameters, rtol: float = 1e-3) -> pd.DataFrame:
+    """Each parameter with its bounds; ``at_bound`` when within ``rtol`` (in log) of one.
+
+    Raises
+    ------
+    TypeError
+        ``p`` is not :class:`~ssclib.model.lab.LabParameters`, ``rtol`` not a number.
+    ValueError
+        ``rtol`` outside [0, 0.5].
+
+    Examples
+    --------
+    >>> from ssclib.model.lab import lab_parameters
+    >>> b = bounds_report(lab_parameters())
+    >>> len(b), bool((b["at_bound"] == "").all())
+    (11, True)
+    """
     import pandas as pd
 
+    _check_parameters(p)
+    rtol = check_in_range(rtol, "rtol", 0.0, 0.5)
     rows = []
     for name in LabParameters.names():
         lo, hi = PARAMETER_BOUNDS[name]
@@ -221,7 +374,8 @@ def bounds_report(p: LabParameters, rtol=1e-3):
     return pd.DataFrame(rows, columns=["parameter", "lower", "value", "upper", "position", "at_bound"])
 
 
-def fit_lab_parameters(n_starts=32, seed=0, x0=None, progress=None) -> LabFit:
+def fit_lab_parameters(n_starts: int = 32, seed: int = 0, x0: LabParameters | None = None,
+                       progress: Callable[[int, int, float], object] | None = None) -> LabFit:
     """Fit the unknown parameters to the calibration data (reproducible multistart).
 
     Nonlinear least squares (``scipy.optimize.least_squares``, trust-region reflective) in the
@@ -238,11 +392,34 @@ def fit_lab_parameters(n_starts=32, seed=0, x0=None, progress=None) -> LabFit:
     x0 : LabParameters, optional
         An extra starting point tried first (for instance the stored fit).
     progress : callable, optional
-        Called as ``progress(k, n, best_cost)`` after each start.
+        Called as ``progress(k, n, best_cost)`` after each start (``best_cost`` is ``inf``
+        while no start has finished).
+
+    Returns
+    -------
+    LabFit
+        A start whose model is not physical somewhere on its path (the solver then raises) is
+        skipped; it counts in ``LabFit.starts`` and is listed with its message in
+        ``LabFit.failed_starts`` (see :meth:`LabFit.summary`).
+
+    Raises
+    ------
+    TypeError
+        ``n_starts`` or ``seed`` not an integer, ``x0`` not LabParameters, ``progress`` not
+        callable.
+    ValueError
+        ``n_starts`` or ``seed`` < 0, or no start at all (``n_starts=0`` without ``x0``).
+    RuntimeError
+        Every start failed (the message gives each one's reason).
     """
     from scipy.optimize import least_squares
     from scipy.stats import qmc
 
+    n_starts = check_count(n_starts, "n_starts")
+    seed = check_count(seed, "seed")
+    if x0 is not None:
+        _check_parameters(x0)
+    check_callable(progress, "progress", optional=True)
     data = calibration_data()
     names = LabParameters.names()
     lo = np.log([PARAMETER_BOUNDS[n][0] for n in names])
@@ -256,31 +433,45 @@ def fit_lab_parameters(n_starts=32, seed=0, x0=None, progress=None) -> LabFit:
     if not starts:
         raise ValueError("fit_lab_parameters needs n_starts >= 1 or a starting point x0.")
     best, best_k, nfev = None, -1, 0
+    failed = []
     for k, v0 in enumerate(starts):
         try:
             sol = least_squares(fit_residuals, v0, bounds=(lo, hi), args=(data,), x_scale=1.0)
-        except (ValueError, np.linalg.LinAlgError):
-            continue  # a start whose model is not physical (e.g. slack cable): skip it
-        nfev += sol.nfev
-        if best is None or sol.cost < best.cost:
-            best, best_k = sol, k
+        except (ValueError, np.linalg.LinAlgError) as exc:
+            # a start whose model is not physical (e.g. slack cable): skipped, and recorded
+            failed.append((k, f"{type(exc).__name__}: {exc}"))
+        else:
+            nfev += sol.nfev
+            if best is None or sol.cost < best.cost:
+                best, best_k = sol, k
         if progress is not None:
-            progress(k + 1, len(starts), best.cost)
+            progress(k + 1, len(starts), np.inf if best is None else best.cost)
     if best is None:
-        raise RuntimeError("every start of the lab fit failed; check the bounds and the data.")
+        why = "; ".join(f"start {k}: {msg}" for k, msg in failed)
+        raise RuntimeError(f"every start of the lab fit failed; check the bounds and the data ({why}).")
     p = LabParameters.from_vector(np.exp(best.x))
-    return LabFit(p, float(best.cost), fit_report(p, data), bounds_report(p), len(starts), best_k, nfev)
+    return LabFit(p, float(best.cost), fit_report(p, data), bounds_report(p), len(starts), best_k, nfev,
+                  tuple(failed))
 
 
-def fit_sensitivity(p: LabParameters, rel_step=0.05):
+def fit_sensitivity(p: LabParameters, rel_step: float = 0.05) -> pd.DataFrame:
     """How sensitive the fit is to each parameter.
 
     For each parameter, the change of the fit cost when it alone moves by ``+-rel_step``
     (relative), and the column norm of the weighted residual Jacobian in log-parameters (the
     first-order effect of a 1 % change, in % of residual). Returns a DataFrame.
+
+    Raises
+    ------
+    TypeError
+        ``p`` is not :class:`~ssclib.model.lab.LabParameters`, ``rel_step`` not a number.
+    ValueError
+        ``rel_step`` outside (0, 1).
     """
     import pandas as pd
 
+    _check_parameters(p)
+    rel_step = check_in_range(rel_step, "rel_step", 0.0, 1.0, low_open=True, high_open=True)
     data = calibration_data()
     v = np.log(p.to_vector())
     r0 = fit_residuals(v, data)
@@ -296,8 +487,18 @@ def fit_sensitivity(p: LabParameters, rel_step=0.05):
     return pd.DataFrame(rows, columns=["parameter", "cost change +", "cost change -", "jacobian norm"])
 
 
-def save_lab_parameters(fit: LabFit, path=None) -> None:
-    """Write the fitted parameters (and the fit's cost) to the package data file."""
+def save_lab_parameters(fit: LabFit, path: str | os.PathLike | None = None) -> None:
+    """Write the fitted parameters (and the fit's cost) to the package data file (or ``path``).
+
+    Raises
+    ------
+    TypeError
+        ``fit`` is not a :class:`LabFit`, ``path`` not a path.
+    """
+    if not isinstance(fit, LabFit):
+        raise TypeError(f"fit must be a LabFit, got {type(fit).__name__}.")
+    if path is not None and not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"path must be a file path or None, got {type(path).__name__}.")
     path = _data_path() if path is None else path
     payload = {
         "description": "Reconstructed parameters of the laboratory structure (inches, pounds, seconds); "

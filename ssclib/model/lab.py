@@ -24,7 +24,9 @@ from dataclasses import asdict, dataclass, fields
 from importlib import resources
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from ..core._checks import as_vector, check_count, check_nonnegative, check_positive, check_real
 from ..core.assembly import Assembler
 from ..core.elements import beam_element, hermite_shape, string_element
 from ..core.structure import Structure
@@ -131,6 +133,25 @@ class LabParameters:
         Effective mass of the crosspiece's symmetric bending (lb-s^2/in), both arms and magnets.
     crosspiece_clamp_inertia : float
         Rotary inertia of the clamp about the beam's bending axis (lb-s^2-in).
+
+    Every field is stored as a float. The stiffnesses, tension, lengths and the crosspiece's
+    effective mass must be finite and > 0; the lumped masses and the clamp inertia finite and
+    >= 0; the crosspiece position on the beam (0 to the beam length).
+
+    Raises
+    ------
+    TypeError
+        A field is not a real number.
+    ValueError
+        A field is NaN, infinite, or outside its physical range.
+
+    Examples
+    --------
+    >>> p = lab_parameters()
+    >>> p.names()[:2], p.to_vector().size
+    (('E_steel', 'tension_bottom'), 11)
+    >>> LabParameters.from_vector(p.to_vector()) == p
+    True
     """
 
     E_steel: float
@@ -145,19 +166,55 @@ class LabParameters:
     crosspiece_mass: float
     crosspiece_clamp_inertia: float = 0.0
 
+    _POSITIVE = ("E_steel", "tension_bottom", "cable_length_top", "cable_length_bottom",
+                 "crosspiece_stiffness", "crosspiece_mass")
+    _NONNEGATIVE = ("coil_mass", "cable_clamp_mass", "crosspiece_clamp_mass", "crosspiece_clamp_inertia")
+
+    def __post_init__(self) -> None:
+        for name in self._POSITIVE:
+            object.__setattr__(self, name, check_positive(getattr(self, name), f"LabParameters.{name}"))
+        for name in self._NONNEGATIVE:
+            object.__setattr__(self, name, check_nonnegative(getattr(self, name), f"LabParameters.{name}"))
+        L = GEOMETRY["beam_length"]
+        xc = getattr(self, "crosspiece_position")
+        try:
+            xc = check_real(xc, "LabParameters.crosspiece_position")
+        except ValueError:
+            pass  # NaN or inf: refused below with the range
+        if not 0.0 <= xc <= L:
+            raise ValueError(
+                f"crosspiece position must lie on the beam (0 to {L:g} in.), got {xc}: "
+                "LabParameters.crosspiece_position."
+            )
+        object.__setattr__(self, "crosspiece_position", xc)
+
     def to_vector(self) -> np.ndarray:
+        """The parameters as an array, in the order of :meth:`LabParameters.names`."""
         return np.array([getattr(self, f.name) for f in fields(self)])
 
     @classmethod
-    def from_vector(cls, v) -> "LabParameters":
+    def from_vector(cls, v: ArrayLike) -> LabParameters:
+        """Parameters from an array in the order of :meth:`LabParameters.names` (the last, the clamp inertia,
+        may be left out: it is then 0).
+
+        Raises
+        ------
+        ValueError
+            ``v`` is not a finite vector of 10 or 11 entries, or an entry is outside its range.
+        """
+        v = as_vector(v, "parameter vector v")
+        n = len(fields(cls))
+        if v.size not in (n - 1, n):
+            raise ValueError(f"parameter vector v must have {n} entries ({n - 1} without the clamp inertia), got {v.size}.")
         return cls(*[float(x) for x in v])
 
     @classmethod
-    def names(cls) -> tuple:
+    def names(cls) -> tuple[str, ...]:
+        """The parameter names, in the order of :meth:`LabParameters.to_vector`."""
         return tuple(f.name for f in fields(cls))
 
 
-def _beam_properties(E):
+def _beam_properties(E: float) -> tuple[float, float]:
     g = GEOMETRY
     A = g["beam_width"] * g["beam_thickness"]
     I = g["beam_width"] * g["beam_thickness"] ** 3 / 12
@@ -165,7 +222,7 @@ def _beam_properties(E):
     return E * I, rho
 
 
-def _cable_mass_per_length():
+def _cable_mass_per_length() -> float:
     g = GEOMETRY
     area = np.pi / 4 * g["cable_diameter"] ** 2 * g["cable_fill_factor"]
     return g["steel_weight_density"] * area / G
@@ -179,7 +236,20 @@ def build_lab_structure(p: LabParameters) -> Structure:
     below the element (averaged over the element), so the geometric stiffness is consistent with
     the cable tensions and the weight the beam carries; the top cables carry the bottom tension
     plus the total weight.
+
+    Raises
+    ------
+    TypeError
+        ``p`` is not a :class:`LabParameters`.
+
+    Examples
+    --------
+    >>> s = build_lab_structure(lab_parameters())
+    >>> s.n, s.dof_labels[:3], s.dof_labels[-1]
+    (19, ('w1', 't1', 'w2'), 'crosspiece')
     """
+    if not isinstance(p, LabParameters):
+        raise TypeError(f"p must be LabParameters, got {type(p).__name__}.")
     g = GEOMETRY
     ne = g["n_elements"]
     Le = g["beam_length"] / ne
@@ -245,7 +315,7 @@ def build_lab_structure(p: LabParameters) -> Structure:
     return Structure(asm.M, asm.K, tuple(asm.labels), info=info)
 
 
-def _hermite_slope(xi, L):
+def _hermite_slope(xi: float, L: float) -> np.ndarray:
     """Slope ``dw/dx`` of the Hermite interpolation at ``xi`` (the rotation between nodes)."""
     return np.array([(-6 * xi + 6 * xi**2) / L, 1 - 4 * xi + 3 * xi**2, (6 * xi - 6 * xi**2) / L, -2 * xi + 3 * xi**2])
 
@@ -273,7 +343,7 @@ def _table3_damping():
 HIGHER_MODE_DAMPING_TABLE3 = _table3_damping()
 
 
-def lab_damping_ratios(higher_modes=0.0, n_modes=19) -> np.ndarray:
+def lab_damping_ratios(higher_modes: float = 0.0, n_modes: int = 19) -> np.ndarray:
     """Inherent damping ratios of the lab structure's modes.
 
     Modes ``1..n_R`` (``n_R = 6``, :data:`N_R`) take the measured open-loop damping of Table 4
@@ -282,13 +352,19 @@ def lab_damping_ratios(higher_modes=0.0, n_modes=19) -> np.ndarray:
 
     Raises
     ------
+    TypeError
+        ``higher_modes`` is not a number, or ``n_modes`` not an integer.
     ValueError
         ``higher_modes`` is not a finite number >= 0, or ``n_modes < n_R``.
+
+    Examples
+    --------
+    >>> z = lab_damping_ratios(0.001)
+    >>> z.size, bool(np.all(z[:N_R] > 0)), float(z[N_R:].max())
+    (19, True, 0.001)
     """
-    zh = float(higher_modes)
-    if not np.isfinite(zh) or zh < 0:
-        raise ValueError(f"higher-mode damping must be a finite number >= 0, got {higher_modes!r}.")
-    n_modes = int(n_modes)
+    zh = check_nonnegative(higher_modes, "higher-mode damping higher_modes")
+    n_modes = check_count(n_modes, "n_modes")
     if n_modes < N_R:
         raise ValueError(
             f"n_modes = {n_modes} is fewer than the n_R = {N_R} modes whose damping Table 4 gives."
@@ -298,7 +374,13 @@ def lab_damping_ratios(higher_modes=0.0, n_modes=19) -> np.ndarray:
     return z
 
 
-def damped_lab_structure(higher_modes=0.0) -> Structure:
-    """The lab structure with the inherent damping of :func:`lab_damping_ratios`."""
+def damped_lab_structure(higher_modes: float = 0.0) -> Structure:
+    """The lab structure with the inherent damping of :func:`lab_damping_ratios`.
+
+    Raises
+    ------
+    TypeError, ValueError
+        ``higher_modes`` is not a finite number >= 0.
+    """
     s = lab_structure()
     return s.with_modal_damping(lab_damping_ratios(higher_modes, s.n))

@@ -28,6 +28,8 @@ from importlib import resources
 import numpy as np
 import pandas as pd
 
+from ..core._checks import check_bool, check_count
+
 __all__ = [
     "TABLE2_DESIGNS",
     "TABLE4_COLUMNS",
@@ -75,9 +77,19 @@ def _raw() -> dict:
 
 
 def _table_data(n: int) -> dict:
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= int(n) <= 5:
-        raise ValueError(f"The paper has Tables 1 to 5; got table {n!r}.")
-    return _raw()["tables"][str(int(n))]
+    try:
+        n = check_count(n, "table number n", 1, 5)
+    except TypeError:
+        raise TypeError(f"table number n must be an integer (the paper has Tables 1 to 5), got {n!r}.") from None
+    except ValueError:
+        raise ValueError(f"The paper has Tables 1 to 5; got table n = {n!r}.") from None
+    return _raw()["tables"][str(n)]
+
+
+def _check_name(name: object, what: str) -> str:
+    if not isinstance(name, str):
+        raise TypeError(f"{what} must be a string, got {name!r} ({type(name).__name__}).")
+    return name
 
 
 def table1(design: str) -> np.ndarray:
@@ -94,8 +106,21 @@ def table1(design: str) -> np.ndarray:
         3 x 3 array (a fresh copy): row i is the actuator at grid point 5, 7, 9, column j the
         sensor at grid point 5, 7, 9, so that ``u = -D @ qdot`` with ``qdot`` in in./s and ``u``
         in lb (Eqs. 25-26).
+
+    Raises
+    ------
+    TypeError
+        ``design`` is not a string.
+    KeyError
+        ``design`` is not a design of Table 1; the message lists them.
+
+    Examples
+    --------
+    >>> table1("MFDRF").shape
+    (3, 3)
     """
     designs = _table_data(1)["designs"]
+    _check_name(design, "design")
     if design not in designs:
         raise KeyError(f"Table 1 has designs {sorted(designs)}; got {design!r}.")
     return np.array(designs[design], dtype=float)
@@ -123,9 +148,25 @@ def table(n: int, wide: bool = False) -> pd.DataFrame:
         * Table 4: ``mode``, ``column``, ``paper`` (1/s).
 
         Rows are ordered by the first key, then the paper's column order.
+
+    Raises
+    ------
+    TypeError
+        ``n`` is not an integer, or ``wide`` not a bool.
+    ValueError
+        ``n`` is not 1 to 5.
+
+    Examples
+    --------
+    >>> t = table(2)
+    >>> list(t.columns), len(t)
+    (['mode', 'design', 'paper'], 30)
+    >>> table(4, wide=True).shape
+    (19, 9)
     """
     data = _table_data(n)
     n = int(n)
+    wide = check_bool(wide, "wide")
     if n == 1:
         gp = data["grid_points"]
         rows = [
@@ -176,9 +217,17 @@ def fact(name: str) -> dict:
 
     Raises
     ------
+    TypeError
+        ``name`` is not a string.
     KeyError
         If the paper states no fact under that name; the message lists the known names.
+
+    Examples
+    --------
+    >>> sorted(fact("LQR R"))
+    ['source', 'unit', 'value']
     """
+    _check_name(name, "fact name")
     values = _raw()["values"]
     if name not in values:
         raise KeyError(
@@ -187,7 +236,7 @@ def fact(name: str) -> dict:
     return copy.deepcopy(values[name])
 
 
-def value(name: str):
+def value(name: str) -> float | int | str | bool | tuple:
     """The value of a fact stated in the paper's text (scalar, string or tuple).
 
     Parameters
@@ -204,8 +253,15 @@ def value(name: str):
 
     Raises
     ------
+    TypeError
+        ``name`` is not a string.
     KeyError
         If the name is unknown; the message lists the known names.
+
+    Examples
+    --------
+    >>> value("LQR R"), value("beam length"), value("n_R")
+    (0.22, 80.0, 6)
     """
     v = fact(name)["value"]
     return tuple(v) if isinstance(v, list) else v
@@ -255,5 +311,11 @@ def mfdrf_gamma() -> float:
     -------
     float
         Computed from :func:`table1` ``('MFDRF')``, not stored.
+
+    Examples
+    --------
+    >>> D = table1("MFDRF")
+    >>> mfdrf_gamma() == float(np.abs(D).sum(axis=1).max())
+    True
     """
     return float(np.abs(table1("MFDRF")).sum(axis=1).max())
