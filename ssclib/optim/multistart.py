@@ -14,13 +14,19 @@ infeasible optimisation raises :class:`OptimizationError`.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any, Protocol
 
 import numpy as np
-from scipy.optimize import minimize, nnls
+from numpy.typing import ArrayLike
+from scipy.optimize import OptimizeResult, minimize, nnls
+
+from ..core._checks import as_vector, check_callable, check_choice, check_count, check_nonnegative, check_positive
 
 __all__ = [
     "OptimizationError",
+    "ScaledProblem",
     "MultistartResult",
     "solve_local",
     "max_violation",
@@ -35,6 +41,58 @@ class OptimizationError(RuntimeError, ValueError):
     It is a ``RuntimeError`` (the solver did not deliver) and a ``ValueError`` (the problem as
     posed, e.g. an unreachable damping floor, has no acceptable answer).
     """
+
+
+class ScaledProblem(Protocol):
+    """What :func:`solve_local`, :func:`multistart` and :func:`optimum_evidence` need of a problem
+    (:mod:`ssclib.control.drfproblem` builds them).
+
+    Scaled variables ``z`` of length ``n_var``; scaled constraints ``values(z) >= 0`` with their
+    Jacobian (``jacobian``, or central differences ``fd_jacobian``); a linear objective
+    ``z[obj_index]`` with gradient ``objective_grad()``; ``bounds()`` in the form of
+    ``scipy.optimize.minimize``; named bound constraints ``bound_constraints(z)`` as ``(name,
+    value, gradient)``; evaluation counters ``nfev`` and ``njev``; ``eager`` (compute the
+    Jacobian with the values). :func:`optimum_evidence` also uses ``names``, ``_evaluate(z,
+    grad)``, ``true_objective``, ``free_indices``, ``P`` (number of gain variables) and
+    ``n_hard`` (constraints that must hold exactly).
+    """
+
+    n_var: int
+    obj_index: int
+    nfev: int
+    njev: int
+    eager: bool
+
+    def values(self, z: np.ndarray) -> np.ndarray: ...
+
+    def jacobian(self, z: np.ndarray) -> np.ndarray: ...
+
+    def fd_jacobian(self, z: np.ndarray) -> np.ndarray: ...
+
+    def objective_grad(self) -> np.ndarray: ...
+
+    def bounds(self) -> list: ...
+
+    def bound_constraints(self, z: np.ndarray) -> list: ...
+
+    def natural_objective(self, z: np.ndarray) -> float: ...
+
+    def describe(self, z: np.ndarray, i: int) -> str: ...
+
+
+_LOCAL = ("values", "jacobian", "fd_jacobian", "objective_grad", "obj_index", "bounds", "n_var")
+_EVIDENCE = ("_evaluate", "names", "bound_constraints", "objective_grad", "true_objective", "free_indices",
+             "P", "n_hard", "obj_index")
+
+
+def _check_problem(problem: Any, needed: Sequence[str], name: str = "problem") -> None:
+    """``TypeError`` naming what ``problem`` lacks of the :class:`ScaledProblem` interface."""
+    missing = [a for a in needed if not hasattr(problem, a)]
+    if missing:
+        raise TypeError(
+            f"{name} must be a scaled design problem (see ssclib.optim.multistart.ScaledProblem); "
+            f"{type(problem).__name__} has no {', '.join(missing)}."
+        )
 
 
 @dataclass(frozen=True)
@@ -53,16 +111,17 @@ class MultistartResult:
         Index of the winning start.
     summaries : list of dict
         One per start: ``start``, ``objective``, ``success``, ``violation``, ``message``,
-        ``nit``, ``nfev``, ``njev`` (and ``polished`` for a polished start).
+        ``nit``, ``nfev``, ``njev`` (and ``polished``, the objective after polishing, for the
+        winner; ``polish_failed``, the reason, for a better start whose polishing failed).
     wall_time : float
         Seconds of all starts and polishing.
     counts : dict
         ``nit`` (winning start and its polishing), ``nfev``, ``njev`` (all together).
     """
 
-    problem: object
+    problem: ScaledProblem
     z: np.ndarray
-    result: object
+    result: OptimizeResult | Any
     start: int
     summaries: list = field(repr=False)
     wall_time: float
@@ -73,8 +132,15 @@ class MultistartResult:
         """Summaries of the starts that did not end feasible (each with its message)."""
         return [s for s in self.summaries if not s["success"]]
 
+    @property
+    def failed_polishes(self) -> list:
+        """Summaries of the feasible starts, better than the winner, whose tight polishing failed
+        (``polish_failed`` says why): the winner then comes from the next best start."""
+        return [s for s in self.summaries if "polish_failed" in s]
 
-def solve_local(problem, z0, gradient, method, tol, maxiter):
+
+def solve_local(problem: ScaledProblem, z0: ArrayLike, gradient: str, method: str, tol: float,
+                maxiter: int) -> tuple[np.ndarray, OptimizeResult]:
     """One local solve of ``min z[obj_index]`` s.t. ``problem.values(z) >= 0`` and the bounds.
 
     Parameters
@@ -95,7 +161,22 @@ def solve_local(problem, z0, gradient, method, tol, maxiter):
     -------
     z : ndarray
     result : scipy.optimize.OptimizeResult
+
+    Raises
+    ------
+    TypeError
+        ``problem`` lacks part of the :class:`ScaledProblem` interface; ``maxiter`` is not an
+        integer.
+    ValueError
+        ``z0`` is not a finite vector of ``problem.n_var`` entries; an unknown ``gradient`` or
+        ``method``; ``tol`` not finite and > 0; ``maxiter`` < 1.
     """
+    _check_problem(problem, _LOCAL)
+    check_choice(gradient, "gradient", ("analytic", "fd"))
+    check_choice(method, "method", ("SLSQP", "trust-constr"))
+    z0 = as_vector(z0, "start z0", problem.n_var)
+    tol = check_positive(tol, "tol")
+    maxiter = check_count(maxiter, "maxiter", minimum=1)
     jac = problem.jacobian if gradient == "analytic" else problem.fd_jacobian
     problem.eager = gradient == "analytic"
     obj_g = problem.objective_grad()
@@ -127,8 +208,28 @@ def solve_local(problem, z0, gradient, method, tol, maxiter):
     return np.asarray(res.x, float), res
 
 
-def max_violation(problem, z) -> float:
-    """Largest ``max(0, -g)`` over the scaled constraints and the named bound constraints at ``z``."""
+def max_violation(problem: ScaledProblem, z: ArrayLike) -> float:
+    """Largest ``max(0, -g)`` over the scaled constraints and the named bound constraints at ``z``.
+
+    Raises
+    ------
+    TypeError
+        ``problem`` has no ``values`` or ``bound_constraints``.
+    ValueError
+        ``z`` is not a finite vector.
+
+    Examples
+    --------
+    One constraint ``z - 1 >= 0`` and a named bound ``2 - z >= 0``:
+
+    >>> from types import SimpleNamespace
+    >>> p = SimpleNamespace(values=lambda z: np.array([z[0] - 1.0]),
+    ...                     bound_constraints=lambda z: [("z <= 2", 2.0 - z[0], None)])
+    >>> max_violation(p, [0.25]), max_violation(p, [2.5]), max_violation(p, [1.5])
+    (0.75, 0.5, 0.0)
+    """
+    _check_problem(problem, ("values", "bound_constraints"))
+    z = as_vector(z, "point z")
     g = problem.values(z)
     v = float(np.max(np.maximum(0.0, -g))) if g.size else 0.0
     for _, gb, _ in problem.bound_constraints(z):
@@ -136,7 +237,9 @@ def max_violation(problem, z) -> float:
     return v
 
 
-def multistart(make_problem, starts, gradient, method, tol, maxiter, feas_tol, screen_tol) -> MultistartResult:
+def multistart(make_problem: Callable[[ScaledProblem, np.ndarray], tuple[ScaledProblem, np.ndarray]],
+               starts: Sequence[tuple[ScaledProblem, ArrayLike]], gradient: str, method: str, tol: float,
+               maxiter: int, feas_tol: float, screen_tol: float) -> MultistartResult:
     """Screen every start with a loose tolerance, then polish the best ones (rescaled) tightly.
 
     Parameters
@@ -156,7 +259,9 @@ def multistart(make_problem, starts, gradient, method, tol, maxiter, feas_tol, s
 
     Every start that raises ``ValueError`` (an unstable trial loop, for instance) or
     ``LinAlgError`` is recorded as failed, with its message, in the summaries; the best three
-    feasible ones are polished in order until one succeeds.
+    feasible ones are polished in order until one succeeds, and a polishing that fails is
+    recorded in its start's summary (``polish_failed``, see
+    :attr:`MultistartResult.failed_polishes`).
 
     Returns
     -------
@@ -166,7 +271,28 @@ def multistart(make_problem, starts, gradient, method, tol, maxiter, feas_tol, s
     ------
     OptimizationError
         No start ended feasible, or no polishing succeeded.
+    TypeError
+        ``make_problem`` is not callable, a start is not a ``(problem, z0)`` pair of a
+        :class:`ScaledProblem`, or ``maxiter`` is not an integer.
+    ValueError
+        No starts; an unknown ``gradient`` or ``method``; a tolerance not finite and > 0;
+        ``maxiter`` < 1.
     """
+    check_callable(make_problem, "make_problem")
+    check_choice(gradient, "gradient", ("analytic", "fd"))
+    check_choice(method, "method", ("SLSQP", "trust-constr"))
+    tol = check_positive(tol, "tol")
+    screen_tol = check_positive(screen_tol, "screen_tol")
+    feas_tol = check_positive(feas_tol, "feas_tol")
+    maxiter = check_count(maxiter, "maxiter", minimum=1)
+    starts = list(starts)
+    if not starts:
+        raise ValueError("starts must hold at least one (problem, z0) pair, got none.")
+    for k, st in enumerate(starts):
+        if not (isinstance(st, tuple) and len(st) == 2):
+            raise TypeError(f"starts[{k}] must be a (problem, z0) pair, got {type(st).__name__}.")
+        _check_problem(st[0], _LOCAL + ("natural_objective", "describe", "nfev", "njev", "bound_constraints"),
+                       f"starts[{k}][0]")
     t0 = time.perf_counter()
     summaries = []
     screened = []
@@ -204,8 +330,11 @@ def multistart(make_problem, starts, gradient, method, tol, maxiter, feas_tol, s
             viol2 = max_violation(problem2, z2s)
             ok2 = bool(res2.success) and viol2 <= feas_tol
             last_msg = str(res2.message)
+            if not ok2:
+                summaries[k]["polish_failed"] = f"{last_msg} (success {bool(res2.success)}, violation {viol2:.3g})"
         except (np.linalg.LinAlgError, ValueError) as exc:
             ok2, last_msg = False, f"{type(exc).__name__}: {exc}"
+            summaries[k]["polish_failed"] = last_msg
         extra["nfev"] += problem2.nfev
         extra["njev"] += problem2.njev
         if ok2:
@@ -224,7 +353,8 @@ def multistart(make_problem, starts, gradient, method, tol, maxiter, feas_tol, s
     )
 
 
-def optimum_evidence(problem, z, *, active_tol, n_samples, seed) -> dict:
+def optimum_evidence(problem: ScaledProblem, z: ArrayLike, *, active_tol: float, n_samples: int,
+                     seed: int | np.random.Generator | None) -> dict:
     """Evidence that ``z`` is a local optimum of ``problem``.
 
     Every constraint value (the scaled ``g`` and the bounds), the active set (``|g| <=
@@ -241,7 +371,20 @@ def optimum_evidence(problem, z, *, active_tol, n_samples, seed) -> dict:
     dict
         ``constraints``, ``active``, ``multipliers``, ``max_violation``, ``kkt_residual``,
         ``local_improvement``, ``local_feasible``, ``local_samples``.
+
+    Raises
+    ------
+    TypeError
+        ``problem`` lacks part of the interface; ``n_samples`` or ``seed`` is not an integer.
+    ValueError
+        ``z`` is not a finite vector; ``active_tol`` < 0; ``n_samples`` or ``seed`` < 0.
     """
+    _check_problem(problem, _EVIDENCE)
+    z = as_vector(z, "point z")
+    active_tol = check_nonnegative(active_tol, "active_tol")
+    n_samples = check_count(n_samples, "n_samples")
+    if not (seed is None or isinstance(seed, (np.random.Generator, np.random.SeedSequence))):
+        seed = check_count(seed, "seed")
     g, jac = problem._evaluate(z, True)
     names = list(problem.names)
     cons = dict(zip(names, g.tolist()))

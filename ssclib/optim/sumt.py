@@ -11,11 +11,22 @@ strictly feasible point; :class:`BarrierCycle` records one cycle of the path.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..core._checks import check_positive
+from ..core._checks import (
+    as_vector,
+    check_callable,
+    check_choice,
+    check_count,
+    check_finite,
+    check_in_range,
+    check_nonnegative,
+    check_positive,
+)
 from .multistart import OptimizationError
 
 __all__ = [
@@ -86,6 +97,26 @@ class SUMTOptions:
     start_margin : float
         The default start is the first multiple ``c = 1, 1.25, 1.5, 2, 3, 4, 6, 8`` of the
         diagonal estimate whose damping exceeds every floor by this fraction (default 0.05).
+
+    Raises
+    ------
+    TypeError
+        A setting of the wrong kind (a string for a number, a float for ``max_cycles`` or
+        ``inner_maxiter``).
+    ValueError
+        An unknown ``penalty``; ``extension`` or ``factor`` outside (0, 1); ``r0``,
+        ``inner_tol`` not finite and > 0; ``tol``, ``start_margin`` negative; ``max_cycles``,
+        ``inner_maxiter`` < 1; ``r_values`` not positive and strictly decreasing.
+
+    Examples
+    --------
+    >>> opts = SUMTOptions(r0=1.0, factor=0.5, max_cycles=4)
+    >>> opts.schedule()
+    [1.0, 0.5, 0.25, 0.125]
+    >>> SUMTOptions(penalty="quadratic")
+    Traceback (most recent call last):
+    ...
+    ValueError: penalty must be one of 'log', 'extended'; got 'quadratic'.
     """
 
     r0: float | None = None
@@ -99,28 +130,37 @@ class SUMTOptions:
     penalty: str = "log"
     extension: float = 0.1
 
-    def __post_init__(self):
-        if self.penalty not in PENALTIES:
-            raise ValueError(f"penalty must be one of {PENALTIES}, got {self.penalty!r}.")
-        if not 0 < self.extension < 1:
-            raise ValueError(f"extension must lie in (0, 1), got {self.extension}.")
+    def __post_init__(self) -> None:
+        check_choice(self.penalty, "penalty", PENALTIES)
+        check_in_range(self.extension, "extension", 0.0, 1.0, low_open=True, high_open=True)
         if self.r0 is not None:
             check_positive(self.r0, "r0")
-        if not 0 < self.factor < 1:
-            raise ValueError(f"the reduction factor must lie in (0, 1), got {self.factor}.")
-        if not self.tol >= 0:
-            raise ValueError(f"tol must be >= 0, got {self.tol}.")
+        check_in_range(self.factor, "the reduction factor factor", 0.0, 1.0, low_open=True, high_open=True)
+        check_nonnegative(self.tol, "tol")
+        check_count(self.max_cycles, "max_cycles", minimum=1)
+        check_positive(self.inner_tol, "inner_tol")
+        check_count(self.inner_maxiter, "inner_maxiter", minimum=1)
+        check_nonnegative(self.start_margin, "start_margin")
         if self.r_values is not None:
-            r = np.asarray(self.r_values, float)
-            if r.size == 0 or np.any(~np.isfinite(r)) or np.any(r <= 0) or np.any(np.diff(r) >= 0):
+            r = check_finite(self.r_values, "r_values")
+            if r.ndim != 1 or r.size == 0 or np.any(r <= 0) or np.any(np.diff(r) >= 0):
                 raise ValueError("r_values must be positive and strictly decreasing.")
 
-    def schedule(self, n_constraints: int = 1, start_slack=None):
+    def schedule(self, n_constraints: int = 1, start_slack: ArrayLike | None = None) -> list[float]:
         """The multipliers ``r`` to visit, in order.
 
         The default ``r0`` needs ``n_constraints`` (log barrier) or the scaled start slacks
         ``start_slack`` (extended penalty, all positive).
+
+        Raises
+        ------
+        TypeError
+            ``n_constraints`` is not an integer.
+        ValueError
+            ``n_constraints`` < 0; ``start_slack`` missing, not finite or not positive where
+            the extended penalty's default ``r0`` needs it.
         """
+        n_constraints = check_count(n_constraints, "n_constraints")
         if self.r_values is not None:
             return [float(r) for r in self.r_values]
         r0 = self.r0
@@ -140,7 +180,7 @@ class SUMTOptions:
 PENALTIES = ("log", "extended")
 
 
-def extended_penalty(g, g0):
+def extended_penalty(g: ArrayLike, g0: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Quadratic extended interior penalty ``p(g)`` and its first two derivatives.
 
     ``p = 1/g`` for ``g >= g0``; ``p = (1/g0) [(g/g0)^2 - 3 g/g0 + 3]`` for ``g < g0`` (Haftka
@@ -150,8 +190,13 @@ def extended_penalty(g, g0):
     >>> p, dp, d2p = extended_penalty(np.array([2.0, 0.5]), 1.0)
     >>> p.tolist(), dp.tolist(), d2p.tolist()
     ([0.5, 1.75], [-0.25, -2.0], [0.25, 2.0])
+
+    Raises
+    ------
+    ValueError
+        ``g`` is not finite, or ``g0`` not finite and > 0.
     """
-    g = np.asarray(g, dtype=float)
+    g = check_finite(g, "slacks g")
     g0 = check_positive(g0, "transition g0")
     inside = g >= g0
     gi = np.where(inside, g, 1.0)
@@ -162,14 +207,30 @@ def extended_penalty(g, g0):
     return p, dp, d2p
 
 
-def penalty_multipliers(g, r, g0=None) -> np.ndarray:
+def penalty_multipliers(g: ArrayLike, r: float, g0: float | None = None) -> np.ndarray:
     """Multiplier estimates ``mu = -r p'(g)`` of the penalty at slacks ``g`` (log barrier if
-    ``g0`` is None: ``r / g``; the extended penalty of :func:`extended_penalty` otherwise)."""
-    g = np.asarray(g, float)
+    ``g0`` is None: ``r / g``; the extended penalty of :func:`extended_penalty` otherwise).
+
+    Raises
+    ------
+    ValueError
+        ``g`` is not finite (with the log barrier: not > 0, a point outside its domain); ``r``
+        or ``g0`` is not finite and > 0.
+
+    Examples
+    --------
+    >>> penalty_multipliers([0.5, 2.0], 0.1).tolist()
+    [0.2, 0.05]
+    """
+    g = check_finite(g, "slacks g")
+    r = check_positive(r, "penalty multiplier r")
+    if g0 is None and np.any(g <= 0):
+        raise ValueError("slacks g must be > 0 for the log barrier (g0=None): the point lies outside its domain.")
     return r / g if g0 is None else -r * extended_penalty(g, g0)[1]
 
 
-def minimise_penalty_function(evaluate, zf, r, opts, counter):
+def minimise_penalty_function(evaluate: Callable, zf: ArrayLike, r: float, opts: SUMTOptions,
+                              counter: Callable[[], tuple[int, int]]) -> tuple[np.ndarray, np.ndarray, dict]:
     """Quasi-Newton minimisation of a penalty function ``phi`` from a strictly feasible ``zf``.
 
     Parameters
@@ -194,7 +255,22 @@ def minimise_penalty_function(evaluate, zf, r, opts, counter):
     Returns the minimiser, its scaled constraint values and the counts, with ``converged``:
     whether the decrement met ``max(inner_tol r, 1e-12)`` (not the iteration limit, nor a line
     search that found no decrease).
+
+    Raises
+    ------
+    TypeError
+        ``evaluate`` or ``counter`` is not callable, ``opts`` not a :class:`SUMTOptions`.
+    ValueError
+        ``zf`` is not a finite vector, ``r`` not finite and > 0.
+    OptimizationError
+        ``phi`` is not finite at ``zf`` (an infeasible start).
     """
+    check_callable(evaluate, "evaluate")
+    check_callable(counter, "counter")
+    if not isinstance(opts, SUMTOptions):
+        raise TypeError(f"opts must be SUMTOptions, got {type(opts).__name__}.")
+    zf = as_vector(zf, "start zf", allow_empty=False)
+    r = check_positive(r, "penalty multiplier r")
     nf0, nj0 = counter()
     phi, gr, H, g = evaluate(zf, True)
     if not np.isfinite(phi):
