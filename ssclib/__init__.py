@@ -25,7 +25,10 @@ The subpackages follow the paper and the flow of data, each using only those bef
 :mod:`ssclib.plots` and :mod:`ssclib.notebook` serve the book's chapters.
 """
 
+from __future__ import annotations
+
 import importlib
+from typing import Any
 
 __version__ = "0.2.0"
 
@@ -43,7 +46,8 @@ _SUBPACKAGES = ("core", "model", "optim", "control", "calibration", "digital", "
 __all__ = list(_EXPORTS)
 
 
-def __getattr__(name):
+def __getattr__(name: str) -> Any:
+    """The names of ``_EXPORTS`` and the subpackages, imported when first used (PEP 562)."""
     if name in _EXPORTS:
         value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
         globals()[name] = value
@@ -53,5 +57,5 @@ def __getattr__(name):
     raise AttributeError(f"module 'ssclib' has no attribute {name!r}")
 
 
-def __dir__():
+def __dir__() -> list[str]:
     return sorted(list(globals()) + list(_EXPORTS) + list(_SUBPACKAGES))

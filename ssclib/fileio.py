@@ -14,33 +14,69 @@ import os
 import secrets
 import signal
 import threading
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 
 __all__ = ["checked_matrix", "write_temporary", "replace_into_place", "sigint_held_back", "write_matrix_csv"]
 
 
-def checked_matrix(matrix) -> np.ndarray:
-    """``matrix`` as a real, finite, 2-D float array, or ``ValueError`` saying what it is not."""
-    a = np.asarray(matrix)
+def _as_path(path: object, name: str) -> Path:
+    """``path`` as a :class:`~pathlib.Path`, or ``TypeError`` naming the argument."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"{name} must be a file path (str or path-like), got {type(path).__name__}")
+    return Path(path)
+
+
+def checked_matrix(matrix: ArrayLike) -> np.ndarray:
+    """``matrix`` as a real, finite, 2-D float array, or ``ValueError`` saying what it is not.
+
+    Examples
+    --------
+    >>> checked_matrix([[1, 2]])
+    array([[1., 2.]])
+    >>> checked_matrix([1.0, 2.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: matrix must be 2-D, got shape (2,)
+    """
+    try:
+        a = np.asarray(matrix)
+    except (TypeError, ValueError) as exc:  # ragged rows
+        raise ValueError(f"matrix must be a numeric 2-D array ({exc})") from None
     if a.ndim != 2:
         raise ValueError(f"matrix must be 2-D, got shape {a.shape}")
     if np.iscomplexobj(a):
         raise ValueError("matrix must be real; take the real part explicitly if that is intended")
+    if a.dtype.kind not in "iuf":
+        raise ValueError(f"matrix must be numeric, got an array of {a.dtype} entries")
     a = a.astype(float)
     if not np.all(np.isfinite(a)):
         raise ValueError("matrix holds NaN or infinite entries")
     return a
 
 
-def write_temporary(path: Path, result) -> Path:
+def write_temporary(path: str | os.PathLike, result: pd.DataFrame | ArrayLike) -> Path:
     """Write ``result`` (a DataFrame, or a checked float matrix) to a new temporary file beside ``path``.
 
     The file is created with the permissions a new file gets (mode 0o666 less the umask), flushed
     to disk, and removed again if anything fails; its path is returned.
+
+    Raises
+    ------
+    TypeError
+        ``path`` is not a path.
+    ValueError
+        ``result`` is not a DataFrame and not a real, finite 2-D array (:func:`checked_matrix`).
+    OSError
+        The file cannot be written.
     """
+    path = _as_path(path, "path")
+    if not isinstance(result, pd.DataFrame):
+        result = checked_matrix(result)
     tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
     try:
@@ -62,7 +98,7 @@ def write_temporary(path: Path, result) -> Path:
 
 
 @contextlib.contextmanager
-def sigint_held_back():
+def sigint_held_back() -> Iterator[None]:
     """Hold back Ctrl-C (SIGINT) until the block is done, then deliver it.
 
     Only the main thread can handle signals; elsewhere the block runs unprotected.
@@ -83,8 +119,18 @@ def sigint_held_back():
             raise KeyboardInterrupt
 
 
-def replace_into_place(tmp: Path, path: Path) -> None:
-    """Rename ``tmp`` to ``path`` (``os.replace``); on failure remove ``tmp`` and re-raise."""
+def replace_into_place(tmp: str | os.PathLike, path: str | os.PathLike) -> None:
+    """Rename ``tmp`` to ``path`` (``os.replace``); on failure remove ``tmp`` and re-raise.
+
+    Raises
+    ------
+    TypeError
+        ``tmp`` or ``path`` is not a path.
+    OSError
+        The rename failed.
+    """
+    tmp = _as_path(tmp, "tmp")
+    path = _as_path(path, "path")
     try:
         os.replace(tmp, path)
     except BaseException:
@@ -93,7 +139,7 @@ def replace_into_place(tmp: Path, path: Path) -> None:
         raise
 
 
-def write_matrix_csv(path, matrix) -> Path:
+def write_matrix_csv(path: str | os.PathLike, matrix: ArrayLike) -> Path:
     """Write a 2-D array as a CSV file without header or index.
 
     Used for the PC-1000 coefficient matrices of Eq. (37) (48 x 48). Numbers are written with
@@ -115,13 +161,23 @@ def write_matrix_csv(path, matrix) -> Path:
 
     Raises
     ------
+    TypeError
+        If ``path`` is not a path.
     ValueError
-        If ``matrix`` is not 2-D, is complex, or holds NaN or infinite entries.
+        If ``matrix`` is not 2-D, is complex, is not numeric, or holds NaN or infinite entries.
     OSError
         If the file cannot be written; ``path`` is then as it was.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = write_matrix_csv(Path(folder) / "m.csv", [[1.0, 0.1]])
+    ...     print(path.read_text().strip())
+    1,0.10000000000000001
     """
+    path = _as_path(path, "path")
     a = checked_matrix(matrix)
-    path = Path(path)
     replace_into_place(write_temporary(path, a), path)
     return path
 

@@ -6,19 +6,60 @@ none sets a backend or calls ``show``.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING, Any
+
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.axes import Axes
+from numpy.typing import ArrayLike
+
+from .core._checks import as_vector, check_count, check_finite, check_labels, check_positive
+
+if TYPE_CHECKING:
+    from .core.structure import Structure
+    from .model.lab import LabParameters
 
 __all__ = ["draw_lab_schematic", "plot_mode_shapes", "plot_s_plane", "plot_s_plane_spillover"]
 
 
-def _axes(ax, figsize):
+def _axes(ax: Axes | None, figsize: tuple[float, float]) -> Axes:
     if ax is None:
         _, ax = plt.subplots(figsize=figsize)
+    elif not isinstance(ax, Axes):
+        raise TypeError(f"ax must be a matplotlib Axes or None, got {type(ax).__name__}.")
     return ax
 
 
-def draw_lab_schematic(params, ax=None, pairs=None, extra_sensors=None):
+def _mapping(value: Any, name: str) -> Mapping:
+    """``value`` if it is a non-empty mapping of labels to data, else ``TypeError``/``ValueError``."""
+    if not isinstance(value, Mapping):
+        raise TypeError(f"{name} must be a dict of label -> data, got {type(value).__name__}.")
+    if not value:
+        raise ValueError(f"{name} must not be empty.")
+    return value
+
+
+def _root_sets(root_sets: Any) -> list[tuple[str, np.ndarray, dict]]:
+    """``(label, roots, style)`` of each entry of a ``root_sets`` dict (see :func:`plot_s_plane`)."""
+    out = []
+    for label, value in _mapping(root_sets, "root_sets").items():
+        roots, style = value if isinstance(value, tuple) else (value, {})
+        if not isinstance(style, Mapping):
+            raise TypeError(f"root_sets[{label!r}]: the style must be a dict, got {type(style).__name__}.")
+        out.append((label, as_vector(roots, f"root_sets[{label!r}]", complex_ok=True).astype(complex), dict(style)))
+    return out
+
+
+def _grid_points(labels: Iterable[str], name: str) -> list[int]:
+    """Grid point numbers of translation labels ``w1`` ... ``w9`` (``KeyError`` for others)."""
+    from .model.lab import GRID_LABELS
+
+    return [int(lab[1:]) for lab in check_labels(labels, name, GRID_LABELS, allow_empty=True)]
+
+
+def draw_lab_schematic(params: LabParameters, ax: Axes | None = None, pairs: Iterable[str] | None = None,
+                       extra_sensors: Iterable[str] | None = None) -> Axes:
     """Side view of the laboratory structure (the paper's Figs. 1-2, redrawn).
 
     The beam hangs vertically with grid point 1 at the top; the cables run to the supports above
@@ -27,11 +68,22 @@ def draw_lab_schematic(params, ax=None, pairs=None, extra_sensors=None):
     pairs (default :data:`ssclib.lab.PAIRS`) and the extra sensors of the five-sensor LQG
     (default :data:`ssclib.lab.EXTRA_SENSORS`) are marked. Lengths come from
     :data:`ssclib.lab.GEOMETRY` (beam length, element count, crosspiece length).
-    """
-    from .model.lab import EXTRA_SENSORS, GEOMETRY, PAIRS
 
+    Raises
+    ------
+    TypeError
+        ``params`` is not :class:`~ssclib.model.lab.LabParameters`, ``ax`` not an Axes.
+    KeyError
+        A pair or sensor is not a grid-point translation ``w1`` ... ``w9``.
+    """
+    from .model.lab import EXTRA_SENSORS, GEOMETRY, PAIRS, LabParameters
+
+    if not isinstance(params, LabParameters):
+        raise TypeError(f"params must be LabParameters, got {type(params).__name__}.")
     pairs = PAIRS if pairs is None else tuple(pairs)
     extra_sensors = EXTRA_SENSORS if extra_sensors is None else tuple(extra_sensors)
+    pair_points = _grid_points(pairs, "pairs")
+    extra_points = _grid_points(extra_sensors, "extra_sensors")
     ax = _axes(ax, (5, 7))
     L = float(GEOMETRY["beam_length"])
     n_el = int(GEOMETRY["n_elements"])
@@ -56,18 +108,15 @@ def draw_lab_schematic(params, ax=None, pairs=None, extra_sensors=None):
             label=f"aluminium crosspiece {2 * half:g} in.")
     ax.plot([-half, half], [y(xc), y(xc)], "s", color="tab:red", ms=6, label="magnets (crosspiece mass)")
 
-    def grid_points(labels):
-        return [int(lab[1:]) for lab in labels]
-
-    for g in grid_points(pairs):
+    for g in pair_points:
         ax.plot(2.5, y(spacing * (g - 1)), ">", color="tab:blue", ms=9)
     ax.plot([], [], ">", color="tab:blue", ms=9,
-            label="sensor/actuator pairs " + ", ".join(map(str, grid_points(pairs))))
-    for g in grid_points(extra_sensors):
+            label="sensor/actuator pairs " + ", ".join(map(str, pair_points)))
+    for g in extra_points:
         ax.plot(2.5, y(spacing * (g - 1)), "^", color="tab:green", ms=7)
-    if len(extra_sensors):
+    if len(extra_points):
         ax.plot([], [], "^", color="tab:green", ms=7,
-                label="extra LQG sensors " + ", ".join(map(str, grid_points(extra_sensors))))
+                label="extra LQG sensors " + ", ".join(map(str, extra_points)))
     ax.set_xlim(-half - 4, half + 4)
     ax.set_xlabel("in.")
     ax.set_ylabel("height relative to grid point 1 (in.)")
@@ -77,14 +126,36 @@ def draw_lab_schematic(params, ax=None, pairs=None, extra_sensors=None):
     return ax
 
 
-def plot_mode_shapes(structure, n_modes=6, axes=None, omega_paper=None):
+def plot_mode_shapes(structure: Structure, n_modes: int = 6, axes: ArrayLike | None = None,
+                     omega_paper: ArrayLike | None = None) -> np.ndarray | Axes:
     """Translations of the first ``n_modes`` mass-normalized modes along the beam (Fig. 2).
 
     Each mode is scaled to a maximum translation of 1; the crosspiece DOF is drawn as a marker
-    at its clamp height, offset to the right.
+    at its clamp height, offset to the right. ``omega_paper`` (rad/s, at least ``n_modes``)
+    adds the published frequencies to the titles.
+
+    Raises
+    ------
+    TypeError
+        ``structure`` is not a Structure, ``n_modes`` not an integer.
+    ValueError
+        ``n_modes`` not 1 to ``structure.n``; fewer than ``n_modes`` axes or ``omega_paper``
+        values; a structure without the lab's crosspiece position.
+    KeyError
+        The structure lacks a DOF of the lab structure.
     """
+    from .core.structure import Structure
     from .model.lab import GEOMETRY
 
+    if not isinstance(structure, Structure):
+        raise TypeError(f"structure must be a Structure, got {type(structure).__name__}.")
+    n_modes = check_count(n_modes, "n_modes", 1, structure.n)
+    if omega_paper is not None:
+        omega_paper = as_vector(omega_paper, "omega_paper")
+        if omega_paper.size < n_modes:
+            raise ValueError(f"omega_paper must give at least n_modes = {n_modes} frequencies, got {omega_paper.size}.")
+    if axes is not None and np.atleast_1d(axes).size < n_modes:
+        raise ValueError(f"axes must hold at least n_modes = {n_modes} axes, got {np.atleast_1d(axes).size}.")
     modes = structure.modes()
     n_nodes = GEOMETRY["n_elements"] + 1
     w_idx = structure.index([f"w{i}" for i in range(1, n_nodes + 1)])
@@ -111,15 +182,24 @@ def plot_mode_shapes(structure, n_modes=6, axes=None, omega_paper=None):
     return axes
 
 
-def plot_s_plane(root_sets, ax=None, xlim=None, ylabel="imaginary part (rad/s)"):
+def plot_s_plane(root_sets: Mapping[str, Any], ax: Axes | None = None, xlim: tuple[float, float] | None = None,
+                 ylabel: str = "imaginary part (rad/s)") -> Axes:
     """Scatter of closed-loop roots in the upper half s plane (1/s), one marker set per design.
 
     ``root_sets`` maps a label to a complex array (or a (array, style dict) pair).
+
+    Raises
+    ------
+    TypeError
+        ``root_sets`` is not a dict, a style not a dict, ``ax`` not an Axes.
+    ValueError
+        ``root_sets`` is empty, roots are not finite, ``xlim`` is not two finite numbers.
     """
+    sets = _root_sets(root_sets)
+    if xlim is not None:
+        xlim = tuple(as_vector(xlim, "xlim", 2))
     ax = _axes(ax, (7, 5))
-    for label, value in root_sets.items():
-        roots, style = value if isinstance(value, tuple) else (value, {})
-        r = np.asarray(roots)
+    for label, r, style in sets:
         r = r[r.imag >= 0]
         ax.plot(r.real, r.imag, ls="none", label=label, **({"marker": "o"} | style))
     ax.axvline(0, color="k", lw=0.8)
@@ -131,18 +211,24 @@ def plot_s_plane(root_sets, ax=None, xlim=None, ylabel="imaginary part (rad/s)")
     return ax
 
 
-def plot_s_plane_spillover(root_sets, ax=None, linthresh=0.01, title=None):
+def plot_s_plane_spillover(root_sets: Mapping[str, Any], ax: Axes | None = None, linthresh: float = 0.01,
+                           title: str | None = None) -> Axes:
     """Closed-loop roots on a symmetric-log real axis and a log imaginary axis (1/s, rad/s).
 
     Spillover moves the roots of unmodelled modes to within a few thousandths of 1/s of the
     imaginary axis, or just across it: a linear real axis spanning the regulator's -14 1/s hides
     them. The real axis is linear within ``+-linthresh`` and logarithmic outside; the right half
     plane (unstable) is shaded. ``root_sets`` is as for :func:`plot_s_plane`.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`plot_s_plane`; ``linthresh`` not finite and > 0.
     """
+    sets = _root_sets(root_sets)
+    linthresh = check_positive(linthresh, "linthresh")
     ax = _axes(ax, (8, 5.5))
-    for label, value in root_sets.items():
-        roots, style = value if isinstance(value, tuple) else (value, {})
-        r = np.asarray(roots)
+    for label, r, style in sets:
         r = r[r.imag > 0]
         ax.plot(r.real, r.imag, ls="none", label=label, **({"marker": "o"} | style))
     ax.set_xscale("symlog", linthresh=linthresh)
@@ -162,7 +248,8 @@ def plot_s_plane_spillover(root_sets, ax=None, linthresh=0.01, title=None):
 __all__ += ["plot_root_migration", "plot_series_error"]
 
 
-def plot_root_migration(stages, ax=None, linthresh=0.1, title=None, nyquist=None):
+def plot_root_migration(stages: Mapping[str, ArrayLike], ax: Axes | None = None, linthresh: float = 0.1,
+                        title: str | None = None, nyquist: float | None = None) -> Axes:
     """Roots of the same modes through successive stages (continuous, sampled, delayed, filtered).
 
     ``stages`` maps a label to a complex array of per-mode roots (1/s), all in the same mode
@@ -170,10 +257,24 @@ def plot_root_migration(stages, ax=None, linthresh=0.1, title=None, nyquist=None
     The real axis is symmetric-log (``linthresh`` 1/s) so that the small real parts of the
     uncontrolled modes and the large ones of the controlled modes both show; the imaginary axis
     (rad/s) is logarithmic. ``nyquist`` (rad/s) draws the Nyquist frequency.
+
+    Raises
+    ------
+    TypeError
+        ``stages`` is not a dict, ``ax`` not an Axes.
+    ValueError
+        ``stages`` empty, its root arrays not finite or not all of one length; ``linthresh``
+        or ``nyquist`` not finite and > 0.
     """
+    labels = list(_mapping(stages, "stages"))
+    rows = [as_vector(stages[k], f"stages[{k!r}]", complex_ok=True).astype(complex) for k in labels]
+    if len({r.size for r in rows}) > 1:
+        raise ValueError(f"stages must give the same modes at every stage; got {[r.size for r in rows]} roots.")
+    linthresh = check_positive(linthresh, "linthresh")
+    if nyquist is not None:
+        nyquist = check_positive(nyquist, "nyquist (rad/s)")
     ax = _axes(ax, (7, 5))
-    labels = list(stages)
-    R = np.array([np.asarray(stages[k], dtype=complex) for k in labels])
+    R = np.array(rows)
     for j in range(R.shape[1]):
         ax.plot(R[:, j].real, np.abs(R[:, j].imag), color="0.75", lw=0.8, zorder=1)
     markers = "osD^vP*X"
@@ -193,20 +294,36 @@ def plot_root_migration(stages, ax=None, linthresh=0.1, title=None, nyquist=None
     return ax
 
 
-def plot_series_error(errors, ax=None, marks=None, floor=1e-17):
+def plot_series_error(errors: Mapping[str, Any], ax: Axes | None = None, marks: Mapping[str, float] | None = None,
+                      floor: float = 1e-17) -> Axes:
     """Relative error of the truncated series for ``e^{A dt}`` against the step.
 
     ``errors`` maps a label to a :class:`ssclib.digital.SeriesError`; the plain series is drawn
     solid, the scaled one dashed. ``marks`` maps a label to a step (s) drawn as a vertical line
     (for example the paper's 0.001 s). Errors below ``floor`` (exact agreement) are drawn at it.
+
+    Raises
+    ------
+    TypeError
+        ``errors`` (or ``marks``) is not a dict, an entry has no ``dt``, ``plain`` and
+        ``scaled``; ``ax`` not an Axes.
+    ValueError
+        ``errors`` empty; ``floor`` or a mark not finite and > 0.
     """
+    for lab, err in _mapping(errors, "errors").items():
+        if not all(hasattr(err, a) for a in ("dt", "plain", "scaled")):
+            raise TypeError(f"errors[{lab!r}] must be a SeriesError (dt, plain, scaled), got {type(err).__name__}.")
+    if marks is not None and not isinstance(marks, Mapping):
+        raise TypeError(f"marks must be a dict of label -> step (s) or None, got {type(marks).__name__}.")
+    marks = {lab: check_positive(dt, f"marks[{lab!r}] (s)") for lab, dt in (marks or {}).items()}
+    floor = check_positive(floor, "floor")
     ax = _axes(ax, (7, 4.5))
     for i, (lab, err) in enumerate(errors.items()):
         color = f"C{i}"
         ax.loglog(err.dt, np.clip(err.plain, floor, None), "-", color=color, label=f"{lab}: plain series")
         ax.loglog(err.dt, np.clip(err.scaled, floor, None), "--", color=color,
                   label=f"{lab}: scaling and squaring")
-    for lab, dt in (marks or {}).items():
+    for lab, dt in marks.items():
         ax.axvline(dt, color="k", lw=0.8, ls=":")
         ax.annotate(lab, (dt, 0.5), xycoords=("data", "axes fraction"), rotation=90, fontsize=8,
                     xytext=(3, 0), textcoords="offset points")
@@ -220,14 +337,39 @@ def plot_series_error(errors, ax=None, marks=None, floor=1e-17):
 __all__ += ["plot_dfrf_pairs"]
 
 
-def plot_dfrf_pairs(rows, probe_index=1, axes=None, fmax=30.0):
+def plot_dfrf_pairs(rows: Mapping[str, Any], probe_index: int = 1, axes: np.ndarray | None = None,
+                    fmax: float = 30.0) -> np.ndarray:
     """Fig. 5 layout: one row per law, simulated measurement (left) beside theory (right).
 
     ``rows`` maps a law's label to an object with ``f`` (Hz), ``H`` (measured, ``(n_freq,
     n_probes)``) and ``theory`` (same shape), e.g. :class:`ssclib.study.VlabMeasurement`.
     Magnitudes in in./lb on a logarithmic axis; ``probe_index`` selects the probe (1: grid
     point 6). Returns the axes array.
+
+    Raises
+    ------
+    TypeError
+        ``rows`` is not a dict, an entry has no ``f``, ``H`` and ``theory``; ``probe_index``
+        not an integer.
+    ValueError
+        ``rows`` empty or holding more than 8 laws; ``probe_index`` not a column of ``H``;
+        ``fmax`` not finite and > 0; ``axes`` not ``len(rows)`` x 2.
     """
+    rows = _mapping(rows, "rows")
+    if len(rows) > 8:
+        raise ValueError(f"rows can hold at most 8 laws (panels a-p), got {len(rows)}.")
+    fmax = check_positive(fmax, "fmax (Hz)")
+    probe_index = check_count(probe_index, "probe_index")
+    for label, m in rows.items():
+        if not all(hasattr(m, a) for a in ("f", "H", "theory")):
+            raise TypeError(f"rows[{label!r}] must have f, H and theory (a VlabMeasurement), got {type(m).__name__}.")
+        for H, what in ((m.H, "H"), (m.theory, "theory")):
+            if np.ndim(H) != 2 or not probe_index < np.shape(H)[1]:
+                raise ValueError(
+                    f"probe_index must be a column of rows[{label!r}].{what} (shape {np.shape(H)}), got {probe_index}."
+                )
+    if axes is not None and np.shape(axes) != (len(rows), 2):
+        raise ValueError(f"axes must be an array of {len(rows)} x 2 Axes, got shape {np.shape(axes)}.")
     n = len(rows)
     if axes is None:
         _, axes = plt.subplots(n, 2, figsize=(10, 2.3 * n), sharex=True, sharey=True, squeeze=False)
@@ -249,21 +391,34 @@ def plot_dfrf_pairs(rows, probe_index=1, axes=None, fmax=30.0):
 __all__ += ["plot_stability_margins", "plot_barrier_path"]
 
 
-def plot_stability_margins(margins, ax=None, linthresh=1e-3, title=None):
+def plot_stability_margins(margins: Mapping[str, ArrayLike], ax: Axes | None = None, linthresh: float = 1e-3,
+                           title: str | None = None) -> Axes:
     """Stability margin ``-Re(lambda)`` (1/s) of every structural mode, one marker per design.
 
     ``margins`` maps a label to the per-mode real parts (1/s, mode 1 first). The vertical axis
     is symmetric-log (``linthresh`` 1/s): a negative margin (an unstable mode) is drawn below
     zero, in the shaded band.
+
+    Raises
+    ------
+    TypeError
+        ``margins`` is not a dict, ``ax`` not an Axes.
+    ValueError
+        ``margins`` empty, its arrays not finite real vectors of one length; ``linthresh`` not
+        finite and > 0.
     """
+    labels = list(_mapping(margins, "margins"))
+    values = {lab: as_vector(margins[lab], f"margins[{lab!r}]") for lab in labels}
+    if len({v.size for v in values.values()}) > 1:
+        raise ValueError(f"margins must give one value per mode for every design; got {[v.size for v in values.values()]}.")
+    linthresh = check_positive(linthresh, "linthresh")
     ax = _axes(ax, (8, 4.5))
     markers = "osD^v"
-    labels = list(margins)
-    n = len(np.asarray(margins[labels[0]]))
+    n = values[labels[0]].size
     modes = np.arange(1, n + 1)
     w = 0.6 / max(len(labels), 1)
     for i, lab in enumerate(labels):
-        m = -np.asarray(margins[lab], dtype=float)
+        m = -values[lab]
         ax.plot(modes + (i - (len(labels) - 1) / 2) * w, m, ls="none", marker=markers[i % len(markers)],
                 ms=5, label=lab)
     ax.set_yscale("symlog", linthresh=linthresh)
@@ -280,20 +435,46 @@ def plot_stability_margins(margins, ax=None, linthresh=1e-3, title=None):
     return ax
 
 
-def plot_barrier_path(r, gains, beta, reference=None, exact=None, axes=None, entry_labels=None):
+def plot_barrier_path(r: ArrayLike, gains: ArrayLike, beta: ArrayLike, reference: ArrayLike | None = None,
+                      exact: tuple[ArrayLike, float] | None = None, axes: Any = None,
+                      entry_labels: Iterable[str] | None = None) -> Any:
     """Interior-penalty path: gains ``d_ij`` and objective ``beta`` against the multiplier ``r``.
 
     ``gains`` has one row per ``r`` and one column per free gain entry (lb-s/in.); ``reference``
     (e.g. the published gains) and ``exact`` (the exact optimum) are drawn as dashed and dotted
     lines in each entry's colour; ``beta`` (index, design time unit) goes on the second axes
     with ``exact`` optimum's value if given as ``(gains, beta)``.
+
+    Raises
+    ------
+    TypeError
+        ``exact`` is not a ``(gains, beta)`` pair.
+    ValueError
+        ``r`` not positive and finite; ``gains`` not one row per ``r``; ``beta`` not one value
+        per ``r``; ``reference``, ``exact[0]`` or ``entry_labels`` not one per gain entry;
+        ``axes`` not two Axes.
     """
+    r = as_vector(r, "penalty multipliers r", allow_empty=False)
+    if np.any(r <= 0):
+        raise ValueError("penalty multipliers r must be > 0 (they are drawn on a log axis).")
+    G = check_finite(gains, "gains")
+    if G.ndim != 2 or G.shape[0] != r.size:
+        raise ValueError(f"gains must have one row per r ({r.size}) and one column per entry, got shape {G.shape}.")
+    beta = as_vector(beta, "beta", r.size)
+    if reference is not None:
+        reference = as_vector(reference, "reference", G.shape[1])
+    if exact is not None:
+        if not (isinstance(exact, tuple) and len(exact) == 2):
+            raise TypeError(f"exact must be a (gains, beta) pair, got {type(exact).__name__}.")
+        exact = (as_vector(exact[0], "exact gains exact[0]", G.shape[1]), check_finite(exact[1], "exact beta exact[1]"))
+    labels = list(entry_labels) if entry_labels else [f"d{k}" for k in range(G.shape[1])]
+    if len(labels) != G.shape[1]:
+        raise ValueError(f"entry_labels must name the {G.shape[1]} gain entries, got {len(labels)}.")
     if axes is None:
         _, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    if np.size(axes) != 2:
+        raise ValueError(f"axes must be two Axes (gains, objective), got {np.size(axes)}.")
     ax, bx = axes
-    r = np.asarray(r, float)
-    G = np.asarray(gains, float)
-    labels = entry_labels or [f"d{k}" for k in range(G.shape[1])]
     for k in range(G.shape[1]):
         (ln,) = ax.plot(r, G[:, k], marker=".", label=labels[k])
         if reference is not None:

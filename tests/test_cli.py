@@ -649,3 +649,64 @@ def test_a_closed_pipe_on_stdout_does_not_stop_the_run(tmp_path):
     assert result.returncode == 0, result.stderr
     assert result.stderr == ""
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "b.csv"]
+
+
+# --- Bad arguments of the Python functions behind the command line -----------------------------
+
+
+@pytest.mark.parametrize("argv", ["reproduce --out results", ["reproduce", 3], 5])
+def test_main_refuses_argv_that_is_not_a_list_of_strings(argv):
+    # a single string used to be split into its characters by argparse
+    with pytest.raises(TypeError, match="argv must be a list of argument strings or None"):
+        main(argv)
+
+
+def test_main_accepts_any_sequence_of_strings(empty_registry, tmp_path, capsys):
+    assert main(("reproduce", "--out", str(tmp_path / "out"))) == 0
+
+
+@pytest.mark.parametrize("bad, match", [
+    ([["1", "2"]], "matrix must be numeric"),
+    ([[True, False]], "matrix must be numeric"),
+    ([[1.0, 2.0], [3.0]], "matrix must be a numeric 2-D array"),
+    ([[None, 1.0]], "matrix must be numeric"),
+])
+def test_checked_matrix_refuses_what_is_not_a_real_matrix(bad, match):
+    # strings of digits and booleans used to be converted to numbers
+    with pytest.raises(ValueError, match=match):
+        fileio.checked_matrix(bad)
+
+
+def test_file_writers_name_a_bad_path(tmp_path):
+    with pytest.raises(TypeError, match="path must be a file path .*, got int"):
+        fileio.write_matrix_csv(3, np.eye(2))
+    with pytest.raises(TypeError, match="path must be a file path"):
+        fileio.write_temporary(None, np.eye(2))
+    with pytest.raises(ValueError, match="matrix must be 2-D"):
+        fileio.write_temporary(tmp_path / "x.csv", np.ones(3))
+    with pytest.raises(TypeError, match="tmp must be a file path"):
+        fileio.replace_into_place(1, tmp_path / "x.csv")
+    assert list(tmp_path.iterdir()) == []  # nothing was left behind
+    # a str path works as well as a Path (it used to fail with AttributeError)
+    tmp = fileio.write_temporary(str(tmp_path / "m.csv"), np.eye(2))
+    fileio.replace_into_place(str(tmp), str(tmp_path / "m.csv"))
+    np.testing.assert_array_equal(np.loadtxt(tmp_path / "m.csv", delimiter=","), np.eye(2))
+
+
+def test_registry_functions_name_bad_arguments(empty_registry, tmp_path):
+    with pytest.raises(TypeError, match="register a function, got int"):
+        reproduce.register("t.csv")(3)
+    with pytest.raises(TypeError, match="out_dir must be a folder path, got int"):
+        reproduce.existing_tables(3, ["t.csv"])
+    with pytest.raises(TypeError, match="names must be a list of table names, got the string"):
+        reproduce.existing_tables(tmp_path, "t.csv")
+    with pytest.raises(TypeError, match="names must be a list of table names, got int"):
+        reproduce.check_out_dir(tmp_path, 3)
+    with pytest.raises(ValueError, match="must be a plain file name ending in '.csv'"):
+        reproduce.write_table("../t.csv", _tiny_table(), tmp_path)
+    with pytest.raises(TypeError, match="out_dir must be a folder path, got NoneType"):
+        reproduce.write_table("t.csv", _tiny_table(), None)
+    reproduce.register("t.csv")(_tiny_table)
+    with pytest.raises(TypeError, match="progress must be callable or None, got str"):
+        reproduce.write_tables(tmp_path / "out", progress="print")
+    assert not (tmp_path / "out").exists()  # refused before anything was created

@@ -12,6 +12,7 @@ import argparse
 import os
 import sys
 import traceback
+from collections.abc import Sequence
 
 from . import reproduce
 
@@ -83,7 +84,7 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _fail(args, message: str, code: int) -> int:
+def _fail(args: argparse.Namespace | None, message: str, code: int) -> int:
     """Print ``error: message`` as one line on stderr (the traceback first with --traceback)."""
     if getattr(args, "traceback", False):
         traceback.print_exc()
@@ -91,7 +92,7 @@ def _fail(args, message: str, code: int) -> int:
     return code
 
 
-def _hint(args) -> str:
+def _hint(args: argparse.Namespace) -> str:
     return "" if args.traceback else " (--traceback shows where)"
 
 
@@ -107,7 +108,7 @@ def _progress(line: str) -> None:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
 
-def _interrupted(args, out, selected, written) -> int:
+def _interrupted(args: argparse.Namespace, out: os.PathLike, selected: list[str], written: list) -> int:
     if not written:
         state = f"no table was written, {out} is as it was"
     elif len(written) == len(selected):
@@ -121,7 +122,7 @@ def _interrupted(args, out, selected, written) -> int:
     return _fail(args, f"interrupted; {state}", 130)
 
 
-def _reproduce(args) -> int:
+def _reproduce(args: argparse.Namespace) -> int:
     # Everything the user can get wrong is checked before anything is computed.
     try:
         out = reproduce.check_out_dir(args.out, argument="--out")
@@ -160,8 +161,11 @@ def _reproduce(args) -> int:
     return 0
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``); return the exit code.
+
+    ``argv`` is a list of argument strings (``["reproduce", "--out", "results"]``), not one
+    string: a string raises ``TypeError``.
 
     Every error is reported as one line on stderr, ``error: ...``, saying what is wrong and
     what to do; ``--traceback`` prints the traceback before it.
@@ -181,7 +185,20 @@ def main(argv=None) -> int:
         a table file.
     130
         Interrupted (Ctrl-C, :class:`KeyboardInterrupt`); nothing is left half-written.
+
+    Examples
+    --------
+    >>> main(["reproduce", "--out", ""])
+    2
     """
+    if argv is not None:
+        if not isinstance(argv, (str, bytes)):
+            try:
+                argv = list(argv)
+            except TypeError:
+                pass
+        if not isinstance(argv, list) or not all(isinstance(a, str) for a in argv):
+            raise TypeError(f"argv must be a list of argument strings or None, got {argv!r}")
     args = None
     try:
         parser = _parser()

@@ -113,7 +113,7 @@ class TableError(RuntimeError):
         File name of the table that failed.
     """
 
-    def __init__(self, name: str, message: str):
+    def __init__(self, name: str, message: str) -> None:
         super().__init__(message)
         self.name = name
 
@@ -129,9 +129,33 @@ class Interrupted(KeyboardInterrupt):
         while they were being renamed into place (it is held back until the renaming is done).
     """
 
-    def __init__(self, written: list[Path]):
+    def __init__(self, written: list[Path]) -> None:
         super().__init__()
         self.written = list(written)
+
+
+def _check_table_name(name: object) -> str:
+    if not isinstance(name, str) or not name.endswith(".csv") or Path(name).name != name:
+        raise ValueError(
+            f"table name {name!r} must be a plain file name ending in '.csv', "
+            "for example 'frequencies.csv'"
+        )
+    return name
+
+
+def _check_names(names: object, argument: str) -> list:
+    if isinstance(names, (str, bytes)):
+        raise TypeError(f"{argument} must be a list of table names, got the string {names!r}")
+    try:
+        return list(names)
+    except TypeError:
+        raise TypeError(f"{argument} must be a list of table names, got {type(names).__name__}") from None
+
+
+def _check_folder_arg(out_dir: object, argument: str) -> Path:
+    if not isinstance(out_dir, (str, os.PathLike)):
+        raise TypeError(f"{argument} must be a folder path, got {type(out_dir).__name__}")
+    return Path(out_dir)
 
 
 def register(name: str) -> Callable[[Callable[[], object]], Callable[[], object]]:
@@ -152,12 +176,10 @@ def register(name: str) -> Callable[[Callable[[], object]], Callable[[], object]
     ------
     ValueError
         If ``name`` is not a plain ``.csv`` file name or is already registered.
+    TypeError
+        If the decorated object is not callable.
     """
-    if not isinstance(name, str) or not name.endswith(".csv") or Path(name).name != name:
-        raise ValueError(
-            f"table name {name!r} must be a plain file name ending in '.csv', "
-            "for example 'frequencies.csv'"
-        )
+    _check_table_name(name)
     if name in TABLES:
         raise ValueError(
             f"table {name!r} is already registered (by {TABLES[name].__module__}."
@@ -166,7 +188,7 @@ def register(name: str) -> Callable[[Callable[[], object]], Callable[[], object]
 
     def decorator(func: Callable[[], object]) -> Callable[[], object]:
         if not callable(func):
-            raise ValueError(f"table {name!r}: register a function, got {type(func).__name__}")
+            raise TypeError(f"table {name!r}: register a function, got {type(func).__name__}")
         TABLES[name] = func
         return func
 
@@ -213,9 +235,7 @@ def select(names: Iterable[str] | None = None, argument: str = "names") -> list[
     """
     if names is None:
         return list(TABLES)
-    if isinstance(names, str):
-        raise TypeError(f"{argument} must be a list of table names, got the string {names!r}")
-    wanted = list(names)
+    wanted = _check_names(names, argument)
     unknown = []
     for name in wanted:
         if name not in TABLES:
@@ -266,7 +286,7 @@ def _check_folder(out: Path, text: str, argument: str) -> None:
         )
 
 
-def check_out_dir(out_dir, names: Iterable[str] = (), argument: str = "out_dir") -> Path:
+def check_out_dir(out_dir: str | os.PathLike, names: Iterable[str] = (), argument: str = "out_dir") -> Path:
     """Check, without changing anything, that the tables ``names`` can be written to ``out_dir``.
 
     ``out_dir`` may be an existing folder or a path whose missing folders can be created.
@@ -289,7 +309,7 @@ def check_out_dir(out_dir, names: Iterable[str] = (), argument: str = "out_dir")
     Raises
     ------
     TypeError
-        If ``out_dir`` is not a string or path-like.
+        If ``out_dir`` is not a string or path-like, or ``names`` is a single string.
     ValueError
         If ``out_dir`` is empty, is a file, lies under a file, is a broken symbolic link, is
         not writable (or its missing part cannot be created), or if one of the ``names``
@@ -301,6 +321,7 @@ def check_out_dir(out_dir, names: Iterable[str] = (), argument: str = "out_dir")
     text = os.fspath(out_dir)
     if not isinstance(text, str):
         text = os.fsdecode(text)
+    names = _check_names(names, "names")
     if not text.strip():
         what = "empty" if not text else f"blank ({text!r})"
         raise ValueError(
@@ -325,7 +346,7 @@ def check_out_dir(out_dir, names: Iterable[str] = (), argument: str = "out_dir")
     return out
 
 
-def existing_tables(out_dir, names: Iterable[str]) -> list[str]:
+def existing_tables(out_dir: str | os.PathLike, names: Iterable[str]) -> list[str]:
     """The ``names`` of which a file already exists in ``out_dir`` (and would be overwritten).
 
     Parameters
@@ -339,12 +360,18 @@ def existing_tables(out_dir, names: Iterable[str]) -> list[str]:
     -------
     list of str
         The names, in the order given, for which ``out_dir / name`` exists.
+
+    Raises
+    ------
+    TypeError
+        ``out_dir`` is not a path, or ``names`` not a list of names.
     """
-    out = Path(out_dir)
+    out = _check_folder_arg(out_dir, "out_dir")
+    names = _check_names(names, "names")
     return [name for name in names if os.path.lexists(out / name)]
 
 
-def _checked_result(result):
+def _checked_result(result: object) -> tuple[pd.DataFrame | np.ndarray, int]:
     """``result`` ready to write (a DataFrame, or a checked float matrix) and its row count."""
     if isinstance(result, pd.DataFrame):
         return result, len(result)
@@ -398,7 +425,7 @@ def _remove_empty(folders: list[Path]) -> None:
             folder.rmdir()
 
 
-def write_table(name: str, result, out_dir) -> int:
+def write_table(name: str, result: pd.DataFrame | np.ndarray, out_dir: str | os.PathLike) -> int:
     """Write one table's ``result`` to ``out_dir / name``; return the number of rows written.
 
     The file is written under a temporary name in ``out_dir`` and then renamed into place, so
@@ -416,20 +443,24 @@ def write_table(name: str, result, out_dir) -> int:
 
     Raises
     ------
+    TypeError
+        If ``out_dir`` is not a path.
     ValueError
-        If ``result`` is neither a DataFrame nor a 2-D array (or the array is not real and
-        finite).
+        If ``name`` is not a plain ``.csv`` file name, or ``result`` is neither a DataFrame nor
+        a 2-D array (or the array is not real and finite).
     OSError
         If the file cannot be written; ``out_dir / name`` is then as it was.
     """
+    _check_table_name(name)
+    out = _check_folder_arg(out_dir, "out_dir")
     checked, rows = _checked_result(result)
-    path = Path(out_dir) / name
+    path = out / name
     replace_into_place(write_temporary(path, checked), path)
     return rows
 
 
 def write_tables(
-    out_dir,
+    out_dir: str | os.PathLike,
     names: Iterable[str] | None = None,
     progress: Callable[[str], object] | None = print,
 ) -> list[Path]:
@@ -462,8 +493,9 @@ def write_tables(
     Raises
     ------
     TypeError, ValueError
-        As :func:`select` and :func:`check_out_dir`, and ValueError if the operating system
-        refuses to create ``out_dir`` or a file in it; all before anything is computed.
+        As :func:`select` and :func:`check_out_dir`, TypeError if ``progress`` is neither
+        callable nor None, and ValueError if the operating system refuses to create ``out_dir``
+        or a file in it; all before anything is computed.
     TableError
         If a table function raises, returns something that cannot be written, or its file
         cannot be written or renamed into place. The message names the table and says what
@@ -471,6 +503,8 @@ def write_tables(
     Interrupted
         On Ctrl-C (:class:`KeyboardInterrupt`); its ``written`` lists what was replaced.
     """
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be callable or None, got {type(progress).__name__}")
     selected = select(names)
     out = check_out_dir(out_dir, selected)
     created: list[Path] = []

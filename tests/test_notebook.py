@@ -1,0 +1,60 @@
+"""Tests of ssclib.notebook: the numbers the chapters quote (rounded, never NaN) and the paper and
+model columns side by side."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ssclib.notebook import glue, rounded, side_by_side
+
+
+def test_rounded_keeps_significant_digits_and_python_types():
+    assert rounded(123456.789) == 123457.0
+    assert rounded(np.float32(0.1), sig=2) == 0.1
+    assert rounded(2.0 / 3.0, sig=3) == 0.667
+    assert type(rounded(np.int64(3))) is int and type(rounded(np.bool_(False))) is bool
+    assert rounded((1.23456789,)) == (1.23456789,)  # other objects are left alone
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, np.float64(-np.inf)])
+def test_a_chapter_cannot_quote_a_non_finite_number(bad):
+    with pytest.raises(ValueError, match="must not quote a non-finite number"):
+        rounded(bad)
+    with pytest.raises(ValueError, match="glue 'x': value is .*non-finite"):
+        glue("x", bad)
+
+
+@pytest.mark.parametrize("sig, error", [(0, ValueError), (18, ValueError), (2.5, TypeError), (True, TypeError)])
+def test_significant_digits_must_be_a_count(sig, error):
+    with pytest.raises(error, match="sig .significant digits. must be an integer"):
+        rounded(1.0, sig=sig)
+
+
+def test_glue_bad_names_and_flags():
+    with pytest.raises(TypeError, match="glue name must be a string, got 3"):
+        glue(3, 1.0)
+    with pytest.raises(ValueError, match="glue name must not be empty"):
+        glue("", 1.0)
+    with pytest.raises(TypeError, match="display must be True or False, got 'no'"):
+        glue("x", 1.0, display="no")
+
+
+TIDY = pd.DataFrame({"mode": [1, 1, 2, 2], "design": ["B", "A", "B", "A"], "paper": [0.1, 0.2, 0.3, 0.4],
+                     "model": [0.11111, 0.2, 0.3, 0.44444]})
+
+
+def test_side_by_side_keeps_the_design_order_and_rounds():
+    wide = side_by_side(TIDY, "design", 2)
+    assert list(wide.columns) == [("B", "paper"), ("B", "model"), ("A", "paper"), ("A", "model")]
+    assert wide.loc[1, ("B", "model")] == 0.11 and wide.loc[2, ("A", "model")] == 0.44
+
+
+def test_side_by_side_bad_input():
+    with pytest.raises(TypeError, match="df must be a pandas DataFrame, got dict"):
+        side_by_side(TIDY.to_dict(), "design")
+    with pytest.raises(KeyError, match=r"df lacks the column\(s\) \['column'\]"):
+        side_by_side(TIDY, "column")
+    with pytest.raises(ValueError, match="one row per .mode, design."):
+        side_by_side(pd.concat([TIDY, TIDY]), "design")
+    with pytest.raises(TypeError, match="digits must be an integer, got 2.5"):
+        side_by_side(TIDY, "design", 2.5)

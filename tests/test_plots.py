@@ -1,0 +1,93 @@
+"""Tests of ssclib.plots: each figure is drawn from small data on the Agg backend (what it draws
+is checked where it is data), and bad input is refused before anything is drawn."""
+
+from types import SimpleNamespace
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from ssclib import plots  # noqa: E402
+from ssclib.model.lab import lab_parameters, lab_structure  # noqa: E402
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    plt.close("all")
+
+
+ROOTS = {"open loop": np.array([-0.1 + 10j, -0.1 - 10j, -2.0]), "closed": (np.array([-1 + 9j]), {"marker": "x"})}
+
+
+def test_s_plane_draws_the_upper_half_plane_only():
+    ax = plots.plot_s_plane(ROOTS, xlim=(-3, 1))
+    x, y = ax.lines[0].get_data()
+    np.testing.assert_array_equal(y, [10.0, 0.0])  # the root at -0.1 - 10j is left out
+    assert ax.get_xlim() == (-3.0, 1.0)
+    assert ax.lines[1].get_marker() == "x"
+
+
+def test_s_plane_spillover_and_stability_margins_draw():
+    ax = plots.plot_s_plane_spillover(ROOTS, title="t")
+    assert ax.get_xscale() == "symlog" and ax.get_title() == "t"
+    ax = plots.plot_stability_margins({"A": [-1.0, -0.1, 0.01], "B": [-2.0, -0.2, -0.02]})
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), [1.0, 0.1, -0.01])
+
+
+def test_root_migration_joins_each_mode():
+    stages = {"continuous": [-1 + 10j, -2 + 20j], "sampled": [-0.9 + 10j, -1.5 + 19j]}
+    ax = plots.plot_root_migration(stages, nyquist=100.0)
+    np.testing.assert_allclose(ax.lines[0].get_xdata(), [-1.0, -0.9])
+
+
+def test_lab_figures_draw():
+    plots.draw_lab_schematic(lab_parameters())
+    axes = plots.plot_mode_shapes(lab_structure(), 2, omega_paper=[10.0, 20.0])
+    assert len(axes) == 2 and "Hz" in axes[0].get_title()
+
+
+def test_series_error_dfrf_and_barrier_path_draw():
+    err = SimpleNamespace(dt=np.array([1e-4, 1e-3]), plain=np.array([1e-16, 1e-10]), scaled=np.array([0.0, 1e-15]))
+    ax = plots.plot_series_error({"LQG": err}, marks={"paper": 1e-3})
+    assert ax.lines[0].get_ydata()[0] == 1e-16
+    f = np.linspace(0.0, 30.0, 5)
+    m = SimpleNamespace(f=f, H=np.ones((5, 2)), theory=np.ones((5, 2)))
+    assert plots.plot_dfrf_pairs({"MFDRF": m}).shape == (1, 2)
+    axes = plots.plot_barrier_path([1.0, 0.1], [[1.0, 2.0], [1.1, 2.1]], [3.0, 2.5], reference=[1.0, 2.0],
+                                   exact=([1.05, 2.05], 2.4), entry_labels=["d11", "d12"])
+    assert len(axes) == 2
+
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda: plots.plot_s_plane([1j]), TypeError, "root_sets must be a dict"),
+    (lambda: plots.plot_s_plane({}), ValueError, "root_sets must not be empty"),
+    (lambda: plots.plot_s_plane({"a": [np.nan]}), ValueError, r"root_sets\['a'\] contains NaN"),
+    (lambda: plots.plot_s_plane({"a": ([1j], "x")}), TypeError, "the style must be a dict"),
+    (lambda: plots.plot_s_plane(ROOTS, xlim=(0,)), ValueError, "xlim must have 2 entries"),
+    (lambda: plots.plot_s_plane(ROOTS, ax="ax"), TypeError, "ax must be a matplotlib Axes"),
+    (lambda: plots.plot_s_plane_spillover(ROOTS, linthresh=0), ValueError, "linthresh must be a positive"),
+    (lambda: plots.plot_root_migration({"a": [1j], "b": [1j, 2j]}), ValueError, "same modes at every stage"),
+    (lambda: plots.plot_root_migration({"a": [1j]}, nyquist=-1.0), ValueError, "nyquist"),
+    (lambda: plots.plot_stability_margins({"a": [1.0], "b": [1.0, 2.0]}), ValueError, "one value per mode"),
+    (lambda: plots.plot_stability_margins({"a": [1j]}), ValueError, r"margins\['a'\] must be real"),
+    (lambda: plots.draw_lab_schematic({}), TypeError, "params must be LabParameters"),
+    (lambda: plots.draw_lab_schematic(lab_parameters(), pairs=["w10"]), KeyError, "pairs: unknown label.*'w10'"),
+    (lambda: plots.plot_mode_shapes(lab_structure(), 2.5), TypeError, "n_modes must be an integer"),
+    (lambda: plots.plot_mode_shapes(lab_structure(), 0), ValueError, "n_modes must be an integer between 1 and 19"),
+    (lambda: plots.plot_mode_shapes(lab_structure(), 3, omega_paper=[1.0]), ValueError, "omega_paper must give"),
+    (lambda: plots.plot_series_error({"a": 1.0}), TypeError, r"errors\['a'\] must be a SeriesError"),
+    (lambda: plots.plot_dfrf_pairs({"a": SimpleNamespace(f=[0.0], H=np.ones((1, 1)), theory=np.ones((1, 1)))}),
+     ValueError, "probe_index must be a column"),
+    (lambda: plots.plot_barrier_path([1.0, -0.1], [[1.0], [1.0]], [1.0, 1.0]), ValueError, "must be > 0"),
+    (lambda: plots.plot_barrier_path([1.0, 0.1], [[1.0]], [1.0, 1.0]), ValueError, "gains must have one row per r"),
+    (lambda: plots.plot_barrier_path([1.0], [[1.0]], [1.0], exact=[1.0, 2.0]), TypeError, "exact must be a"),
+    (lambda: plots.plot_barrier_path([1.0], [[1.0, 2.0]], [1.0], entry_labels=["d"]), ValueError, "entry_labels"),
+])
+def test_bad_input_is_refused(call, error, match):
+    with pytest.raises(error, match=match):
+        call()
