@@ -710,3 +710,5 @@ def test_registry_functions_name_bad_arguments(empty_registry, tmp_path):
     with pytest.raises(TypeError, match="progress must be callable or None, got str"):
         reproduce.write_tables(tmp_path / "out", progress="print")
     assert not (tmp_path / "out").exists()  # refused before anything was created
+    with pytest.raises(TypeError, match="written must be a list of paths, got NoneType"):
+        reproduce.Interrupted(None)

@@ -129,8 +129,10 @@ class Interrupted(KeyboardInterrupt):
         while they were being renamed into place (it is held back until the renaming is done).
     """
 
-    def __init__(self, written: list[Path]) -> None:
+    def __init__(self, written: Iterable[Path]) -> None:
         super().__init__()
+        if isinstance(written, (str, os.PathLike)) or not isinstance(written, Iterable):
+            raise TypeError(f"written must be a list of paths, got {type(written).__name__}")
         self.written = list(written)
 
 
