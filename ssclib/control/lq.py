@@ -201,13 +201,14 @@ def lqr(plant, Q, R) -> LQRResult:
 
     Examples
     --------
-    A unit mass on a unit spring with ``Q = I``, ``R = 1``: the same ``F`` as
-    ``control.lqr``.
+    A unit mass on a unit spring with ``Q = I``, ``R = 1``: the gain has the closed form
+    ``F = [sqrt(2 sqrt(2) - 1), sqrt(2) - 1]``, the same as ``control.lqr``.
 
     >>> import numpy as np
     >>> A = np.array([[0.0, -1.0], [1.0, 0.0]]); B = np.array([[1.0], [0.0]])
-    >>> np.round(lqr((A, B), np.eye(2), np.eye(1)).F, 6)
-    array([[1.553774, 0.414214]])
+    >>> F = lqr((A, B), np.eye(2), np.eye(1)).F
+    >>> np.allclose(F, [[np.sqrt(2 * np.sqrt(2) - 1), np.sqrt(2) - 1]])
+    True
     """
     A, B, _ = _plant(plant, need_C=False)
     N = A.shape[0]

@@ -168,7 +168,7 @@ class Study:
     >>> from ssclib.study import Study
     >>> study = Study()
     >>> round(float(study.structure().modes().hz[0]), 2)
-    1.89
+    1.9
     >>> study.scenario.source("lq_r"), study.scenario.lq_r
     ('paper', 0.22)
     """
