@@ -65,9 +65,9 @@ def draw_lab_schematic(params: LabParameters, ax: Axes | None = None, pairs: Ite
     The beam hangs vertically with grid point 1 at the top; the cables run to the supports above
     and below; the crosspiece (seen end-on in the paper's out-of-plane motion, drawn here as a
     horizontal bar) is clamped at ``params.crosspiece_position``; colocated sensor/actuator
-    pairs (default :data:`ssclib.lab.PAIRS`) and the extra sensors of the five-sensor LQG
-    (default :data:`ssclib.lab.EXTRA_SENSORS`) are marked. Lengths come from
-    :data:`ssclib.lab.GEOMETRY` (beam length, element count, crosspiece length).
+    pairs (default :data:`ssclib.model.lab.PAIRS`) and the extra sensors of the five-sensor LQG
+    (default :data:`ssclib.model.lab.EXTRA_SENSORS`) are marked. Lengths come from
+    :data:`ssclib.model.lab.GEOMETRY` (beam length, element count, crosspiece length).
 
     Raises
     ------

@@ -135,7 +135,7 @@ def drf_modal_roots(structure: Structure, D: ArrayLike, zeta_open: ArrayLike,
     The structure gets the inherent damping ``zeta_open`` (modes beyond it undamped); the loop
     is :func:`ssclib.control.ratefb.closed_loop_matrix` (Eqs. 25-26) in seconds, and its roots
     are associated to modes by eigenvector content (:func:`ssclib.core.tracking.track_modes`).
-    ``n_modes`` defaults to ``n_R`` (:data:`N_R`).
+    ``n_modes`` defaults to ``n_R`` (:data:`~ssclib.model.lab.N_R`).
 
     Parameters
     ----------

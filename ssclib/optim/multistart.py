@@ -5,7 +5,7 @@ provides scaled constraint values ``g(z) >= 0`` and their Jacobian (``values``, 
 ``fd_jacobian``), the gradient of a linear objective ``z[obj_index]``, bounds and named
 bound constraints; :func:`solve_multistart` screens every start with a loose tolerance
 (``scipy.optimize.minimize``, SLSQP or trust-constr), polishes the best ones tightly after
-rescaling, and :func:`_evidence` reports what makes the result credible: feasibility, active
+rescaling, and :func:`optimum_evidence` reports what makes the result credible: feasibility, active
 constraints, non-negative Lagrange multipliers by least squares (``scipy.optimize.nnls``) with
 the residual of the KKT stationarity condition, and a sampled neighbourhood check. A failed or
 infeasible optimisation raises :class:`OptimizationError`.
@@ -237,10 +237,18 @@ def max_violation(problem: ScaledProblem, z: ArrayLike) -> float:
     return v
 
 
-def solve_multistart(make_problem: Callable[[ScaledProblem, np.ndarray], tuple[ScaledProblem, np.ndarray]],
-               starts: Sequence[tuple[ScaledProblem, ArrayLike]], gradient: str, method: str, tol: float,
-               maxiter: int, feas_tol: float, screen_tol: float) -> MultistartResult:
+def solve_multistart(make_problem: Callable[[ScaledProblem, np.ndarray],
+                                            tuple[ScaledProblem, np.ndarray]],
+                     starts: Sequence[tuple[ScaledProblem, ArrayLike]], gradient: str,
+                     method: str, tol: float, maxiter: int, feas_tol: float,
+                     screen_tol: float) -> MultistartResult:
     """Screen every start with a loose tolerance, then polish the best ones (rescaled) tightly.
+
+    Every start that raises ``ValueError`` (an unstable trial loop, for instance) or
+    ``LinAlgError`` is recorded as failed, with its message, in the summaries; the best three
+    feasible ones are polished in order until one succeeds, and a polishing that fails is
+    recorded in its start's summary (``polish_failed``, see
+    :attr:`MultistartResult.failed_polishes`).
 
     Parameters
     ----------
@@ -256,12 +264,6 @@ def solve_multistart(make_problem: Callable[[ScaledProblem, np.ndarray], tuple[S
     feas_tol : float
         Largest scaled violation accepted at the end (``max(1e3 feas_tol, 1e-4)`` when
         screening).
-
-    Every start that raises ``ValueError`` (an unstable trial loop, for instance) or
-    ``LinAlgError`` is recorded as failed, with its message, in the summaries; the best three
-    feasible ones are polished in order until one succeeds, and a polishing that fails is
-    recorded in its start's summary (``polish_failed``, see
-    :attr:`MultistartResult.failed_polishes`).
 
     Returns
     -------

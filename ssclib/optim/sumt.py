@@ -40,7 +40,7 @@ __all__ = [
 
 @dataclass(frozen=True)
 class SUMTOptions:
-    """Settings of the interior-penalty method of :func:`lqdrf` (``method='interior-penalty'``).
+    """Settings of the interior-penalty method of :func:`~ssclib.control.drf.lqdrf` (``method='interior-penalty'``).
 
     The constrained problem ``min beta`` s.t. ``g_j >= 0`` is replaced by a sequence of
     unconstrained minimisations of ``phi(z, r) = beta / beta_0 + r sum_j p(g_j(z))`` over the
@@ -58,7 +58,7 @@ class SUMTOptions:
       ``g_0 = c sqrt(r)``. At a minimiser in the ``1/g`` region ``mu_j = r / g_j^2``, so a
       constraint approaches its bound only as ``sqrt(r)``: the path stays further inside than
       the log barrier's for the same ``r``. The inverse penalty depends on the scaling of the
-      ``g_j``; they are the scaled constraints of :func:`lqdrf` (damping ``zeta_j / zeta_L -
+      ``g_j``; they are the scaled constraints of :func:`~ssclib.control.drf.lqdrf` (damping ``zeta_j / zeta_L -
       1``, indices ``(beta - J_i) / beta_0``, ``D > 0`` through the eigenvalues of the scaled
       ``sym D``).
 
@@ -230,8 +230,14 @@ def penalty_multipliers(g: ArrayLike, r: float, g0: float | None = None) -> np.n
 
 
 def minimise_penalty_function(evaluate: Callable, zf: ArrayLike, r: float, opts: SUMTOptions,
-                              counter: Callable[[], tuple[int, int]]) -> tuple[np.ndarray, np.ndarray, dict]:
+                              counter: Callable[[], tuple[int, int]]
+                              ) -> tuple[np.ndarray, np.ndarray, dict]:
     """Quasi-Newton minimisation of a penalty function ``phi`` from a strictly feasible ``zf``.
+
+    Newton's method with the Gauss-Newton part ``r sum grad g grad g^T / g^2`` of the barrier
+    Hessian as the first matrix and BFGS updates for the rest (the curvature of the
+    constraints), with Armijo backtracking (with the log barrier every trial point stays
+    strictly feasible; the extended penalty is finite outside too, ``g0`` its transition).
 
     Parameters
     ----------
@@ -247,14 +253,16 @@ def minimise_penalty_function(evaluate: Callable, zf: ArrayLike, r: float, opts:
     counter : callable
         ``counter() -> (nfev, njev)``: the evaluation counts of the problem, read before and after.
 
-    Newton's method with the Gauss-Newton part ``r sum grad g grad g^T / g^2`` of the barrier
-    Hessian as the first matrix and BFGS updates for the rest (the curvature of the
-    constraints), with Armijo backtracking (with the log barrier every trial point stays
-    strictly feasible; the extended penalty is finite outside too, ``g0`` its transition).
-
-    Returns the minimiser, its scaled constraint values and the counts, with ``converged``:
-    whether the decrement met ``max(inner_tol r, 1e-12)`` (not the iteration limit, nor a line
-    search that found no decrease).
+    Returns
+    -------
+    z : ndarray
+        The minimiser.
+    g : ndarray
+        Its scaled constraint values.
+    info : dict
+        The counts (``nit``, ``nfev``, ``njev``), the last ``decrement`` and ``converged``:
+        whether the decrement met ``max(inner_tol r, 1e-12)`` (not the iteration limit, nor a
+        line search that found no decrease).
 
     Raises
     ------
