@@ -137,21 +137,32 @@ def plot_s_plane_spillover(root_sets, ax=None, linthresh=0.01, title=None):
     Spillover moves the roots of unmodelled modes to within a few thousandths of 1/s of the
     imaginary axis, or just across it: a linear real axis spanning the regulator's -14 1/s hides
     them. The real axis is linear within ``+-linthresh`` and logarithmic outside; the right half
-    plane (unstable) is shaded. ``root_sets`` is as for :func:`plot_s_plane`.
+    plane (unstable) is shaded. ``root_sets`` maps a label to a complex array of roots, or to a
+    pair (array, matplotlib keyword arguments); a label naming a design of
+    ``ssclib.style.DESIGN_STYLES`` (``'LQR'``, ``'LQG 5-sensor'``, ``'open loop'`` ...) is
+    drawn in that design's colour and marker (``ssclib.style.design_style``), which the
+    keyword arguments may override. Roots with a positive imaginary part are drawn.
     """
-    ax = _axes(ax, (8, 5.5))
+    from .style import design_style, figsize
+
+    ax = _axes(ax, figsize(4.8))
     for label, value in root_sets.items():
-        roots, style = value if isinstance(value, tuple) else (value, {})
+        roots, kw = value if isinstance(value, tuple) else (value, {})
+        try:
+            style = design_style(label)
+        except KeyError:
+            style = {"marker": "o"}
+        style = {**style, **kw, "linestyle": "none"}
         r = np.asarray(roots)
         r = r[r.imag > 0]
-        ax.plot(r.real, r.imag, ls="none", label=label, **({"marker": "o"} | style))
+        ax.plot(r.real, r.imag, label=label, **style)
     ax.set_xscale("symlog", linthresh=linthresh)
     ax.set_yscale("log")
     lo, hi = ax.get_xlim()
-    ax.axvspan(0, max(hi, 1.0), color="tab:red", alpha=0.08, lw=0)
+    ax.axvspan(0, max(hi, 1.0), color="tab:red", alpha=0.08, lw=0, label="unstable half plane")
     ax.set_xlim(lo, max(hi, 1.0))
     ax.axvline(0, color="k", lw=0.8)
-    ax.set_xlabel(f"real part (1/s), symmetric log scale, linear within +-{linthresh:g}")
+    ax.set_xlabel(f"real part (1/s), symmetric log scale, linear within \u00b1{linthresh:g}")
     ax.set_ylabel("imaginary part (rad/s)")
     if title:
         ax.set_title(title)
@@ -318,3 +329,61 @@ def plot_barrier_path(r, gains, beta, reference=None, exact=None, axes=None, ent
     bx.set_title("objective along the path")
     bx.legend(fontsize=8)
     return axes
+
+
+# -- chapter 2 (LQG control and spillover)
+
+__all__ += ["plot_filter_real_parts", "plot_damping_sweep"]
+
+
+def plot_filter_real_parts(model, published, alpha, ax=None):
+    """Real parts of the full-order Kalman filter's roots per mode (Table 4's filter column).
+
+    ``model`` and ``published`` are the real parts (1/s) of modes 1, 2, ... of the model's filter
+    (drawn in the style of ``'LQG full'``) and of the paper's (``'paper'`` style); ``alpha`` is
+    the alpha shift (1/s), drawn as the bound ``-alpha`` that every filter pole lies left of and
+    as ``-2 alpha``, near which a filter with little process noise puts them.
+    """
+    from .style import design_style, figsize
+
+    ax = _axes(ax, figsize(3.2))
+    modes = np.arange(1, len(model) + 1)
+    ax.plot(modes, published, label="paper (Table 4)", **design_style("paper"))
+    ax.plot(modes, model, label="model", **design_style("LQG full", linestyle="none", ms=7))
+    ax.axhline(-alpha, color="0.4", ls=":", lw=1, label=f"-alpha = {-alpha:.1f} 1/s")
+    ax.axhline(-2 * alpha, color="0.4", ls="--", lw=1, label=f"-2 alpha = {-2 * alpha:.1f} 1/s")
+    ax.set_xticks(modes)
+    ax.set_xlabel("mode")
+    ax.set_ylabel("filter real part (1/s)")
+    ax.legend(fontsize=8, ncol=2, loc="center right")
+    return ax
+
+
+def plot_damping_sweep(sweep, thresholds=None, paper_damping=None, ax=None):
+    """Largest real part of reduced LQG loops against the damping ratio of modes 7-19.
+
+    ``sweep`` is :meth:`ssclib.study.lq.LQDesigns.higher_mode_damping_sweep` (columns
+    ``damping``, ``design``, ``largest RP (1/s)``); each design in its style of
+    ``ssclib.style.design_style``. ``thresholds`` maps a design to its smallest stabilizing
+    damping (marked on the zero line); ``paper_damping`` (the paper's 0.001) is drawn as a
+    vertical line. The unstable region (real part >= 0) is shaded.
+    """
+    from .style import design_style, figsize
+
+    ax = _axes(ax, figsize(3.4))
+    for d, rows in sweep.groupby("design", sort=False):
+        ax.plot(rows["damping"], rows["largest RP (1/s)"], label=d, **design_style(d))
+    for d, z in (thresholds or {}).items():
+        st = design_style(d)
+        ax.plot([z], [0.0], marker="o", color=st["color"], mfc="white", ms=7, linestyle="none",
+                label=f"{d} stable above {z:.5f}")
+    if paper_damping is not None:
+        ax.axvline(paper_damping, color="k", ls=":", lw=1, label=f"paper's Table 3 damping {paper_damping:g}")
+    lo, hi = ax.get_ylim()
+    ax.axhspan(0, max(hi, 0.1), color="tab:red", alpha=0.08, lw=0, label="unstable")
+    ax.set_ylim(lo, max(hi, 0.1))
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xlabel("damping ratio of modes 7-19")
+    ax.set_ylabel("largest real part (1/s)")
+    ax.legend(fontsize=8)
+    return ax

@@ -282,3 +282,135 @@ def test_loop_matrices_reuse_the_cached_designs(study, models):
         fresh = study.lq.loop_matrices(design, models, "identity", None, cached=False)
         for a, b in zip(cached, fresh):
             np.testing.assert_array_equal(a, b)
+
+
+# --- chapter 2's summaries and figures --------------------------------------------------------
+
+
+def test_paper_beside_model_lays_out_paper_and_model_per_label():
+    import pandas as pd
+
+    from ssclib.study.lq import paper_beside_model
+
+    tidy = pd.DataFrame({"mode": [1, 2, 1, 2, 1, 2], "design": ["A", "A", "B", "B", "C", "C"],
+                         "paper": [1.0, 2.0, 3.0, np.nan, np.nan, np.nan],
+                         "model": [1.5, 2.5, 3.5, 4.5, 5.5, np.nan]})
+    wide = paper_beside_model(tidy, "design", "1/s")
+    # a label without any paper value keeps its model column only
+    assert list(wide.columns) == ["mode", "A, paper (1/s)", "A, model (1/s)", "B, paper (1/s)",
+                                  "B, model (1/s)", "C, model (1/s)"]
+    np.testing.assert_array_equal(wide["B, model (1/s)"], [3.5, 4.5])
+    assert np.isnan(wide.loc[1, "B, paper (1/s)"]) and np.isnan(wide.loc[1, "C, model (1/s)"])
+    assert list(paper_beside_model(tidy, "design", labels=["C", "A"]).columns) == [
+        "mode", "C, model", "A, paper", "A, model"]
+    with pytest.raises(KeyError, match="no rows with design"):
+        paper_beside_model(tidy, "design", labels=["D"])
+    with pytest.raises(KeyError, match="no columns"):
+        paper_beside_model(tidy.drop(columns="paper"), "design")
+
+
+def test_paper_beside_model_keeps_the_published_values(study):
+    from ssclib.study.lq import paper_beside_model
+
+    wide = paper_beside_model(study.lq.table2(), "design")
+    pub = paper.table(2, wide=True)
+    np.testing.assert_array_equal(wide["LQR, paper"], pub["LQR"].to_numpy())
+    np.testing.assert_array_equal(wide["LQR, model"], study.lq.loop("LQR").zeta[:6])
+
+
+def test_settings_are_the_scenarios_with_their_tags(study):
+    from ssclib.study.lq import LQ_SETTINGS
+
+    t = study.lq.settings()
+    assert list(t.columns) == ["setting", "value", "tag", "note"]
+    assert tuple(t["setting"]) == LQ_SETTINGS
+    for name, tag in zip(t["setting"], t["tag"]):
+        assert tag == study.scenario.source(name)
+    values = dict(zip(t["setting"], t["value"]))
+    assert values["kalman_alpha"] == "None" and values["lq_r"] == "0.22"
+    assert values["n_modelled"].startswith("6 ")
+
+
+def test_kalman_noise_sweep_alpha_dominates(study):
+    """The rule holds the ratio at every noise level; alpha barely moves (the paper's claim)."""
+    sw = study.lq.kalman_noise_sweep((1e-2, 1.0, 1e2))
+    assert sw["W (times I)"].to_numpy() == pytest.approx(study.scenario.kalman_w * np.array([1e-2, 1.0, 1e2]))
+    row = sw.iloc[1]
+    assert row["alpha (1/s)"] == pytest.approx(study.lq.kalman_alpha() / ssclib.core.TIME_UNIT_CS, rel=1e-12)
+    np.testing.assert_allclose(sw["filter/regulator ratio"], study.scenario.kalman_ratio, rtol=1e-8)
+    assert sw["alpha (1/s)"].max() / sw["alpha (1/s)"].min() - 1 < 0.02
+    # every filter pole left of -alpha; more process noise, faster fastest poles
+    assert (sw["slowest filter RP (1/s)"] < -sw["alpha (1/s)"]).all()
+    assert np.all(np.diff(sw["fastest filter RP (1/s)"]) < 0)
+    with pytest.raises(ValueError, match="factors must be positive"):
+        study.lq.kalman_noise_sweep((1.0, 0.0))
+
+
+def test_table4_agreement_matches_table4(study):
+    agree = study.lq.table4_agreement().set_index(["column", "modes"])
+    assert len(agree) == 8
+    t4 = study.lq.table4()
+    rows = t4[(t4.column == "LQG RP") & (t4["mode"] >= 7)]
+    e = _rel(rows.model, rows.paper) * 100
+    assert agree.loc[("LQG RP", "7-19"), "largest |error| (%)"] == pytest.approx(e.max(), rel=1e-12)
+    assert agree.loc[("LQG RP", "7-19"), "median |error| (%)"] == pytest.approx(np.median(e), rel=1e-12)
+
+
+def test_spillover_summary_names_the_unstable_modes(study):
+    from ssclib.study import mode_numbers_text
+
+    t = study.lq.spillover_summary().set_index("design")
+    assert t.loc["LQR", "unstable modes, model"] == "none" and t.loc["LQR", "unstable modes, paper"] == "none"
+    assert t.loc["LQG", "unstable modes, model"] == mode_numbers_text(study.lq.loop("LQG").unstable_modes)
+    # the signs of the paper's Table 4 column give the modes its text names
+    assert t.loc["LQG", "unstable modes, paper"] == mode_numbers_text(paper.value("LQG spillover modes"))
+    assert t.loc["LQG", "largest RP of 7-19, model (1/s)"] > 0 > t.loc["LQR", "largest RP of 7-19, model (1/s)"]
+
+
+def test_higher_mode_damping_sweep_crosses_zero_at_the_threshold(study):
+    sw = study.lq.higher_mode_damping_sweep()
+    for d in ("LQG", "LQG 5-sensor"):
+        rows = sw[sw.design == d]
+        z0 = study.lq.stabilizing_higher_mode_damping(d)
+        assert (rows.loc[rows.damping < z0, "largest RP (1/s)"] > 0).all()
+        assert (rows.loc[rows.damping > z0, "largest RP (1/s)"] < 0).all()
+    # a damping ratio zeta moves the least stable root (mode 9) left by about zeta * omega_9
+    rows = sw[sw.design == "LQG"]
+    assert set(rows["least stable mode"]) == {9}
+    slope = np.polyfit(rows.damping, rows["largest RP (1/s)"], 1)[0]
+    assert slope == pytest.approx(-study.models().modes.omega[8], rel=0.02)
+    with pytest.raises(ValueError, match="dampings must be"):
+        study.lq.higher_mode_damping_sweep([0.001, -0.001])
+    with pytest.raises(ValueError, match="designs must be"):
+        study.lq.higher_mode_damping_sweep([0.001], designs=("LQX",))
+
+
+def test_table5_other_reading_leaves_the_unstable_reduced_lqg_blank(study):
+    other = study.with_changes(table5_r="0.22").lq.table5()
+    lqg = other[other.design == "LQG"]
+    assert lqg.model.isna().all() and lqg.note.str.startswith("unstable (mode").all()
+    # its LQR column is the book's extra 'R = 0.22 I' design, and the book's main one its extra
+    mine = study.lq.table5()
+    a = other[other.design == "LQR"].sort_values("mode").model.to_numpy()
+    b = mine[mine.design == "LQR (R = 0.22 I)"].sort_values("mode").model.to_numpy()
+    np.testing.assert_allclose(a, b, rtol=1e-12)
+    c = other[other.design == "LQR (R = 3 % rule)"].sort_values("mode").model.to_numpy()
+    np.testing.assert_allclose(c, mine[mine.design == "LQR"].sort_values("mode").model, rtol=1e-12)
+
+
+def test_spillover_figure_draws_each_design_in_its_style(study):
+    from matplotlib.colors import same_color
+    from matplotlib.figure import Figure
+
+    from ssclib import plots, style
+
+    ax = Figure().subplots()
+    roots = {d: study.lq.loop(d).roots for d in ("LQR", "LQG", "LQG 5-sensor")}
+    plots.plot_s_plane_spillover(roots, ax=ax)
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    for d in roots:
+        st = style.design_style(d)
+        assert same_color(lines[d].get_color(), st["color"]) and lines[d].get_marker() == st["marker"]
+        assert lines[d].get_linestyle() == "None"
+    labels = ax.get_legend_handles_labels()[1]
+    assert set(roots) <= set(labels) and "unstable half plane" in labels

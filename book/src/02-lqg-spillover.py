@@ -1,46 +1,61 @@
 # %% [markdown]
 # # LQG control and spillover
 #
-# The paper's first control law is the standard one: a linear quadratic regulator (LQR) with a
-# Kalman filter to estimate the state it cannot measure (together: LQG). A controller of the
-# full 19-DOF model is too large for the hardware, so the LQG controller is designed on a
-# reduced model of six modes and then connected to the real structure. This chapter recomputes
-# the paper's LQ results on the structure reconstructed in chapter 1 and shows the price of the
-# reduction: the modelled modes are controlled almost as well as by the full-state regulator,
-# but the unmodelled modes lose nearly all their stability margin, and some become unstable
-# (*spillover*).
+# The paper's first control law is the standard one: a linear quadratic regulator ({term}`LQR`)
+# acting on the state estimated by a Kalman filter, together called linear-quadratic-Gaussian
+# ({term}`LQG`) control. A controller of the full 19-degree-of-freedom ({term}`DOF`) model is
+# too large for the laboratory hardware, so the LQG controller is designed on a reduced model of
+# six modes and then connected to the real structure. This chapter recomputes the paper's linear
+# quadratic ({term}`LQ`) results on the structure reconstructed in chapter 1 and shows the price of the reduction: the
+# modelled modes are controlled almost as well as by the full-state regulator, but the
+# unmodelled modes lose nearly all their stability margin, and some become unstable
+# ({term}`spillover`).
 #
 # None of the LQ numbers below entered the reconstruction of chapter 1: they are its test, and
-# they are reported as they come.
+# they are reported as they come. Where the paper leaves a setting open, the chapter says which
+# reading it takes and why before it compares with the paper, and shows the other readings
+# beside it.
+#
+# **In this chapter you will learn**
+#
+# * how the regulator of Eqs. (9)-(13) is weighted by the paper's rule "just 3 % damping in the
+#   first six modes", and what that rule gives on the model;
+# * how a Kalman filter with a prescribed stability margin ({term}`alpha shift`) is tuned by the
+#   paper's rule "filter three times faster than the regulator", and why its poles then sit near
+#   $-2\alpha$;
+# * what happens when a controller designed on six modes meets the nineteen of the structure:
+#   spillover, and how little inherent damping prevents it;
+# * how to read a paper that leaves settings open: a choice stated with its reason, the
+#   alternatives computed beside it, then the comparison.
 
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
-from ssclib.notebook import glue, mode_numbers_text, side_by_side
 
 import ssclib
-from ssclib import plots
-from ssclib.control.lq import kalman_alpha_shift
+from ssclib import plots, style
 from ssclib.control.performance import UnstableLoopError
 from ssclib.core import TIME_UNIT_CS
 from ssclib.model import paper
 from ssclib.model.lab import lab_damping_ratios
+from ssclib.notebook import below, glue_all, mode_numbers_text, show
 from ssclib.study import Study
+from ssclib.study.lq import paper_beside_model
 
+style.use_book_style()
 study = Study()
+study
 
-pd.set_option("display.precision", 4)
+# %% [markdown]
+# ## The settings of this chapter
+#
+# Every design of the chapter depends on a few settings of the study's scenario
+# ({class}`ssclib.study.Scenario`). Each is tagged: `paper` where the paper states it (with its
+# sentence), `choice` where the paper is silent and this book chose (with the reason):
 
-
-# the Kalman filter settings chosen for this chapter (`study.scenario`)
-glue("alpha_cs", float(study.scenario.kalman_alpha), display=False)
-glue("alpha_s", float(study.scenario.kalman_alpha / TIME_UNIT_CS), display=False)
-glue("two_alpha_s", float(2 * study.scenario.kalman_alpha / TIME_UNIT_CS), display=False)
-glue("kalman_w", float(study.scenario.kalman_w), display=False)
-glue("kalman_v", float(study.scenario.kalman_v), display=False)
-print(f"ssclib {ssclib.__version__}; Kalman alpha {study.scenario.kalman_alpha} per cs, "
-      f"W = {study.scenario.kalman_w:g} I, V = {study.scenario.kalman_v:g} I")
+# %%
+show(study.lq.settings())
 
 # %% [markdown]
 # ## Formulation
@@ -56,26 +71,29 @@ print(f"ssclib {ssclib.__version__}; Kalman alpha {study.scenario.kalman_alpha} 
 # B = \begin{bmatrix} m^{-1}U\\ 0\end{bmatrix} \quad (4).
 # $$
 #
-# The paper's LQ designs use the time unit $10^{-2}$ s ("cs") so that velocities and
+# The paper's LQ designs use the time unit $10^{-2}$ s ({term}`cs`) so that velocities and
 # displacements are of the same size. The conversion is explicit
 # ({meth}`ssclib.core.statespace.Plant.in_time_unit`): with $t' = t/t_u$ the velocities become
 # $t_u\dot q$, so $A' = t_u S A S^{-1}$ and $B' = t_u S B$ with $S = \mathrm{diag}(t_u I, I)$;
 # forces stay in lb and displacements in inches; eigenvalues scale as $\lambda' = t_u \lambda$.
-# The weights $Q = I$, $R = 0.22\,I$ and the performance indices are in cs, every root in this
+# The weights $Q = I$, $R = 0.22\,I$ and the performance indices are in cs; every root in this
 # chapter is converted back to 1/s.
 
-# %%
-# NBVAL_CHECK_OUTPUT
-m0 = study.models(0.0)
-p_s = m0.full.in_time_unit(1.0)  # the same plant with the second as time unit
-root_cs = study.lq.open_loop().roots[0]
-print(f"design time unit: {TIME_UNIT_CS} s")
-print(f"mode 1 open-loop root: {root_cs:.5f} 1/cs = {m0.full.per_second(root_cs):.3f} 1/s")
-print(f"largest |lambda|: {np.abs(np.linalg.eigvals(p_s.A)).max():.1f} 1/s = "
-      f"{np.abs(np.linalg.eigvals(m0.full.A)).max():.2f} 1/cs")
-print(f"cs -> s -> cs round trip exact: {np.allclose(p_s.in_time_unit(TIME_UNIT_CS).A, m0.full.A)}")
-glue("n_plant", int(m0.full.n_states), display=False)
-glue("n_ctrl", int(m0.reduced_plant.n_states), display=False)
+# %% tags=["nbval-check-output"]
+m0 = study.models(0.0)  # the plants, no damping in modes 7-19
+p = m0.full  # full-order plant in cs
+p_s = p.in_time_unit(1.0)  # the same plant with the second as time unit
+root = study.lq.open_loop().roots[0]  # mode 1, 1/cs
+print(f"mode 1 open-loop root: {root:.5f} 1/cs")
+print(f"                     = {p.per_second(root):.3f} 1/s")
+lam_s, lam_cs = (np.abs(np.linalg.eigvals(a)).max() for a in (p_s.A, p.A))
+print(f"largest |lambda|: {lam_s:.1f} 1/s = {lam_cs:.2f} 1/cs")
+back = p_s.in_time_unit(TIME_UNIT_CS).A - p.A
+change = np.abs(back).max() / np.abs(p.A).max()
+print(f"cs -> s -> cs, relative change: {below(change, 1e-12)}")
+
+# %% tags=["remove-input"]
+glue_all({"n_plant": int(m0.full.n_states), "n_ctrl": int(m0.reduced_plant.n_states)})
 
 # %% [markdown]
 # ### Linear quadratic regulator (Eqs. 9-13)
@@ -83,89 +101,150 @@ glue("n_ctrl", int(m0.reduced_plant.n_states), display=False)
 # The regulator $u = -Fx$ minimizes $J = \int_0^\infty (x^TQx + u^TRu)\,dt$ (Eq. 9); the
 # optimum from $x_0$ is $J_{\min} = x_0^T S x_0$ (Eq. 10) with $S$ the solution of the
 # algebraic Riccati equation and $F = R^{-1}B^TS$ (Eq. 13). The paper uses $Q = I$ and
-# $R = 0.22\,I$, "selected to just achieve 3% damping in the first six vibration modes".
-# `study.lq.control_weight_rule` applies that rule to our model: the largest
-# $r$ in $R = rI$ for which the least damped of modes 1-6 has $\zeta = 0.03$.
+# $R = 0.22\,I$, "selected to just achieve 3% damping in the first six vibration modes": a rule,
+# of which 0.22 is the paper's outcome. {meth}`ssclib.study.lq.LQDesigns.control_weight_rule`
+# applies the rule to our model: the largest $r$ in $R = rI$ for which the least damped of
+# modes 1-6 has $\zeta = 0.03$.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 rule = study.lq.control_weight_rule("identity")
 print(f"r by the 3 % rule: {rule.r:.4f} (paper: {study.scenario.lq_r:g})")
 print("damping of modes 1-6 at that r:", np.round(rule.zeta, 4))
-glue("r_rule", float(rule.r), display=False)
-glue("r_rule_pct", float(100 * (1 - rule.r / study.scenario.lq_r)), display=False)
-glue("r_rule_mode", int(np.argmin(rule.zeta) + 1), display=False)
+
+# %% tags=["remove-input"]
+glue_all({"r_rule": rule.r, "r_rule_pct": 100 * (1 - rule.r / study.scenario.lq_r),
+          "r_rule_mode": int(np.argmin(rule.zeta) + 1), "lq_r": study.scenario.lq_r})
 
 # %% [markdown]
-# The rule gives $r$ = {glue:text}`r_rule:.3f` against the paper's 0.22, a control weight
-# {glue:text}`r_rule_pct:.1f` % smaller: our model needs more control effort for the same 3 % in
-# mode {glue:text}`r_rule_mode`, the least damped of modes 1-6 and so the mode the rule is
-# decided by. **Choice
-# made here:** the tables below use the paper's $R = 0.22\,I$, as the paper's tables do, so that
-# they compare like with like; `parameters.csv` reports the rule's $r$ in its `LQR R` row
-# (model column), and the tables carry an extra design `LQR (rule r)` that shows what changes
-# with it.
-
-# %%
-pub4 = paper.table(4, wide=True)
-pflt = pub4["LQG full filter RP"]
-glue("pflt_lo", float(pflt.min()), display=False)
-glue("pflt_hi", float(pflt.max()), display=False)
-glue("pflt_lo_mode", int(pflt.idxmin()), display=False)
-print(f"paper's Table 4 filter real parts: {pflt.min():.2f} (mode {pflt.idxmin()}) to {pflt.max():.2f} 1/s")
-
-# %% [markdown]
-# ### Kalman filter with a prescribed stability margin (Eq. 11)
+# The rule gives $r$ = {glue:text}`r_rule:.3f` against the paper's {glue:text}`lq_r`, a control
+# weight {glue:text}`r_rule_pct:.1f` % smaller: our model needs a little more control effort
+# for the same 3 % in mode {glue:text}`r_rule_mode`, the least damped of modes 1-6 and so the
+# mode the rule is decided by. **Choice made here:** the tables below use the paper's
+# $R = 0.22\,I$, as the paper's tables do, so that they compare like with like; an extra design
+# `LQR (rule r)` shows what changes with the rule's $r$.
+#
+# ### Kalman filter with an alpha shift (Eq. 11), tuned by the three-times rule
 #
 # The observer $\dot{\hat x} = A\hat x + Bu + K(y - C\hat x)$ (Eq. 11) uses the three velocity
-# sensors colocated with the actuators. Its gain is a Kalman filter with an "alpha shift": the
-# filter Riccati equation is solved for $A + \alpha I$, so that every pole of $A - KC$ lies left
-# of $-\alpha$ ({func}`ssclib.control.lq.kalman_alpha_shift`). The paper chose alpha and the noise
-# "to make the real parts of the filter poles about three times larger than the real parts of
-# the regulator poles", found that alpha dominated, and printed filter real parts between
-# {glue:text}`pflt_lo:.2f` and {glue:text}`pflt_hi:.2f` 1/s (Table 4). **Choice made here:**
-# $\alpha$ = {glue:text}`alpha_cs:g` per cs, that is {glue:text}`alpha_s:.0f` 1/s, with process
-# noise $W$ = {glue:text}`kalman_w:g` $I$ on every state and measurement noise
-# $V$ = {glue:text}`kalman_v:g` $I$ (constants `KALMAN_ALPHA`, `KALMAN_W`, `KALMAN_V` of
-# {mod}`ssclib.study`). With so little noise the shifted filter mirrors the lightly damped
-# poles of $A$ about the line $\mathrm{Re}\,s = -\alpha$, which puts the filter
-# poles at about $-2\alpha$ = -{glue:text}`two_alpha_s:.0f` 1/s. The same alpha and noise are used
-# for every filter of the chapter (full model, reduced model with three and with five sensors).
+# sensors colocated with the actuators. Its gain is a Kalman filter with an alpha shift: the
+# filter Riccati equation is solved for $A + \alpha I$ instead of $A$, so that every pole of
+# $A - KC$ lies left of $-\alpha$ ({func}`ssclib.control.lq.kalman_alpha_shift`). The process
+# noise $W$ and the measurement noise $V$ are the other inputs; the paper gives no values.
+#
+# The paper states how it chose them: "The Kalman filter was designed with an alpha shift and
+# noise matrices selected to make the real parts of the filter poles about three times larger
+# than the real parts of the regulator poles. The alpha shift dominated the design, whereas the
+# noise matrices had an insignificant influence." That is a rule, and the book applies it in code
+# ({meth}`ssclib.study.lq.LQDesigns.kalman_alpha`), read on the full-order design of Table 4
+# ($Q = I$, $R = 0.22\,I$, no damping in modes 7-19):
+#
+# $$
+# \max_j \mathrm{Re}\,\lambda_j(A - KC) = 3\,\min_j \mathrm{Re}\,\lambda_j(A - BF),
+# $$
+#
+# the slowest filter pole three times as far left as the fastest regulator pole, so that the
+# estimation error dies out faster than any regulated motion. The filter's poles move with
+# $\alpha$, the regulator's do not, and a one-dimensional root search
+# (`scipy.optimize.brentq`) finds the $\alpha$ that meets the rule. The factor three is the
+# scenario's `kalman_ratio` (tagged `paper`), and `kalman_alpha = None` means "by the rule". The
+# noise is a choice, small and uniform: $W$ = {glue:text}`kalman_w:g` $I$ on every state,
+# $V$ = {glue:text}`kalman_v:g` $I$ (`kalman_w`, `kalman_v`). The same $\alpha$ and noise serve every filter of the chapter (full model, reduced
+# model with three and with five sensors), as in the paper ("the same alpha shift and system and
+# measurement noise matrices").
 
-# %%
-# NBVAL_CHECK_OUTPUT
-flt = study.lq.filter_tracking().roots / TIME_UNIT_CS
-reg = study.lq.regulator_tracking().roots / TIME_UNIT_CS
-ratio = study.lq.filter_regulator_ratio()
-print(f"alpha = {study.scenario.kalman_alpha} per cs = {study.scenario.kalman_alpha / TIME_UNIT_CS:.0f} 1/s")
-print(f"filter real parts: {flt.real.min():.2f} to {flt.real.max():.2f} 1/s")
-print(f"fastest regulator root: {reg.real.min():.2f} 1/s (mode {np.argmin(reg.real) + 1})")
-print(f"slowest filter / fastest regulator real part: {ratio:.2f} (paper: about "
-      f"{paper.value('Kalman filter to regulator real-part ratio')})")
-glue("ratio", float(ratio), display=False)
-glue("flt_lo", float(flt.real.min()), display=False)
-glue("flt_hi", float(flt.real.max()), display=False)
+# %% tags=["nbval-check-output"]
+s = 1 / TIME_UNIT_CS  # 1/cs -> 1/s
+alpha = study.lq.kalman_alpha() * s  # by the three-times rule
+reg = study.lq.regulator_tracking().roots.real * s  # A - BF, per mode
+flt = study.lq.filter_tracking().roots.real * s  # A - KC, per mode
+print(f"alpha shift by the rule: {alpha:.2f} 1/s")
+print(f"fastest regulator root: {reg.min():.2f} 1/s")
+print(f"  (mode {reg.argmin() + 1})")
+print(f"filter real parts: {flt.min():.2f} to {flt.max():.2f} 1/s")
+print(f"-2 alpha: {-2 * alpha:.2f} 1/s")
+print(f"slowest filter / fastest regulator: {flt.max() / reg.min():.3f}")
 
-# %%
-# NBVAL_CHECK_OUTPUT
-p = m0.full
-noise = {}
-for w in (study.scenario.kalman_w / 100, study.scenario.kalman_w, study.scenario.kalman_w * 100):
-    kf = kalman_alpha_shift(p, w * np.eye(p.n_states), study.scenario.kalman_v * np.eye(p.C.shape[0]), study.scenario.kalman_alpha)
-    noise[w] = rp = p.per_second(kf.poles).real
-    print(f"W = {w:.0e} I: filter real parts {rp.min():7.2f} to {rp.max():7.2f} 1/s")
-glue("noise_shift", float(max(abs(rp.max() - noise[study.scenario.kalman_w].max()) for rp in noise.values())), display=False)
-glue("noise_w_hi", float(max(noise)), display=False)
-glue("noise_lo", float(noise[max(noise)].min()), display=False)
+# %% tags=["remove-input"]
+glue_all({"alpha_s": alpha, "alpha_cs": alpha / s, "reg_fast": reg.min(),
+          "reg_fast_mode": int(reg.argmin() + 1), "flt_lo": flt.min(), "flt_hi": flt.max(),
+          "two_alpha": 2 * alpha, "ratio": study.lq.filter_regulator_ratio(),
+          "kalman_ratio": study.scenario.kalman_ratio, "kalman_w": study.scenario.kalman_w,
+          "kalman_v": study.scenario.kalman_v, "reg_fast_abs": -reg.min()})
 
 # %% [markdown]
-# The noise matters little for the margin, as the paper says: scaling the process noise by a
-# factor of 100 up or down moves the slowest filter pole by at most
-# {glue:text}`noise_shift:.2f` 1/s. More process noise pushes some of the faster filter poles
-# further left (down to {glue:text}`noise_lo:.1f` 1/s at $W$ = {glue:text}`noise_w_hi:g` $I$);
-# the paper's filter roots reach {glue:text}`pflt_lo:.2f` 1/s (mode
-# {glue:text}`pflt_lo_mode`), ours only {glue:text}`flt_lo:.1f` 1/s, which suggests its noise
-# was somewhat larger than ours.
+# The rule gives $\alpha$ = {glue:text}`alpha_s:.1f` 1/s ({glue:text}`alpha_cs:.3f` per cs).
+# The fastest regulator root is that of mode {glue:text}`reg_fast_mode`
+# ({glue:text}`reg_fast:.1f` 1/s), and the filter's real parts all lie between
+# {glue:text}`flt_lo:.1f` and {glue:text}`flt_hi:.1f` 1/s, close to $-2\alpha$ =
+# -{glue:text}`two_alpha:.1f` 1/s, for every mode alike. Why $-2\alpha$: the shifted plant
+# $A + \alpha I$ has the structure's lightly damped poles moved to about $+\alpha \pm j\omega_i$,
+# in the right half plane. With little process noise the Kalman filter of a plant does as little
+# as it can: it leaves stable poles where they are and reflects unstable ones about the imaginary
+# axis, to about $-\alpha \pm j\omega_i$. Shifting back by $-\alpha$ puts the filter poles at
+# about $-2\alpha \pm j\omega_i$: the filter mirrors the plant's poles about the line
+# $\mathrm{Re}\,s = -\alpha$. The imaginary parts stay the open-loop frequencies.
+#
+# The paper found that the noise hardly mattered. Scaling the process noise by 100 either way,
+# with $\alpha$ re-solved by the rule each time
+# ({meth}`ssclib.study.lq.LQDesigns.kalman_noise_sweep`):
+
+# %% tags=["nbval-check-output"]
+noise = study.lq.kalman_noise_sweep((1e-2, 1.0, 1e2))
+show(noise, digits={"W (times I)": "g2", "alpha (1/s)": 2,
+                    "slowest filter RP (1/s)": 2,
+                    "fastest filter RP (1/s)": 2,
+                    "filter/regulator ratio": 3})
+
+# %% tags=["remove-input"]
+a_noise = noise["alpha (1/s)"]
+glue_all({"noise_alpha_pct": 100 * (a_noise.max() / a_noise.min() - 1),
+          "noise_w_hi": noise["W (times I)"].max(), "noise_fast": noise["fastest filter RP (1/s)"].min()})
+
+# %% [markdown]
+# Over four decades of $W$ the rule's $\alpha$ changes by {glue:text}`noise_alpha_pct:.1f` %:
+# the alpha shift dominates, as the paper says. More process noise pushes some filter poles
+# further left (to {glue:text}`noise_fast:.1f` 1/s at $W$ = {glue:text}`noise_w_hi:g` $I$),
+# but not the slowest, which the rule holds at three times the regulator's.
+#
+# #### Held-out validation: the filter column of Table 4
+#
+# The paper prints the full-order filter's roots (Table 4, "LQG full design, Filter"). They did
+# not set $\alpha$ here, the three-times rule did; so they are a test of the rule and of the
+# reconstructed structure. {numref}`fig-ch2-filter` puts them beside the model's.
+
+# %% mystnb={"figure": {"caption": "Real parts of the full-order Kalman filter's roots per mode: the model's (plus signs), with the alpha shift set by the three-times rule, and the paper's Table 4 (crosses). Every filter pole lies left of the dotted line at -alpha; with little process noise the filter mirrors the lightly damped plant poles about it, which puts them near the dashed line at -2 alpha.", "name": "fig-ch2-filter"}} tags=["hide-input"]
+pub4 = paper.table(4, wide=True)
+fig, ax = plt.subplots(figsize=style.figsize(3.2))
+pflt = pub4["LQG full filter RP"]
+plots.plot_filter_real_parts(flt, pflt, alpha, ax=ax)
+plt.show()
+
+# %% tags=["nbval-check-output"]
+preg = pub4["LQG full regulator RP"]
+print(f"paper: filter real parts {pflt.min():.2f} to {pflt.max():.2f}")
+print(f"paper: slowest filter / fastest regulator: {pflt.max():.2f} / "
+      f"{preg.min():.2f} = {pflt.max() / preg.min():.2f}")
+agree = study.lq.table4_agreement()  # model against paper, per column
+show(agree[agree.column == "LQG full filter RP"], digits=1)
+
+# %% tags=["remove-input"]
+f_agree = agree[agree.column == "LQG full filter RP"].set_index("modes")
+glue_all({"pflt_lo": pflt.min(), "pflt_hi": pflt.max(), "pflt_lo_mode": int(pflt.idxmin()),
+          "paper_ratio": pflt.max() / preg.min(), "paper_alpha": -pflt.max() / 2,
+          "flt_err6": f_agree["largest |error| (%)"].iloc[0],
+          "flt_err19": f_agree["largest |error| (%)"].iloc[1]})
+
+# %% [markdown]
+# The model's filter roots lie at about -{glue:text}`two_alpha:.0f` 1/s, the paper's between
+# {glue:text}`pflt_hi:.1f` and {glue:text}`pflt_lo:.1f` 1/s (mode
+# {glue:text}`pflt_lo_mode`): they agree within {glue:text}`flt_err6:.1f` % in modes 1-6 and
+# {glue:text}`flt_err19:.1f` % in modes 7-19. The model's are further left because the rule is
+# applied exactly: the filter sits near $-2\alpha$, and $\alpha$ is chosen so that the slowest
+# filter pole is exactly {glue:text}`kalman_ratio:g` times the fastest regulator pole. The
+# paper's own filter is "about three times" faster: from its Table 4 the slowest filter real
+# part over the fastest regulator one is {glue:text}`paper_ratio:.2f`, as an alpha shift near
+# {glue:text}`paper_alpha:.0f` 1/s would give. The rule as stated reproduces the paper's filter
+# to within that "about".
 #
 # ### LQG on the full model (Eqs. 14-19)
 #
@@ -203,188 +282,169 @@ glue("noise_lo", float(noise[max(noise)].min()), display=False)
 # ### Which root belongs to which mode
 #
 # A closed loop has {glue:text}`n_plant` plant roots plus {glue:text}`n_ctrl` controller roots
-# (or {glue:text}`n_plant` filter roots), and the
-# tables speak of "the root of mode $j$". Sorting by frequency fails where roots move and
-# cross. {func}`ssclib.core.tracking.track_modes` assigns roots by eigenvector content instead: for each
-# closed-loop eigenvector it takes the plant part $(\dot q, q)$, projects it on the open-loop
-# mass-normalized modes ($\eta = \Phi^T m q$), measures the share of each mode in its
+# (or {glue:text}`n_plant` filter roots), and the tables speak of "the root of mode $j$".
+# Sorting by frequency fails where roots move and cross.
+# {func}`ssclib.core.tracking.track_modes` assigns roots by eigenvector content instead: for
+# each closed-loop eigenvector it takes the plant part $(\dot q, q)$, projects it on the
+# open-loop mass-normalized modes ($\eta = \Phi^T m q$), measures the share of each mode in its
 # kinetic-plus-strain energy, weights that share by the fraction of the eigenvector that lies in
 # the plant (so that controller roots, which hardly move the structure, score low), and solves
 # the assignment problem so that every mode gets exactly one root. The smallest modal content of
 # an assigned root tells how clear the association is:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 for d in ssclib.study.LQ_DESIGNS:
     loop = study.lq.loop(d)
-    print(f"{d:13s} states {loop.A_cl.shape[0]:3d}, smallest modal content of an assigned root "
-          f"{loop.tracking.min_content:.2f}")
+    n, content = loop.A_cl.shape[0], loop.tracking.min_content
+    print(f"{d:13s} {n:3d} states, smallest modal content {content:.2f}")
 
 # %% [markdown]
 # ## Closed-loop damping: Table 2
 #
-# Damping ratios of modes 1-6 (the paper's model, with no damping in modes 7-19):
+# Damping ratios of modes 1-6 (dimensionless; the paper's model, with no damping in modes
+# 7-19), the paper's beside the model's; the last column is the LQR with the rule's $r$ instead
+# of 0.22:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 t2 = study.lq.table2()
-side_by_side(t2[t2.design != "LQR (rule r)"], "design")
+show(paper_beside_model(t2, "design"), digits=4, index="mode")
 
-# %%
-# NBVAL_CHECK_OUTPUT
-e2 = t2.dropna(subset=["paper"]).assign(err=lambda x: x["error %"].abs()).groupby("design", sort=False)["err"]
-print(e2.agg(["max", "median"]).round(2).rename(columns={"max": "largest |error| %", "median": "median |error| %"}))
-glue("t2_lqr_max", float(t2.loc[t2.design == "LQR", "error %"].abs().max()), display=False)
-glue("t2_lqg_max", float(t2.loc[t2.design.isin(["LQG", "LQG 5-sensor"]), "error %"].abs().max()), display=False)
-pub2 = t2.dropna(subset=["paper"])
-print(f"model below paper in {(pub2.model < pub2.paper).sum()} of {len(pub2)} entries; "
-      f"largest |error| in mode {pub2.loc[pub2['error %'].abs().idxmax(), 'mode']}")
-glue("t2_worst_mode", int(pub2.loc[pub2["error %"].abs().idxmax(), "mode"]), display=False)
-glue("t2_err_lo", float(pub2["error %"].abs().min()), display=False)
-glue("t2_err_hi", float(pub2["error %"].abs().max()), display=False)
+# %% tags=["nbval-check-output"]
+pub2 = t2.dropna(subset=["paper"])  # the designs the paper has
+e = pub2.assign(e=pub2["error %"].abs())
+err2 = e.groupby("design", sort=False)["e"].agg(["max", "median"])
+err2 = err2.reset_index()
+show(err2, {"design": "design", "max": "largest |error| (%)",
+            "median": "median |error| (%)"}, digits=2)
 
-# damping lost by the reduced LQG against the LQR, and changed by the five-sensor filter (%)
+# %% tags=["remove-input"]
 z2 = t2.pivot(index="mode", columns="design", values="model")
 z2p = t2.pivot(index="mode", columns="design", values="paper")
 loss, loss_p = 100 * (1 - z2["LQG"] / z2["LQR"]), 100 * (1 - z2p["LQG"] / z2p["LQR"])
-five, five_p = 100 * (z2["LQG 5-sensor"] / z2["LQG"] - 1).abs(), 100 * (z2p["LQG 5-sensor"] / z2p["LQG"] - 1).abs()
+five = 100 * (z2["LQG 5-sensor"] / z2["LQG"] - 1).abs()
+five_p = 100 * (z2p["LQG 5-sensor"] / z2p["LQG"] - 1).abs()
 up = 100 * (z2["LQR (rule r)"] / z2["LQR"] - 1)
-print(f"LQG loss against LQR: largest in mode {loss.idxmax()}: {loss.max():.1f} % (paper {loss_p[loss.idxmax()]:.1f} %, "
-      f"largest in mode {loss_p.idxmax()})")
-print(f"5-sensor against 3-sensor LQG: at most {five.max():.2f} % (paper {five_p.max():.2f} %)")
-print(f"rule r against 0.22: LQR damping up by {up.min():.1f} to {up.max():.1f} %")
-glue("loss_mode", int(loss.idxmax()), display=False)
-glue("loss_model", float(loss.max()), display=False)
-glue("loss_paper", float(loss_p[loss.idxmax()]), display=False)
-glue("five_model", float(five.max()), display=False)
-glue("five_paper", float(five_p.max()), display=False)
-glue("up_lo", float(up.min()), display=False)
-glue("up_hi", float(up.max()), display=False)
+e2 = err2.set_index("design")["max"]
+glue_all({
+    "t2_lqr_max": e2["LQR"], "t2_lqg_max": e2[["LQG", "LQG 5-sensor"]].max(),
+    "t2_n_below": int((pub2.model < pub2.paper).sum()), "t2_n": len(pub2),
+    "t2_worst_mode": int(pub2.loc[pub2["error %"].abs().idxmax(), "mode"]),
+    "t2_err_lo": pub2["error %"].abs().min(), "t2_err_hi": pub2["error %"].abs().max(),
+    "loss_mode": int(loss.idxmax()), "loss_model": loss.max(), "loss_paper": loss_p[loss.idxmax()],
+    "loss_paper_mode": int(loss_p.idxmax()), "five_model": five.max(), "five_paper": five_p.max(),
+    "up_lo": up.min(), "up_hi": up.max(),
+    "n_closer": int(((z2["LQR (rule r)"] - z2p["LQR"]).abs() < (z2["LQR"] - z2p["LQR"]).abs()).sum())})
 
 # %% [markdown]
 # The LQR damping agrees within {glue:text}`t2_lqr_max:.1f` %, both reduced LQG designs within
-# {glue:text}`t2_lqg_max:.1f` %. Every model value is *below* the paper's (by
-# {glue:text}`t2_err_lo:.1f` % to {glue:text}`t2_err_hi:.1f` %, most in mode
-# {glue:text}`t2_worst_mode`): with the same $R$ our structure takes less damping from the same
-# control weight (which is also why the 3 % rule gives a smaller $r$). The paper's observations
-# hold in the model: the reduced-model LQG loses damping against the LQR, most in mode
-# {glue:text}`loss_mode` ({glue:text}`loss_model:.1f` % in the model,
-# {glue:text}`loss_paper:.1f` % in the paper, which says "up to 20% (mode 2)"), and the
-# five-sensor filter changes the damping of modes 1-6 by at most {glue:text}`five_model:.1f` %
-# (paper {glue:text}`five_paper:.1f` %), so that the loss is due to the model reduction rather
-# than the estimator.
+# {glue:text}`t2_lqg_max:.1f` %. The model is *below* the paper in {glue:text}`t2_n_below` of
+# the {glue:text}`t2_n` entries (by {glue:text}`t2_err_lo:.1f` % to {glue:text}`t2_err_hi:.1f` %,
+# most in mode {glue:text}`t2_worst_mode`): with the same $R$ our structure takes a little less
+# damping from the same control weight, which is also why the 3 % rule gives a smaller $r$. The
+# paper's observations hold in the model: the reduced-model LQG loses damping against the LQR,
+# most in mode {glue:text}`loss_mode` ({glue:text}`loss_model:.1f` % in the model,
+# {glue:text}`loss_paper:.1f` % in the paper, whose largest loss is in mode
+# {glue:text}`loss_paper_mode`; it says "up to 20% (mode 2)"), and the five-sensor filter
+# changes the damping of modes 1-6 by at most {glue:text}`five_model:.1f` % (paper
+# {glue:text}`five_paper:.1f` %), so that the loss is due to the model reduction rather than the
+# estimator. With the rule's $r$ instead of 0.22 the LQR damping of modes 1-6 rises by
+# {glue:text}`up_lo:.1f` % to {glue:text}`up_hi:.1f` %, closer to the paper's in
+# {glue:text}`n_closer` of the six modes.
 #
-# With the rule's $r$ instead of 0.22 the LQR damping of every mode moves up, by
-# {glue:text}`up_lo:.1f` % to {glue:text}`up_hi:.1f` %:
-
-# %%
-# NBVAL_CHECK_OUTPUT
-cmp = z2[["LQR", "LQR (rule r)"]].assign(**{"paper LQR": z2p["LQR"]})
-cmp.round(4)
-
-# %% [markdown]
 # ## Roots and spillover: Table 4
 #
-# Open-loop roots, the full-order regulator ($A - BF$) and filter ($A - KC$) roots, and the
-# roots of the reduced-model LQG on the full structure with three and five sensors (all in 1/s,
-# paper's zero damping in modes 7-19):
+# Real parts ({term}`RP`) of the closed-loop roots (1/s, paper's zero damping in modes 7-19): the full-order
+# regulator $A - BF$, and the reduced-model LQG on the full structure with three and five
+# sensors ($A_E$). The open-loop roots are in chapter 1, the filter's above.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 t4 = study.lq.table4()
-with pd.option_context("display.float_format", "{:.4g}".format):
-    display(t4.pivot(index="mode", columns="column", values="model")[list(dict.fromkeys(t4.column))].round(4) + 0.0)
+cols = ["LQG full regulator RP", "LQG RP", "LQG 5-sensor RP"]
+t4_wide = paper_beside_model(t4, "column", "1/s", labels=cols)
+show(t4_wide, digits="g3", index="mode")
 
 # %% [markdown]
-# The paper's values beside ours, column by column (model minus paper):
+# How closely each column agrees, modelled and unmodelled modes apart
+# ({meth}`ssclib.study.lq.LQDesigns.table4_agreement`):
 
-# %%
-# NBVAL_CHECK_OUTPUT
-with pd.option_context("display.float_format", "{:.4g}".format):
-    display(side_by_side(t4[t4.column.isin(["LQG full regulator RP", "LQG RP", "LQG 5-sensor RP"])], "column", 4))
+# %% tags=["nbval-check-output"]
+show(agree, digits=1)
 
+# %% [markdown]
+# and which modes are unstable ({meth}`ssclib.study.lq.LQDesigns.spillover_summary`; the
+# paper's from the signs of its Table 4 columns):
 
-# %%
-# NBVAL_CHECK_OUTPUT
-def errs(column, modes):
-    rows = t4[(t4.column == column) & t4["mode"].isin(modes)]
-    e = rows["error %"].abs()
-    return e.max(), e.median()
+# %% tags=["nbval-check-output"]
+show(study.lq.spillover_summary(), digits=3)
 
-for column in ("LQG full regulator RP", "LQG full filter RP", "LQG RP", "LQG 5-sensor RP"):
-    (a, b), (c, d_) = errs(column, range(1, 7)), errs(column, range(7, 20))
-    print(f"{column:22s} modes 1-6: max {a:5.1f} %, median {b:4.1f} %;  modes 7-19: max {c:7.1f} %, median {d_:5.1f} %")
-glue("t4_reg6", float(errs("LQG full regulator RP", range(1, 7))[0]), display=False)
-glue("t4_reg19", float(errs("LQG full regulator RP", range(7, 20))[0]), display=False)
-glue("t4_reg19med", float(errs("LQG full regulator RP", range(7, 20))[1]), display=False)
-glue("t4_flt", float(errs("LQG full filter RP", range(1, 20))[0]), display=False)
-reg_hi = t4[(t4.column == "LQG full regulator RP") & (t4["mode"] > 6)]["model"]
-glue("reg_hi_lo", float(reg_hi.min()), display=False)
-glue("reg_hi_hi", float(reg_hi.max()), display=False)
-
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["remove-input"]
 clear = 0.05  # 1/s: a real part above this counts as "clearly" unstable in the text below
-lqg_cols = {"LQG": "LQG RP", "LQG 5-sensor": "LQG 5-sensor RP"}
 rp = {}  # real parts of the reduced LQG roots per mode, 1/s: (design, 'model' or 'paper')
-for d, col in lqg_cols.items():
-    loop = study.lq.loop(d)
-    rp[d, "model"], rp[d, "paper"] = pd.Series(loop.roots.real, index=pub4.index), pub4[col]
-    published = tuple(int(k) for k in pub4.index[pub4[col] > 0])
-    print(f"{d:13s} unstable modes: model {loop.unstable_modes}, paper {published}; "
-          f"largest real part {loop.max_real_part:.3f} 1/s (paper {pub4[col].max():.3f})")
-print("paper text: modes", paper.value("LQG spillover modes"))
+for d, col in {"LQG": "LQG RP", "LQG 5-sensor": "LQG 5-sensor RP"}.items():
+    rp[d, "model"] = pd.Series(study.lq.loop(d).roots.real, index=pub4.index)
+    rp[d, "paper"] = pub4[col]
 clearly = sorted(set.intersection(*(set(r.index[r > clear]) for r in rp.values())))
-others = max(r.drop(clearly).max() for r in rp.values())
-small = max(r.loc[11:].abs().max() for r in rp.values())
-print(f"real part > {clear} 1/s in model and paper, both designs: modes {clearly}; "
-      f"largest other real part {others:.3f} 1/s; largest |real part| of modes 11-19 {small:.3f} 1/s")
-glue("clear", clear, display=False)
-glue("clearly", mode_numbers_text(clearly), display=False)
-glue("others", float(others), display=False)
-glue("others3", float(rp["LQG", "model"].drop(clearly).max()), display=False)
-glue("small", float(small), display=False)
-glue("unstable", mode_numbers_text(study.lq.loop("LQG").unstable_modes), display=False)
-glue("unstable_paper", mode_numbers_text(paper.value("LQG spillover modes")), display=False)
+reg_rp = pd.Series(reg, index=pub4.index)
+near_reg = 100 * (rp["LQG", "model"].loc[:6] / reg_rp.loc[:6] - 1).abs().max()
+near_reg_p = 100 * (pub4["LQG RP"].loc[:6] / preg.loc[:6] - 1).abs().max()
+red_poles = study.lq.regulator("reduced").poles  # 1/cs, six pole pairs
+red_poles = red_poles[red_poles.imag > 0]
+red_poles = red_poles[np.argsort(red_poles.imag)]  # by frequency, mode 1 first
+near_red = 100 * np.abs(rp["LQG", "model"].loc[:6].to_numpy() / (red_poles.real * s) - 1).max()
+e4 = agree.set_index(["column", "modes"])
+glue_all({
+    "t4_reg6": e4.loc[("LQG full regulator RP", "1-6"), "largest |error| (%)"],
+    "t4_reg19": e4.loc[("LQG full regulator RP", "7-19"), "largest |error| (%)"],
+    "t4_reg19med": e4.loc[("LQG full regulator RP", "7-19"), "median |error| (%)"],
+    "reg_hi_lo": reg_rp.loc[7:].min(), "reg_hi_hi": reg_rp.loc[7:].max(), "near_reg": near_reg,
+    "near_reg_p": near_reg_p, "near_red": near_red,
+    "clear": clear, "clearly": mode_numbers_text(clearly),
+    "others": max(r.drop(clearly).max() for r in rp.values()),
+    "small": max(r.loc[11:].abs().max() for r in rp.values()),
+    "unstable": mode_numbers_text(study.lq.loop("LQG").unstable_modes),
+    "n_unstable": len(study.lq.loop("LQG").unstable_modes),
+    "unstable5": mode_numbers_text(study.lq.loop("LQG 5-sensor").unstable_modes),
+    "unstable_paper": mode_numbers_text(paper.value("LQG spillover modes")),
+    "in_both": mode_numbers_text(sorted(set(study.lq.loop("LQG").unstable_modes)
+                                        & set(paper.value("LQG spillover modes"))))})
 
 # %% [markdown]
 # The regulator roots of modes 1-6 agree within {glue:text}`t4_reg6:.1f` %; those of the
 # unmodelled modes 7-19 with a median error of {glue:text}`t4_reg19med:.0f` % and at most
 # {glue:text}`t4_reg19:.0f` %. A regulator root of a high mode is set by its mass-normalized
 # shape at the three actuators, which the reconstruction fitted only through frequencies: the
-# reconstruction is close to the paper's structure, not identical to it. The filter roots agree
-# within {glue:text}`t4_flt:.0f` % (the paper's noise matrices were not exactly ours, see above).
+# reconstruction is close to the paper's structure, not identical to it.
 #
-# The reduced-model LQG shows what the paper reports. In modes 1-6 it is close to the
-# full-order regulator (the controller's model is exact there). In modes 7-19 the real parts
-# collapse from the regulator's {glue:text}`reg_hi_hi:.2f` to {glue:text}`reg_hi_lo:.2f` 1/s,
-# most of them to within a few thousandths of a 1/s of the axis, and some cross into the right
-# half plane. Whether a
-# given mode lands just left or just right of the axis depends on real parts of at most
-# {glue:text}`small:.3f` 1/s in magnitude (modes 11-19, model and paper), which a small change
-# in the high modes' shapes at the sensors can flip. Only modes {glue:text}`clearly` have a real
-# part above {glue:text}`clear:g` 1/s in both models and with both sensor sets; no other root of
-# the reduced LQG, in either model, exceeds {glue:text}`others:.3f` 1/s.
+# The reduced-model LQG shows what the paper reports. In modes 1-6 its real parts stay within
+# {glue:text}`near_reg:.0f` % of the full-order regulator's (paper: {glue:text}`near_reg_p:.0f` %),
+# and within {glue:text}`near_red:.1f` % of those of the regulator designed on the reduced model
+# itself: the change in modes 1-6 is the reduced design's own (its $Q = I$ weights the twelve
+# states of the six-mode model, not the 38 of the structure), not an effect of the estimator or
+# of the unmodelled modes. In modes 7-19 the real parts collapse from the regulator's
+# {glue:text}`reg_hi_lo:.2f` to {glue:text}`reg_hi_hi:.2f` 1/s towards the axis, and some cross
+# it. With three sensors the model has {glue:text}`n_unstable` unstable modes,
+# {glue:text}`unstable`; the paper names {glue:text}`unstable_paper`; both have
+# {glue:text}`in_both`. With five sensors the model's unstable modes are {glue:text}`unstable5`.
+# Whether a given mode lands just left or just right of the axis depends on real parts of at
+# most {glue:text}`small:.3f` 1/s in magnitude (modes 11-19, model and paper, both sensor sets),
+# which a small change in the high modes' shapes at the sensors can flip. Only modes
+# {glue:text}`clearly` have a real part above {glue:text}`clear:g` 1/s in both models and with
+# both sensor sets; no other root of the reduced LQG, in either model, exceeds
+# {glue:text}`others:.3f` 1/s. The robust finding is the paper's: modes {glue:text}`clearly`
+# clearly unstable, and the rest of the unmodelled modes with almost no margin.
+#
+# {numref}`fig-ch2-splane` shows the spillover in the $s$ plane. The real axis is logarithmic on
+# both sides of a narrow linear band around zero, so that roots a thousandth of a 1/s from the
+# axis are visible.
 
-# %% [markdown]
-# The figure shows the spillover: open-loop roots (on the axis, undamped above mode 6), the
-# full-state LQR roots, and the reduced LQG roots on the full structure. The real axis is
-# logarithmic on both sides of a narrow linear band around zero (its width is given in the axis
-# label), so that roots a thousandth of a 1/s from the axis are visible; the shaded half plane
-# is unstable.
-
-# %%
+# %% mystnb={"figure": {"caption": "Roots of the 19 structural modes with the paper's zero damping in modes 7-19: open loop, full-state LQR, and the reduced-model LQG on the full structure with three and five sensors. The real axis is symmetric-logarithmic (linear within 0.01 1/s of zero); the shaded right half plane is unstable. The modelled modes 1-6 lie below the dotted line: the LQR and both LQG designs move them well left. Above it, the LQR keeps the unmodelled modes well left of the axis, while the reduced LQG pulls them to the axis and some across.", "name": "fig-ch2-splane"}} tags=["hide-input"]
 ol = study.lq.open_loop().roots / TIME_UNIT_CS
-fig, ax = plt.subplots(figsize=(8, 5.5))
-plots.plot_s_plane_spillover({
-    "open loop": (ol, {"marker": "x", "color": "0.4"}),
-    "LQR (full state)": (study.lq.loop("LQR").roots, {"marker": "o", "mfc": "none", "color": "tab:blue"}),
-    "reduced LQG, 3 sensors": (study.lq.loop("LQG").roots, {"marker": "s", "color": "tab:red", "ms": 5}),
-    "reduced LQG, 5 sensors": (study.lq.loop("LQG 5-sensor").roots, {"marker": "^", "color": "tab:orange", "ms": 5}),
-}, ax=ax, linthresh=1e-2, title="Roots of the 19 structural modes (paper's zero damping in modes 7-19)")
-ax.axhline(0.5 * (ol.imag[5] + ol.imag[6]), color="0.6", ls=":", lw=1)
-ax.annotate("modelled modes 1-6 below, unmodelled 7-19 above", (-10, 0.5 * (ol.imag[5] + ol.imag[6])),
-            xytext=(0, 4), textcoords="offset points", fontsize=8, color="0.4")
+roots = {"open loop": ol}
+for d in ("LQR", "LQG", "LQG 5-sensor"):
+    roots[d] = study.lq.loop(d).roots
+fig, ax = plt.subplots(figsize=style.figsize(4.8))
+plots.plot_s_plane_spillover(roots, ax=ax)
+ax.axhline(np.sqrt(ol.imag[5] * ol.imag[6]), color="0.5", ls=":", lw=1)
 plt.show()
 
 # %% [markdown]
@@ -394,53 +454,55 @@ plt.show()
 # structure has damping in modes 7-19, the model had none. How much is enough? The controller
 # stays the one designed on the reduced model: its model contains modes 1-6 with their measured
 # damping only, so no damping of the higher modes changes $F_R$ or $K_R$. Only the plant
-# changes. `study.lq.stabilizing_higher_mode_damping` bisects on a uniform damping
-# ratio of modes 7-19 for the largest real part of all eigenvalues of $A_E$:
+# changes. {meth}`ssclib.study.lq.LQDesigns.stabilizing_higher_mode_damping` finds, by a root
+# search, the uniform damping ratio of modes 7-19 at which the largest real part of all
+# eigenvalues of $A_E$ crosses zero:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 z3 = study.lq.stabilizing_higher_mode_damping("LQG")
 z5 = study.lq.stabilizing_higher_mode_damping("LQG 5-sensor")
-print(f"smallest higher-mode damping that stabilizes the 3-sensor LQG: {z3:.5f}")
-print(f"                                   and the 5-sensor LQG: {z5:.5f}")
-print(f"the paper's Table 3 value: {study.scenario.higher_mode_damping_table3}")
-glue("z3", float(z3), display=False)
-glue("z5", float(z5), display=False)
-zeta_meas = lab_damping_ratios()[:study.scenario.n_modelled]
-print(f"measured damping of modes 1-6: {zeta_meas.min():.4f} (mode {zeta_meas.argmin() + 1}) to {zeta_meas.max():.4f}")
-glue("zmeas_lo", float(zeta_meas.min()), display=False)
-glue("zmeas_lo_mode", int(zeta_meas.argmin() + 1), display=False)
-glue("zmeas_hi", float(zeta_meas.max()), display=False)
-glue("n_above", int((zeta_meas > z3).sum()), display=False)
-# the most unstable mode of the 3-sensor LQG, and what the paper's 0.001 does to it
 z_t3 = study.scenario.higher_mode_damping_table3
+print("smallest damping of modes 7-19 that stabilizes")
+print(f"  the 3-sensor LQG: {z3:.5f}")
+print(f"  the 5-sensor LQG: {z5:.5f}")
+print(f"the paper's Table 3 value: {z_t3:g}")
+
+# %% mystnb={"figure": {"caption": "Largest real part of all roots of the reduced-model LQG loop against the damping ratio given to modes 7-19 of the structure (the controller unchanged). Open circles: the smallest damping that stabilizes each loop; dotted line: the paper's 0.001 of Table 3, which leaves the three-sensor loop unstable in the model.", "name": "fig-ch2-damping"}} tags=["hide-input"]
+sweep_z = study.lq.higher_mode_damping_sweep()
+fig, ax = plt.subplots(figsize=style.figsize(3.4))
+plots.plot_damping_sweep(sweep_z, {"LQG": z3, "LQG 5-sensor": z5},
+                         paper_damping=z_t3, ax=ax)
+plt.show()
+
+# %% tags=["remove-input"]
+zeta_meas = lab_damping_ratios()[:study.scenario.n_modelled]
 k = int(rp["LQG", "model"].idxmax())
 omega_k = m0.modes.omega[k - 1]
-rp_k = study.lq.loop("LQG", z_t3).roots.real[k - 1]
-print(f"mode {k}: real part {rp['LQG', 'model'][k]:.3f} 1/s (paper {pub4.loc[k, 'LQG RP']:.2f}); "
-      f"omega = {omega_k:.1f} rad/s; with zeta = {z_t3:g}: {rp_k:.3f} 1/s")
-glue("k_worst", k, display=False)
-glue("rp_k", float(rp["LQG", "model"][k]), display=False)
-glue("rp_k_paper", float(pub4.loc[k, "LQG RP"]), display=False)
-glue("omega_k", float(omega_k), display=False)
-glue("shift_k", float(z_t3 * omega_k), display=False)
-glue("rp_k_t3", float(rp_k), display=False)
+glue_all({"z3": z3, "z5": z5, "z_t3": z_t3, "zmeas_lo": zeta_meas.min(),
+          "zmeas_lo_mode": int(zeta_meas.argmin() + 1), "zmeas_hi": zeta_meas.max(),
+          "n_above": int((zeta_meas > z3).sum()), "k_worst": k, "rp_k": rp["LQG", "model"][k],
+          "rp_k_paper": pub4.loc[k, "LQG RP"], "omega_k": omega_k, "shift_k": z_t3 * omega_k,
+          "rp_k_t3": study.lq.loop("LQG", z_t3).roots.real[k - 1], "z_pred": rp["LQG", "model"][k] / omega_k,
+          "sweep_modes": mode_numbers_text(sorted(set(sweep_z["least stable mode"])))})
 
 # %% [markdown]
-# A damping ratio of {glue:text}`z3:.5f` in every unmodelled mode stabilizes the three-sensor
-# loop, {glue:text}`z5:.5f` the five-sensor loop. Both are small: the measured damping of modes
-# 1-6 of the same structure lies between {glue:text}`zmeas_lo:.4f` (mode
-# {glue:text}`zmeas_lo_mode`) and {glue:text}`zmeas_hi:.4f`, and the paper calls its 0.001 "a
-# low estimate of the actual levels of open-loop damping present in the test structure".
-# {glue:text}`n_above` of the six measured modes are damped more than the three-sensor loop
-# needs: higher modes damped like the lower ones suffice, which is consistent with the
-# laboratory observation.
-# In our model the paper's 0.001 is, however, not quite enough for the three-sensor loop: its
-# mode {glue:text}`k_worst` is more unstable than the paper's (+{glue:text}`rp_k:.2f` against
-# +{glue:text}`rp_k_paper:.2f` 1/s at zero damping), and a damping ratio $\zeta$ moves a root
-# of frequency $\omega$ left by about $\zeta\omega$, here 0.001 $\times$
-# {glue:text}`omega_k:.0f` rad/s = {glue:text}`shift_k:.2f` 1/s: the loop keeps a root at
-# +{glue:text}`rp_k_t3:.3f` 1/s.
+# A damping ratio of {glue:text}`z3:.4f` in every unmodelled mode stabilizes the three-sensor
+# loop, {glue:text}`z5:.5f` the five-sensor loop ({numref}`fig-ch2-damping`). Both are small:
+# the measured damping of modes 1-6 of the same structure lies between
+# {glue:text}`zmeas_lo:.4f` (mode {glue:text}`zmeas_lo_mode`) and {glue:text}`zmeas_hi:.4f`,
+# and the paper calls its 0.001 "a low estimate of the actual levels of open-loop damping
+# present in the test structure". {glue:text}`n_above` of the six measured modes are damped more
+# than the three-sensor loop needs: higher modes damped like the lower ones suffice, which is
+# consistent with the laboratory observation.
+#
+# **The paper's 0.001 is not enough for the model's three-sensor loop.** Throughout the sweep
+# the least stable root is that of mode {glue:text}`sweep_modes`, and it is more unstable in the
+# model than in the paper (+{glue:text}`rp_k:.2f` against +{glue:text}`rp_k_paper:.2f` 1/s at
+# zero damping). A damping ratio $\zeta$ moves a root of frequency $\omega$ left by about
+# $\zeta\omega$, here {glue:text}`z_t3:g` $\times$ {glue:text}`omega_k:.0f` rad/s =
+# {glue:text}`shift_k:.2f` 1/s, which leaves the root at +{glue:text}`rp_k_t3:.3f` 1/s. The
+# same estimate predicts the threshold: {glue:text}`rp_k:.3f` / {glue:text}`omega_k:.1f` =
+# {glue:text}`z_pred:.4f`. The consequence follows in Table 3.
 #
 # ## Performance indices: Table 3
 #
@@ -448,312 +510,517 @@ glue("rp_k_t3", float(rp_k), display=False)
 # ($x_0^T = [0, \phi_i^T]$), with $Q = I$, $R = 0.22\,I$ in cs: Eq. (10) for the LQR, Eqs.
 # (22)-(24) for the reduced LQG. The index of an unstable loop is infinite;
 # {func}`ssclib.control.performance.quadratic_index` checks stability first and raises
-# {class}`ssclib.control.performance.UnstableLoopError` instead of returning the meaningless number a
-# Lyapunov solver produces. With the paper's zero damping in modes 7-19:
+# {class}`ssclib.control.performance.UnstableLoopError` instead of returning the meaningless
+# number a Lyapunov solver produces. With the paper's zero damping in modes 7-19, and with the
+# paper's 0.001 of Table 3:
 
-# %%
-# NBVAL_CHECK_OUTPUT
-try:
-    study.lq.index("LQG", 0.0)
-except UnstableLoopError as exc:
-    print(str(exc)[:160] + " ...")
+# %% tags=["nbval-check-output"]
+for z in (0.0, z_t3):
+    try:
+        study.lq.index("LQG", z)
+    except UnstableLoopError:
+        modes = study.lq.loop("LQG", z).unstable_modes
+        print(f"damping {z:g} in modes 7-19: unstable, modes {modes}")
 z_lqg3 = study.lq.table3_lqg_damping()
-J5s = [study.lq.index("LQG 5-sensor", z) for z in (z_t3, z_lqg3)]
-print(f"Table 3 extra LQG: higher-mode damping {z_lqg3:g}; the 5-sensor LQG indices change by "
-      f"{100 * np.abs(J5s[1] / J5s[0] - 1).max():.3f} % between {z_t3:g} and {z_lqg3:g}")
-glue("z_lqg3", float(z_lqg3), display=False)
-glue("j_change", float(100 * np.abs(J5s[1] / J5s[0] - 1).max()), display=False)
+print(f"smallest multiple of {z_t3:g} that stabilizes it: {z_lqg3:g}")
 
 # %% [markdown]
-# The paper therefore added $\zeta = 0.001$ to modes 7-19 for Table 3, and so does the model
-# column here. Since that is not enough for our three-sensor LQG (see above), its `model`
-# entries are empty, and an extra design `LQG (higher modes ...)` with damping
-# {glue:text}`z_lqg3:g` in modes 7-19 (the smallest multiple of the paper's 0.001 that
-# stabilizes our loop,
-# {meth}`ssclib.study.lq.LQDesigns.table3_lqg_damping`) takes its place; it is not the paper's variant, so
-# its `paper` column is blank. Once a loop is stable, the indices hardly depend on the
-# higher-mode damping (mode-shape initial conditions barely excite modes 7-19): those of the
-# five-sensor LQG change by {glue:text}`j_change:.1g` % between the two dampings.
+# The paper added $\zeta$ = 0.001 to modes 7-19 for Table 3 because its LQG loop was unstable
+# without it. **In the model, Table 3's three-sensor LQG column cannot be computed at the
+# paper's 0.001**: the loop is still unstable there, and its index is infinite. The table below
+# therefore leaves the model's `LQG` column blank, and adds an extra design `LQG (higher modes
+# ...)`, labelled with its damping of modes 7-19, {glue:text}`z_lqg3:g`: the smallest multiple of
+# the paper's 0.001 that stabilizes the model's loop
+# ({meth}`ssclib.study.lq.LQDesigns.table3_lqg_damping`). It is not the paper's variant, so it
+# has no paper column; it is compared with the paper's `LQG` column below, for reading. The
+# other designs use the paper's 0.001. The index is in in²·cs (the state in inches and in./cs,
+# time in cs):
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 t3 = study.lq.table3()
-show3 = t3.copy()
-show3.loc[show3.design.str.startswith("LQG (higher"), "paper"] = t3.loc[t3.design == "LQG", "paper"].to_numpy()
-side_by_side(show3[show3.design != "LQG"], "design", 1)
+show(paper_beside_model(t3, "design", "in²·cs"), digits=1, index="mode")
 
-# %% [markdown]
-# (The `paper` column beside the extra LQG design is the paper's LQG column, shown for
-# reading: the paper's loop had 0.001.)
-
-# %%
-# NBVAL_CHECK_OUTPUT
-for d in ("LQR", "LQG 5-sensor"):
-    e = t3.loc[t3.design == d, "error %"].abs()
-    print(f"{d:13s} largest |error| {e.max():5.1f} %, median {e.median():4.1f} %")
-lq = show3[show3.design.str.startswith("LQG (higher")]
-e = (100 * (lq.model / lq.paper - 1)).abs()
-print(f"LQG ({z_lqg3:g})   largest |error| {e.max():5.1f} %, median {e.median():4.1f} % "
-      f"(against the paper's LQG at {z_t3:g})")
-e3 = t3.loc[t3.design == "LQR"].set_index("mode")["error %"]
-glue("t3_lqr_max", float(e3.abs().max()), display=False)
-glue("t3_lqr_med", float(e3.abs().median()), display=False)
-top = e3.abs().sort_values(ascending=False).index[:2]
-glue("t3_top1", int(top[0]), display=False)
-glue("t3_top1_err", float(e3[top[0]]), display=False)
-glue("t3_top2", int(top[1]), display=False)
-glue("t3_top2_err", float(e3[top[1]]), display=False)
-# five against three sensors: the extra LQG design stands in for the model's 3-sensor LQG
-J3 = show3.pivot(index="mode", columns="design", values=["model", "paper"])
+# %% tags=["remove-input"]
 lqg3 = f"LQG (higher modes {z_lqg3:g})"
-d53 = 100 * (J3["model", "LQG 5-sensor"] / J3["model", lqg3] - 1)
-d53p = 100 * (J3["paper", "LQG 5-sensor"] / J3["paper", lqg3] - 1)
-print("5-sensor against 3-sensor LQG, %: model", d53.round(0).tolist(), "paper", d53p.round(0).tolist())
-for i in (5, 6):
-    glue(f"d53_{i}", float(d53[i]), display=False)
-    glue(f"d53p_{i}", float(d53p[i]), display=False)
-# the observer's cost: the model's stable LQG (extra design) and the paper's LQG against the LQR
-obs_m = 100 * (J3["model", lqg3] / J3["model", "LQR"] - 1)
-obs_p = 100 * (J3["paper", "LQG"] / J3["paper", "LQR"] - 1)
-print("LQG against LQR, %: model", obs_m.round(0).tolist(), "paper", obs_p.round(0).tolist())
-glue("obs_m1", float(obs_m[1]), display=False)
-glue("obs_p1", float(obs_p[1]), display=False)
-glue("obs_m_lo", float(obs_m.loc[2:6].min()), display=False)
-glue("obs_m_hi", float(obs_m.loc[2:6].max()), display=False)
-glue("obs_p_lo", float(obs_p.loc[2:6].min()), display=False)
-glue("obs_p_hi", float(obs_p.loc[2:6].max()), display=False)
+J3 = t3.pivot(index="mode", columns="design", values="model")
+P3 = t3.pivot(index="mode", columns="design", values="paper")
+e3 = t3.loc[t3.design == "LQR"].set_index("mode")["error %"]
+e35 = t3.loc[t3.design == "LQG 5-sensor", "error %"].abs()
+e3x = 100 * (J3[lqg3] / P3["LQG"] - 1).abs()
+top = e3.abs().sort_values(ascending=False).index[:2]
+d53, d53p = 100 * (J3["LQG 5-sensor"] / J3[lqg3] - 1), 100 * (P3["LQG 5-sensor"] / P3["LQG"] - 1)
+obs_m, obs_p = 100 * (J3[lqg3] / J3["LQR"] - 1), 100 * (P3["LQG"] / P3["LQR"] - 1)
+J5s = [study.lq.index("LQG 5-sensor", z) for z in (z_t3, z_lqg3)]
+glue_all({
+    "z_lqg3": z_lqg3, "t3_lqr_max": e3.abs().max(), "t3_lqr_med": e3.abs().median(),
+    "t3_5_max": e35.max(), "t3_5_med": e35.median(), "t3_x_max": e3x.max(), "t3_x_med": e3x.median(),
+    "t3_top1": int(top[0]), "t3_top1_err": e3[top[0]], "t3_top2": int(top[1]), "t3_top2_err": e3[top[1]],
+    "d53_5": d53[5], "d53p_5": d53p[5], "d53_6": d53[6], "d53p_6": d53p[6],
+    "obs_m1": obs_m[1], "obs_p1": obs_p[1], "obs_m_lo": obs_m.loc[2:6].min(), "obs_m_hi": obs_m.loc[2:6].max(),
+    "obs_p_lo": obs_p.loc[2:6].min(), "obs_p_hi": obs_p.loc[2:6].max(),
+    "obs_top": (f"mode {obs_m.idxmax()} in both" if obs_m.idxmax() == obs_p.idxmax() else
+                f"mode {obs_m.idxmax()} in the model and mode {obs_p.idxmax()} in the paper"),
+    "j_change": 100 * np.abs(J5s[1] / J5s[0] - 1).max()})
 
 # %% [markdown]
-# The LQR indices agree with a median error of {glue:text}`t3_lqr_med:.1f` %; the largest
-# errors are {glue:text}`t3_top1_err:+.0f` % in mode {glue:text}`t3_top1` and
-# {glue:text}`t3_top2_err:+.0f` % in mode {glue:text}`t3_top2`. Mode
-# {glue:text}`t2_worst_mode` is also the mode whose LQR damping our model underestimates most
-# (Table 2): a less damped mode decays more slowly and accumulates more of the integral. The
-# pattern between the columns is the paper's. The observer's cost (LQG against LQR) follows the
-# paper's mode by mode: largest in mode 1 (model {glue:text}`obs_m1:+.0f` %, paper
-# {glue:text}`obs_p1:+.0f` %), {glue:text}`obs_m_lo:.0f` to {glue:text}`obs_m_hi:.0f` % in modes
-# 2-6 (paper {glue:text}`obs_p_lo:.0f` to {glue:text}`obs_p_hi:.0f` %); and the five-sensor
-# filter makes mode 5 clearly worse than the
-# three-sensor LQG (model {glue:text}`d53_5:+.0f` %, paper {glue:text}`d53p_5:+.0f` %) and
-# mode 6 better (model {glue:text}`d53_6:+.0f` %, paper {glue:text}`d53p_6:+.0f` %).
+# The LQR indices agree with a median error of {glue:text}`t3_lqr_med:.1f` %; the largest errors
+# are {glue:text}`t3_top1_err:+.0f` % in mode {glue:text}`t3_top1` and
+# {glue:text}`t3_top2_err:+.0f` % in mode {glue:text}`t3_top2`. The five-sensor LQG agrees with
+# a median error of {glue:text}`t3_5_med:.1f` % (largest {glue:text}`t3_5_max:.0f` %), and the
+# extra three-sensor design at {glue:text}`z_lqg3:g` lies within a median
+# {glue:text}`t3_x_med:.1f` % (largest {glue:text}`t3_x_max:.0f` %) of the paper's LQG at 0.001.
+# Once a loop is stable the indices hardly depend on the higher-mode damping (mode-shape initial
+# conditions barely excite modes 7-19): those of the five-sensor LQG change by
+# {glue:text}`j_change:.1g` % between 0.001 and {glue:text}`z_lqg3:g`.
+#
+# The pattern between the columns is the paper's. The observer's cost (LQG against LQR) is
+# largest in {glue:text}`obs_top` (mode 1: model {glue:text}`obs_m1:+.0f` %, paper
+# {glue:text}`obs_p1:+.0f` %), and {glue:text}`obs_m_lo:.0f` to {glue:text}`obs_m_hi:.0f` % in
+# modes 2-6 (paper {glue:text}`obs_p_lo:.0f` to {glue:text}`obs_p_hi:.0f` %). The five-sensor filter makes mode 5
+# worse than the three-sensor LQG (model {glue:text}`d53_5:+.0f` %, paper
+# {glue:text}`d53p_5:+.0f` %) and mode 6 better (model {glue:text}`d53_6:+.0f` %, paper
+# {glue:text}`d53p_6:+.0f` %).
 #
 # ## The energy-based weight: Table 5
 #
 # The paper repeats the comparison with $Q = \begin{bmatrix}0 & 0\\ 0 & k\end{bmatrix}$
-# (Eq. 36), for which $x^TQx$ is twice the strain energy ({func}`ssclib.control.performance.strain_energy_weight`).
-# The reduced-model design needs a reduced stiffness. Eq. (7) gives only $m_R^{-1}k_R$; with
-# mass-normalized modes the reduced mass is $m_R = \Phi_R^{-T}\Phi_R^{-1}$ (so that
-# $\Phi_R^Tm_R\Phi_R = I$), hence
+# (Eq. 36), for which $x^TQx$ is twice the strain energy
+# ({func}`ssclib.control.performance.strain_energy_weight`), and compares the LQR, the LQG
+# with the filter designed on the full model, the reduced-model LQG and the linear quadratic
+# direct rate feedback ({term}`LQDRF`) design of chapter 3 (Table 5).
+#
+# ### What the paper leaves open, and the reading taken here
+#
+# The paper states $Q$ and nothing else of this design. Three things must be chosen.
+#
+# **The control weight $R$.** The paper does not say which $R$ goes with Eq. (36). With
+# $Q = I$ it gives $R = 0.22\,I$ as the outcome of a rule, "selected to just achieve 3%
+# damping in the first six vibration modes", not as a constant of the method. The natural
+# reading is that the same rule chose $R$ for the new $Q$: $R = rI$ with $r$ re-selected so that
+# the full-order LQR just gives 3 % damping in the least damped of modes 1-6. The number 0.22
+# has no meaning carried over from one $Q$ to another: $Q$ of Eq. (36) weights displacements by
+# the stiffness and velocities not at all, so it puts a state cost of a different size against
+# the same control cost. The computation below shows it: with $R = 0.22\,I$ the energy design's
+# least damped mode has {glue:text}`z022_x:.1f` times the 3 % the rule asks for. This is the scenario's
+# `table5_r`:
+#
+# > {glue:text}`desc_t5r`
+#
+# The alternative, $R = 0.22\,I$ kept, is computed beside it throughout.
+#
+# **The reduced model's weight $Q_R$.** The reduced-model design needs a reduced stiffness.
+# Eq. (7) gives only $m_R^{-1}k_R$; with mass-normalized modes the reduced mass is
+# $m_R = \Phi_R^{-T}\Phi_R^{-1}$ (so that $\Phi_R^Tm_R\Phi_R = I$), hence
 #
 # $$
 # k_R = \Phi_R^{-T}\,\mathrm{diag}(\omega_i^2)\,\Phi_R^{-1}, \qquad \Phi_R^T k_R \Phi_R = \mathrm{diag}(\omega_i^2)
 # $$
 #
-# (`ssclib.core.reduced_stiffness`): the reduced model stores the strain energy of the
-# six modes exactly. The index of every column is evaluated with the full $k$.
+# ({func}`ssclib.core.reduction.reduced_stiffness`): this "modal" $k_R$ is the reduced model's
+# own stiffness, which stores the strain energy of the six modes exactly, so we take it. The
+# alternatives are the partition $k_{rr}$ of $k$ at the six retained DOF, its Guyan condensation
+# $k_{rr} - k_{ro}k_{oo}^{-1}k_{or}$ ({func}`ssclib.core.reduction.retained_stiffness`), or
+# $Q_R = I$; they are computed below too. The index of every column is evaluated with the full
+# $k$.
 #
-# The paper does not say which control weight it used with this $Q$. Two readings: the same
-# $R = 0.22\,I$, or $R = rI$ re-selected by the same 3 % rule. Nor does it say which higher-mode
-# damping Table 5 used; we try 0 and 0.001.
+# **The damping of modes 7-19.** The paper does not say which it used for Table 5:
+#
+# > {glue:text}`desc_t5z`
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["remove-input"]
+glue_all({"desc_t5r": study.scenario.describe("table5_r"),
+          "desc_t5z": study.scenario.describe("table5_higher_modes")})
+
+# %% [markdown]
+# The rule's $r$ with the energy weight, and the damping ratios of the full-order LQR under the
+# two readings of $R$ beside those of the $Q = I$ design of Table 2:
+
+# %% tags=["nbval-check-output"]
 r_e = study.lq.control_weight_rule("energy")
 print(f"r by the 3 % rule with the energy weight: {r_e.r:.3f}")
-t5_pub = paper.table(5, wide=True)
-rows = {}
-for label, r in ((f"R = {study.scenario.lq_r:g} I", None), (f"R = {r_e.r:.3f} I (rule)", "rule")):
-    for z in (0.0, study.scenario.higher_mode_damping_table3):
-        J = study.lq.index("LQR", z, "energy", r)
-        rows[(label, z)] = 100 * (J / t5_pub["LQR"].to_numpy() - 1)
-err5 = pd.DataFrame(rows, index=pd.RangeIndex(1, 7, name="mode"))
-print("LQR index, error % against Table 5:")
-print(err5.round(1).to_string())
-glue("r_energy", float(r_e.r), display=False)
-glue("r_energy_mode", int(np.argmin(r_e.zeta) + 1), display=False)
-ratio022 = 1 + err5[f"R = {study.scenario.lq_r:g} I"] / 100  # model / paper, LQR, R = 0.22 I
-glue("ratio022_lo", float(ratio022.min().min()), display=False)
-glue("ratio022_hi", float(ratio022.max().max()), display=False)
-dz = (err5.xs(0.0, axis=1, level=1) - err5.xs(study.scenario.higher_mode_damping_table3, axis=1, level=1)).abs()
-glue("dz5", float(dz.max().max()), display=False)
+lqr_e = {r: study.lq.loop("LQR", 0.0, "energy", r)
+         for r in ("rule", None)}
+zeta5 = pd.DataFrame({
+    "mode": range(1, 7),
+    "Q = I, R = 0.22 I": study.lq.loop("LQR").zeta[:6],
+    f"Eq. 36, r = {r_e.r:.3f}": lqr_e["rule"].zeta[:6],
+    "Eq. 36, R = 0.22 I": lqr_e[None].zeta[:6]})
+show(zeta5, digits=4, index="mode")
+
+# %% tags=["remove-input"]
+glue_all({"r_energy": r_e.r, "r_energy_mode": int(np.argmin(r_e.zeta) + 1),
+          "z022_min": zeta5["Eq. 36, R = 0.22 I"].min(),
+          "z022_x": zeta5["Eq. 36, R = 0.22 I"].min() / study.scenario.lq_target_zeta,
+          "n_rule_lower": int((zeta5.iloc[:, 2] < zeta5.iloc[:, 1]).sum()),
+          "n_022_higher": int((zeta5.iloc[:, 3] > zeta5.iloc[:, 1]).sum())})
 
 # %% [markdown]
-# With $R = 0.22\,I$ the LQR indices are only {glue:text}`ratio022_lo:.2f` to
-# {glue:text}`ratio022_hi:.2f` times the paper's: that reading does not reproduce. With $r$
-# re-selected by the rule ({glue:text}`r_energy:.2f`, decided by mode
-# {glue:text}`r_energy_mode`) the LQR column is reproduced, and the higher-mode damping changes
-# its error by at most {glue:text}`dz5:.1g` percentage points. The model column of Table 5 is
-# therefore computed with the rule's $r$ and, for the LQG columns, the paper's index variant
-# $\zeta = 0.001$ in modes 7-19; the $R = 0.22\,I$ reading is kept as extra designs.
+# The rule gives $r$ = {glue:text}`r_energy:.2f`, decided by mode {glue:text}`r_energy_mode`.
+# With $R = 0.22\,I$ the least damped mode has $\zeta$ = {glue:text}`z022_min:.3f`,
+# {glue:text}`z022_x:.1f` times the 3 % the rule asks for. One sentence of the paper points the
+# other way, and it belongs here, before any comparison: "The use of the energy-based Q resulted
+# in higher damping ratios, higher performance indices, and spillover values about four times as
+# large as the LQG design with Q = I." With the rule's $r$ the damping is *lower* than with
+# $Q = I$ in {glue:text}`n_rule_lower` of the six modes; with $R = 0.22\,I$ it is higher in
+# {glue:text}`n_022_higher`. So the paper's description of its energy design fits the
+# $R = 0.22\,I$ reading better, while its stated rule for $R$ gives the other. The book keeps
+# the rule (`table5_r = 'rule'`) and shows both.
+#
+# ### The comparison with the paper
+#
+# Table 5 with the reading chosen above, the rule's $r$, beside the paper
+# ({meth}`ssclib.study.lq_table5.LQTable5.table5`, damping {glue:text}`t5_z:g` in modes 7-19).
+# With $Q$ of Eq. (36) the index is in lb·in·cs (twice the strain energy in lb·in, integrated
+# over time in cs):
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 t5 = study.lq.table5()
-side_by_side(t5[t5.design.isin(["LQR", "LQG full model", "LQG"])], "design", 1)
-
-# %%
-# NBVAL_CHECK_OUTPUT
-J5 = t5.pivot(index="mode", columns="design", values="model")
-e5 = t5.loc[t5.design == "LQR", "error %"].abs()
-print(f"LQR: largest |error| {e5.max():.1f} % (mode {int(t5.loc[e5.idxmax(), 'mode'])}), median {e5.median():.1f} %")
-loss = 100 * (J5["LQG full model"] / J5["LQR"] - 1)
-print(f"full-model LQG against LQR: loss {loss.min():.1f} to {loss.max():.1f} % (paper: less than 5 %)")
-print(f"reduced LQG against LQR, mode 6: {J5.loc[6, 'LQG'] / J5.loc[6, 'LQR']:.2f} times "
-      f"(paper: {t5_pub.loc[6, 'LQG'] / t5_pub.loc[6, 'LQR']:.2f})")
-glue("t5_lqr_med", float(e5.median()), display=False)
-glue("t5_lqr_max", float(e5.max()), display=False)
-glue("t5_loss_max", float(loss.max()), display=False)
-glue("t5_ratio6", float(J5.loc[6, "LQG"] / J5.loc[6, "LQR"]), display=False)
-glue("t5_worst_mode", int(t5.loc[e5.idxmax(), "mode"]), display=False)
-det_p = t5_pub["LQG"] / t5_pub["LQR"]  # the paper's reduced LQG against its LQR
-glue("det_p_lo", float(100 * (det_p.loc[3:5].min() - 1)), display=False)
-glue("det_p_hi", float(100 * (det_p.loc[3:5].max() - 1)), display=False)
-glue("det_p_6", float(det_p[6]), display=False)
-glue("red_full", float(100 * (J5["LQG"] / J5["LQG full model"] - 1).abs().max()), display=False)
-u022 = {z: study.lq.loop("LQG", z, "energy").unstable_modes for z in (0.0, study.scenario.table5_higher_modes)}
-print(f"R = {study.scenario.lq_r:g} I reading, reduced LQG unstable modes by higher-mode damping:", u022)
-glue("u022_0", mode_numbers_text(u022[0.0]), display=False)
-glue("u022_t5", mode_numbers_text(u022[study.scenario.table5_higher_modes]), display=False)
+chosen = ["LQR", "LQG full model", "LQG"]
+t5_wide = paper_beside_model(t5, "design", "lb·in·cs", labels=chosen)
+show(t5_wide, digits=1, index="mode")
 
 # %% [markdown]
-# Two of the paper's three statements about Table 5 are reproduced. The LQR column agrees with
-# a median error of {glue:text}`t5_lqr_med:.0f` % (largest {glue:text}`t5_lqr_max:.0f` %, in
-# mode {glue:text}`t5_worst_mode`; compare Table 2), and the full-model LQG loses
-# at most {glue:text}`t5_loss_max:.1f` % against the LQR: the observer itself costs little.
-#
-# The third is **not** reproduced. In the paper the reduced-model LQG deteriorates strongly
-# against its LQR (by {glue:text}`det_p_lo:.0f` % to {glue:text}`det_p_hi:.0f` % in modes 3-5
-# and by a factor of {glue:text}`det_p_6:.1f` in mode 6); in our model it stays within
-# {glue:text}`red_full:.1f` % of the full-model LQG (mode 6: {glue:text}`t5_ratio6:.2f` times
-# the LQR). With the rule's $r$ the energy design is a gentle one (3 % damping in mode
-# {glue:text}`r_energy_mode`, as with $Q = I$):
-# our reduced controller then barely excites the unmodelled modes, and all of them stay stable
-# even without damping. The paper's text points to a stronger energy design ("higher damping
-# ratios ... and spillover values about four times as large as the LQG design with $Q = I$"),
-# which fits the $R = 0.22\,I$ reading; but that reading gives LQR indices of only
-# {glue:text}`ratio022_lo:.2f` to {glue:text}`ratio022_hi:.2f` times the paper's in our model
-# (above),
-# and its reduced LQG is unstable with higher-mode damping 0 (modes {glue:text}`u022_0`) and
-# 0.001 (mode {glue:text}`u022_t5`), so it has no finite index to compare.
-#
-# The reduced design leaves two more choices open: the reduced stiffness in $Q_R$ and the
-# control weight. Besides the modal $k_R$ above, $Q_R$ can use the partition $k_{rr}$ of $k$ at
-# the six retained DOF, or its Guyan condensation $k_{rr} - k_{ro}k_{oo}^{-1}k_{or}$
-# ({func}`ssclib.core.reduction.retained_stiffness`), or stay $Q_R = I$; each with $R = 0.22\,I$ or the
-# rule's $r$ (the same $R$ in the LQR, the reduced design and the indices).
-# {meth}`ssclib.study.lq_table5.LQTable5.table5_readings` evaluates these {glue:text}`t5r_n` readings with the
-# filter as designed and damping {glue:text}`t5r_z:g` in modes 7-19. Its spillover column is the
-# largest real part of the roots of modes 7-19, divided by that of the $Q = I$ design of
-# Tables 2-4 ({glue:text}`t5r_ref:.3f` 1/s: mode {glue:text}`t5r_ref_modes` is unstable with this
-# damping), so a negative ratio means all unmodelled modes are stable.
+# and with the alternative reading, $R = 0.22\,I$ (the same designs; a blank is an unstable
+# loop, which has no finite index):
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
+others = [d for d in dict.fromkeys(t5.design) if d not in chosen]
+t5_alt = paper_beside_model(t5, "design", "lb·in·cs", labels=others)
+show(t5_alt, digits=1, index="mode")
+
+# %% tags=["nbval-check-output"]
+t5_pub = paper.table(5, wide=True)
+J5 = t5.pivot(index="mode", columns="design", values="model")
+print("LQR index, model / paper:")
+for label in ("LQR", "LQR (R = 0.22 I)"):
+    ratio = J5[label] / t5_pub["LQR"]
+    print(f"  {label:17s} {ratio.min():.2f} to {ratio.max():.2f}, "
+          f"median |error| {100 * (ratio - 1).abs().median():.1f} %")
+note = t5.loc[t5.design == "LQG (R = 0.22 I)", "note"].iloc[0]
+print(f"reduced LQG with R = 0.22 I: {note}")
+
+# %% tags=["remove-input"]
+e5 = (100 * (J5["LQR"] / t5_pub["LQR"] - 1)).abs()
+loss5 = 100 * (J5["LQG full model"] / J5["LQR"] - 1)
+loss5_022 = 100 * (J5["LQG full model (R = 0.22 I)"] / J5["LQR (R = 0.22 I)"] - 1)
+det_p = t5_pub["LQG"] / t5_pub["LQR"]
+u022 = {z: study.lq.loop("LQG", z, "energy").unstable_modes for z in (0.0, study.scenario.table5_higher_modes)}
+glue_all({
+    "t5_z": study.scenario.table5_higher_modes, "t5_lqr_med": e5.median(), "t5_lqr_max": e5.max(),
+    "t5_worst_mode": int(e5.idxmax()), "t5_loss_max": loss5.max(), "t5_loss022_max": loss5_022.max(),
+    "t5_ratio6": J5.loc[6, "LQG"] / J5.loc[6, "LQR"], "det_p_lo": 100 * (det_p.loc[3:5].min() - 1),
+    "det_p_hi": 100 * (det_p.loc[3:5].max() - 1), "det_p_6": det_p[6],
+    "red_full": 100 * (J5["LQG"] / J5["LQG full model"] - 1).abs().max(),
+    "r022_lo": (J5["LQR (R = 0.22 I)"] / t5_pub["LQR"]).min(),
+    "r022_hi": (J5["LQR (R = 0.22 I)"] / t5_pub["LQR"]).max(),
+    "u022_0": mode_numbers_text(u022[0.0]), "u022_t5": mode_numbers_text(u022[study.scenario.table5_higher_modes]),
+    "rule_spill0": study.lq.loop("LQG", 0.0, "energy", "rule").roots.real[6:].max()})
+
+# %% [markdown]
+# With the reading chosen above, the LQR column agrees with a median error of
+# {glue:text}`t5_lqr_med:.0f` % (largest {glue:text}`t5_lqr_max:.0f` %, in mode
+# {glue:text}`t5_worst_mode`), and the full-model LQG loses at most
+# {glue:text}`t5_loss_max:.1f` % against its LQR, as the paper says ("less than a 5% loss"):
+# the observer itself costs little. With $R = 0.22\,I$ the LQR indices are only
+# {glue:text}`r022_lo:.2f` to {glue:text}`r022_hi:.2f` times the paper's, the full-model LQG
+# loses up to {glue:text}`t5_loss022_max:.0f` %, and the reduced LQG is unstable (modes
+# {glue:text}`u022_0` with no damping in modes 7-19, mode {glue:text}`u022_t5` with 0.001), so
+# it has no finite index to compare.
+#
+# The paper's main observation about Table 5 is **not** reproduced by either reading. In the paper the
+# reduced-model LQG deteriorates strongly against its LQR (by {glue:text}`det_p_lo:.0f` % to
+# {glue:text}`det_p_hi:.0f` % in modes 3-5 and by a factor of {glue:text}`det_p_6:.1f` in mode
+# 6). With the rule's $r$ it stays within {glue:text}`red_full:.1f` % of the full-model LQG
+# (mode 6: {glue:text}`t5_ratio6:.2f` times the LQR): the energy design with the rule's $r$ is
+# a gentle one (3 % damping in mode {glue:text}`r_energy_mode`, as with $Q = I$), and the reduced
+# controller barely excites the unmodelled modes; even with no damping in modes 7-19 their
+# largest real part is {glue:text}`rule_spill0:.1e` 1/s, on the stable side.
+#
+# The reduced weight $Q_R$ is the other open choice. Each of the four $Q_R$ with each of the two
+# readings of $R$ (the same $R$ in the LQR, the reduced design and the indices), with the filter
+# as designed and damping {glue:text}`t5_z:g` in modes 7-19
+# ({meth}`ssclib.study.lq_table5.LQTable5.table5_readings`). The spillover column is the largest real
+# part of the roots of modes 7-19, divided by that of the $Q = I$ design of Tables 2-4 with the
+# same damping ({glue:text}`t5r_ref:.3f` 1/s, mode {glue:text}`t5r_ref_modes` unstable), so a
+# negative ratio means all unmodelled modes are stable:
+
+# %% tags=["nbval-check-output"]
 readings = study.lq.table5_readings()
-print(f"paper, mode 6: LQR {t5_pub.loc[6, 'LQR']:.0f}, LQG {t5_pub.loc[6, 'LQG']:.0f} "
-      f"({t5_pub.loc[6, 'LQG'] / t5_pub.loc[6, 'LQR']:.2f} times)")
+heads = {"Q_R": "Q_R", "R": "R", "r": "r",
+         "LQG/LQR mode 6": "LQG/LQR, mode 6",
+         "spillover RP 1/s": "largest RP of 7-19 (1/s)",
+         "spillover / Q = I": "spillover / Q = I", "note": "note"}
+show(readings, heads, digits={"r": 3, "LQG/LQR, mode 6": 2,
+                              "largest RP of 7-19 (1/s)": 3,
+                              "spillover / Q = I": 2})
+
+# %% tags=["remove-input"]
 stable_r = readings[readings.note == ""]
 best_r = stable_r.loc[stable_r["LQG/LQR mode 6"].idxmax()]
 larger = readings[readings["spillover / Q = I"] > 1 + 1e-9]  # more spillover than Q = I
-assert (larger.note != "").all(), "the prose below says these readings are all unstable"
-glue("t5r_n", len(readings), display=False)
-glue("t5r_z", float(study.scenario.table5_higher_modes), display=False)
 ref_loop = study.lq.loop("LQG", study.scenario.table5_higher_modes)
-glue("t5r_ref", float(ref_loop.roots.real[study.scenario.n_modelled:].max()), display=False)
-glue("t5r_ref_modes", mode_numbers_text(ref_loop.unstable_modes), display=False)
-glue("t5r_n_stable", len(stable_r), display=False)
-glue("t5r_best", float(best_r["LQG/LQR mode 6"]), display=False)
-glue("t5r_best_qr", str(best_r["Q_R"]), display=False)
-glue("t5r_best_r", str(best_r["R"]), display=False)
-glue("t5r_n_larger", len(larger), display=False)
-glue("t5r_larger_lo", float(larger["spillover / Q = I"].min()), display=False)
-glue("t5r_larger_hi", float(larger["spillover / Q = I"].max()), display=False)
-readings.set_index(["Q_R", "R"]).round(3)
+glue_all({
+    "t5r_n": len(readings), "t5r_n_stable": len(stable_r), "t5r_best": best_r["LQG/LQR mode 6"],
+    "t5r_best_qr": str(best_r["Q_R"]), "t5r_best_r": str(best_r["R"]), "t5r_n_larger": len(larger),
+    "t5r_larger_all_unstable": "all" if (larger.note != "").all() else "not all",
+    "t5r_larger_lo": larger["spillover / Q = I"].min(), "t5r_larger_hi": larger["spillover / Q = I"].max(),
+    "t5r_ref": ref_loop.roots.real[study.scenario.n_modelled:].max(),
+    "t5r_ref_modes": mode_numbers_text(ref_loop.unstable_modes)})
 
 # %% [markdown]
 # Only {glue:text}`t5r_n_stable` of the {glue:text}`t5r_n` readings give a stable reduced LQG,
 # and none of them deteriorates mode 6 by more than a factor {glue:text}`t5r_best:.2f` against
 # its LQR (reading $Q_R$ = {glue:text}`t5r_best_qr`, $R$ = {glue:text}`t5r_best_r`; paper
-# {glue:text}`det_p_6:.1f`). The {glue:text}`t5r_n_larger` readings with more spillover than
-# the $Q = I$ design, as the paper describes ({glue:text}`t5r_larger_lo:.1f` to
-# {glue:text}`t5r_larger_hi:.0f` times its largest real part), are all unstable and have no
-# finite index. So no reading of the text
-# reproduces both the LQR column and the reduced-LQG column of Table 5 in one model; the
+# {glue:text}`det_p_6:.1f`). The {glue:text}`t5r_n_larger` readings with more spillover than the
+# $Q = I$ design, as the paper describes ({glue:text}`t5r_larger_lo:.1f` to
+# {glue:text}`t5r_larger_hi:.0f` times its largest real part; the paper says "about four"), are
+# {glue:text}`t5r_larger_all_unstable` unstable, without a finite index. So no reading of the
+# text reproduces both the LQR column and the reduced-LQG column of Table 5 in one model; the
 # structure was not adjusted to force one (it is fixed by chapter 1's fit).
 #
 # ### How large a loss can the reduced LQG show?
 #
 # Between the two readings of $R$ lies a whole family: the reduced energy LQG (modal $k_R$) is
 # unstable at $r$ = 0.22 and stable at the rule's $r$, so at some $r$ in between an unmodelled
-# mode crosses into the right half-plane. Near that boundary the mode is barely damped, and an
+# mode crosses into the right half plane. Near that boundary the mode is barely damped, and an
 # initial condition that excites it, even slightly, has a large index. With damping
-# {glue:text}`t5r_z:g` in modes 7-19 as in the readings above, and for stability margins
-# (largest real part of modes 7-19 equal to minus the margin) from {glue:text}`t5m_mhi:.0e` down
-# to {glue:text}`t5m_mlo:.0e` 1/s,
-# {meth}`ssclib.study.lq_table5.LQTable5.table5_margin_sweep` finds the $r$, the LQR column's error against
-# the paper, and the reduced-LQG to LQR ratio per initial condition:
+# {glue:text}`t5_z:g` in modes 7-19 as above, and for stability margins (largest real part of
+# modes 7-19 equal to minus the margin) from {glue:text}`t5m_mhi:.0e` down to
+# {glue:text}`t5m_mlo:.0e` 1/s, {meth}`ssclib.study.lq_table5.LQTable5.table5_margin_sweep` finds the
+# $r$, the LQR column's median error against the paper (`LQR |error|`), and the ratio of the
+# reduced-LQG index to the LQR index for the initial condition in the shape of each mode
+# (`mode 1` to `mode 6`):
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 sweep = study.lq.table5_margin_sweep()
-ratio_cols = [f"LQG/LQR mode {i + 1}" for i in range(6)]
-big6 = sweep[sweep["LQG/LQR mode 6"] >= 3.0]
-glue("t5m_rb", sweep.attrs["r_boundary"], display=False)
-glue("t5m_mode", mode_numbers_text(sorted(set(sweep["least stable mode"]))), display=False)
-glue("t5m_margin3", float(sweep.loc[sweep["LQG/LQR mode 6"] < 3.0, "margin 1/s"].min()), display=False)
-glue("t5m_margin_big", float(big6.iloc[0]["margin 1/s"]), display=False)
-last = sweep.iloc[-1]
-glue("t5m_excited", mode_numbers_text([i + 1 for i, c in enumerate(ratio_cols) if last[c] >= 3.0]), display=False)
-glue("t5m_m5", float(big6.iloc[0]["LQG/LQR mode 5"]), display=False)
-glue("t5m_m6", float(big6.iloc[0]["LQG/LQR mode 6"]), display=False)
-glue("t5m_lqr", float(sweep["LQR median error %"].min()), display=False)
-glue("t5m_mhi", float(sweep["margin 1/s"].max()), display=False)
-glue("t5m_mlo", float(sweep["margin 1/s"].min()), display=False)
-flat = sweep[sweep[ratio_cols].max(axis=1) < 1.25]  # no marked loss yet
-glue("t5m_flat_margin", float(flat["margin 1/s"].min()), display=False)
-glue("t5m_flat", float(flat[ratio_cols].to_numpy().max()), display=False)
 print(f"stability boundary at r = {sweep.attrs['r_boundary']:.4f}")
-show = sweep.copy()
-show["margin 1/s"] = show["margin 1/s"].map("{:.0e}".format)
-show.round({"r": 4, "LQR median error %": 1, "LQR max error %": 1, **{c: 2 for c in ratio_cols}})
+ratio_cols = {f"LQG/LQR mode {i}": f"mode {i}" for i in range(1, 7)}
+heads = {"margin 1/s": "margin (1/s)", "r": "r",
+         "LQR median error %": "LQR |error| (%)", **ratio_cols}
+digits = {"margin (1/s)": "g1", "r": 4, "LQR |error| (%)": 1,
+          **{c: 2 for c in ratio_cols.values()}}
+show(sweep, heads, digits=digits)
+
+# %% tags=["remove-input"]
+rc = list(ratio_cols)
+big6 = sweep[sweep["LQG/LQR mode 6"] >= 3.0]
+flat = sweep[sweep[rc].max(axis=1) < 1.25]  # no marked loss yet
+last = sweep.iloc[-1]
+glue_all({
+    "t5m_rb": sweep.attrs["r_boundary"], "t5m_mode": mode_numbers_text(sorted(set(sweep["least stable mode"]))),
+    "t5m_margin3": sweep.loc[sweep["LQG/LQR mode 6"] < 3.0, "margin 1/s"].min(),
+    "t5m_margin_big": big6.iloc[0]["margin 1/s"],
+    "t5m_excited": mode_numbers_text([i + 1 for i, c in enumerate(rc) if last[c] >= 3.0]),
+    "t5m_m5": big6.iloc[0]["LQG/LQR mode 5"], "t5m_m6": big6.iloc[0]["LQG/LQR mode 6"],
+    "t5m_lqr": sweep["LQR median error %"].min(), "t5m_mhi": sweep["margin 1/s"].max(),
+    "t5m_mlo": sweep["margin 1/s"].min(), "t5m_flat_margin": flat["margin 1/s"].min(),
+    "t5m_flat": flat[rc].to_numpy().max(),
+    "t5m_biggest_ic": int(np.argmax(last[rc].to_numpy()) + 1)})
 
 # %% [markdown]
-# The boundary is at $r$ = {glue:text}`t5m_rb:.4f`, where mode {glue:text}`t5m_mode` becomes
-# unstable. The ratios stay at or below {glue:text}`t5m_flat:.2f` down to a margin of
-# {glue:text}`t5m_flat_margin:.0e` 1/s, then grow without bound as the margin shrinks; a
-# mode-6 loss of three times the LQR or more needs a margin below {glue:text}`t5m_margin3:.0e` 1/s.
+# The boundary is at $r$ = {glue:text}`t5m_rb:.4f`, where mode {glue:text}`t5m_mode`
+# becomes unstable. The ratios stay at or below {glue:text}`t5m_flat:.2f` down to a margin of
+# {glue:text}`t5m_flat_margin:.0e` 1/s, then grow without bound as the margin shrinks; a mode-6
+# loss of three times the LQR or more needs a margin below {glue:text}`t5m_margin3:.0e` 1/s.
 # Even then the pattern is not the paper's: mode 5 loses more than mode 6
 # ({glue:text}`t5m_m5:.1f` and {glue:text}`t5m_m6:.1f` times the LQR at a margin of
-# {glue:text}`t5m_margin_big:.0e` 1/s; the paper's reduced LQG loses {glue:text}`det_p_lo:.0f` % to
-# {glue:text}`det_p_hi:.0f` % in modes 3-5 and a factor {glue:text}`det_p_6:.1f` in mode 6), and
-# the LQR column is off by at least {glue:text}`t5m_lqr:.0f` % (median) at every $r$ of this range. In this model a large mode-6
-# loss is a sign of an unmodelled mode on the edge of instability that the mode-6 initial
-# condition excites (here the initial conditions of modes {glue:text}`t5m_excited` do, at the
-# smallest margin); the paper's number is very sensitive to that margin, which depends on
-# details of the model (the higher-mode shapes and the damping) that the paper does not give.
+# {glue:text}`t5m_margin_big:.0e` 1/s), the largest loss is that of initial condition
+# {glue:text}`t5m_biggest_ic`, and the LQR column is off by at least {glue:text}`t5m_lqr:.0f` %
+# (median) at every $r$ of this range. In this model a large mode-6 loss is the sign of an
+# unmodelled mode on the edge of instability that the mode-6 initial condition excites (at the
+# smallest margin the initial conditions of modes {glue:text}`t5m_excited` all do); the paper's
+# number is very sensitive to that margin, which depends on details of the model (the
+# higher-mode shapes and the damping) that the paper does not give.
 #
-# ## Summary
+# ## Try it
 #
-# * The 3 % rule gives $r$ = {glue:text}`r_rule:.3f` on the reconstructed structure (paper:
-#   0.22); the tables use the paper's 0.22.
-# * The Kalman filter uses an alpha shift of {glue:text}`alpha_s:.0f` 1/s
-#   ($W$ = {glue:text}`kalman_w:g` $I$, $V$ = {glue:text}`kalman_v:g` $I$): filter real parts
-#   {glue:text}`flt_lo:.1f` to {glue:text}`flt_hi:.1f` 1/s, the slowest {glue:text}`ratio:.2f`
-#   times the fastest regulator root.
-# * Table 2: LQR damping within {glue:text}`t2_lqr_max:.1f` %, reduced LQG (3 and 5 sensors)
-#   within {glue:text}`t2_lqg_max:.1f` %; Table 4 regulator roots of modes 1-6 within
-#   {glue:text}`t4_reg6:.1f` %.
+# Every number above follows from the study's scenario, and a changed scenario is one call
+# away: `study.with_changes(field=value)` is a new study (with an empty cache) in which every
+# design and table of this chapter is recomputed. The settings of this chapter (the table at the
+# top, with their tags):
+#
+# * `lq_r` (tag `paper`), the control weight $R = rI$ of every $Q = I$ design;
+#   `lq_target_zeta` (`paper`), the damping target of the 3 % rule;
+# * `kalman_ratio` (`paper`), the filter-to-regulator ratio of the alpha-shift rule, or
+#   `kalman_alpha` (per cs) to set the alpha shift directly and bypass the rule;
+# * `kalman_w`, `kalman_v` (`choice`), the noise intensities of every Kalman filter;
+# * `higher_mode_damping_table3` (`paper`), the damping of modes 7-19 in Table 3;
+#   `table5_higher_modes` and `table5_r` (`choice`) for Table 5.
+#
+# The methods take arguments too: `study.lq.loop(design, higher_modes, weight, r)` is any of
+# the four loops with any damping of modes 7-19, $Q = I$ or Eq. (36) (`weight="energy"`) and
+# any $r$ (`"rule"` for the 3 % rule); `study.lq.higher_mode_damping_sweep(dampings)`,
+# `study.lq.kalman_noise_sweep(factors)` and `study.lq.table5_margin_sweep(margins)` repeat
+# the sweeps of this chapter on other grids.
+#
+# ## Exercises
+#
+# ```{exercise} A faster filter
+# :label: ex-ch2-alpha
+#
+# Bypass the rule and set the alpha shift to 0.3 per cs (30 1/s):
+# `study.with_changes(kalman_alpha=0.3)`. Before computing, predict the real parts of the
+# full-order filter's roots and the filter-to-regulator ratio. Then check.
+# ```
+#
+# ```{solution-start} ex-ch2-alpha
+# :class: dropdown
+# ```
+#
+# The filter mirrors the lightly damped plant poles about $-\alpha$, so its real parts should
+# sit near $-2\alpha$ = -60 1/s; the regulator does not change (its fastest root stays at
+# {glue:text}`reg_fast:.1f` 1/s), so the ratio should be about 60 / {glue:text}`reg_fast_abs:.1f`.
+
+# %%
+fast = study.with_changes(kalman_alpha=0.3)
+rp_fast = fast.lq.filter_tracking().roots.real / TIME_UNIT_CS
+print(f"filter real parts {rp_fast.min():.1f} to {rp_fast.max():.1f} 1/s")
+print(f"filter / regulator: {fast.lq.filter_regulator_ratio():.2f}")
+
+# %% [markdown]
+# ```{solution-end}
+# ```
+#
+# ```{exercise} Two times instead of three
+# :label: ex-ch2-ratio
+#
+# The paper says "about three times". Apply the rule with a factor of two
+# (`study.with_changes(kalman_ratio=2.0)`). Predict the new alpha shift from the $-2\alpha$
+# picture, and guess whether the reduced-model LQG (three sensors, no damping in modes 7-19)
+# will have more or fewer unstable modes. Then compute both.
+# ```
+#
+# ```{solution-start} ex-ch2-ratio
+# :class: dropdown
+# ```
+#
+# The slowest filter real part is about $-2\alpha$ and must be twice the fastest regulator root
+# ({glue:text}`reg_fast:.1f` 1/s), so $\alpha$ is about {glue:text}`reg_fast_abs:.1f` 1/s, two
+# thirds of the three-times value. A slower filter
+# has a smaller gain $K_R$, and it is through $K_R C$ that the unmodelled modes, seen by the
+# sensors, drive the controller (Eq. 21): less spillover is to be expected.
+
+# %%
+slow = study.with_changes(kalman_ratio=2.0)
+loop2 = slow.lq.loop("LQG")
+print(f"alpha {slow.lq.kalman_alpha() / TIME_UNIT_CS:.1f} 1/s")
+print(f"unstable modes {loop2.unstable_modes}, "
+      f"largest real part {loop2.max_real_part:.3f} 1/s")
+
+# %% [markdown]
+# ```{solution-end}
+# ```
+#
+# ```{exercise} The damping one mode needs
+# :label: ex-ch2-zeta
+#
+# A damping ratio $\zeta$ moves a lightly damped root of frequency $\omega$ left by about
+# $\zeta\omega$. From the real part and the frequency of the most unstable mode of the
+# three-sensor LQG (Table 4), predict the damping of modes 7-19 that makes the loop just stable,
+# then compare with `study.lq.stabilizing_higher_mode_damping("LQG")` and look at the roots of
+# `study.lq.loop("LQG", z)` just below and above it.
+# ```
+#
+# ```{solution-start} ex-ch2-zeta
+# :class: dropdown
+# ```
+#
+# The prediction is the real part over the frequency. It is close because the other unmodelled
+# modes are less unstable and need less, and because the controller does not change with the
+# plant's damping.
+
+# %%
+rp0 = study.lq.loop("LQG").roots.real  # 1/s, no damping in modes 7-19
+k = int(np.argmax(rp0))  # the most unstable mode (0-based)
+pred = rp0[k] / study.models().modes.omega[k]
+exact = study.lq.stabilizing_higher_mode_damping("LQG")
+print(f"mode {k + 1}: predicted {pred:.5f}, exact {exact:.5f}")
+for z in (0.95 * exact, 1.05 * exact):
+    worst = study.lq.loop("LQG", z).max_real_part
+    print(f"damping {z:.5f}: largest real part {worst:+.4f} 1/s")
+
+# %% [markdown]
+# ```{solution-end}
+# ```
+#
+# ```{exercise} A cheaper regulator
+# :label: ex-ch2-r
+#
+# Raise the control weight to $R = 0.5\,I$ (`study.with_changes(lq_r=0.5)`). Predict what
+# happens to the damping of modes 1-6, to the alpha shift (which the rule ties to the fastest
+# regulator root) and to the spillover of the three-sensor reduced LQG. Then check.
+# ```
+#
+# ```{solution-start} ex-ch2-r
+# :class: dropdown
+# ```
+#
+# Control is dearer, so the regulator damps less and its fastest root is slower; the rule then
+# gives a smaller $\alpha$, and both the smaller regulator and filter gains excite the
+# unmodelled modes less.
+
+# %%
+cheap = study.with_changes(lq_r=0.5)
+print("damping of modes 1-6:", np.round(cheap.lq.loop("LQR").zeta[:6], 3))
+print(f"alpha {cheap.lq.kalman_alpha() / TIME_UNIT_CS:.1f} 1/s")
+print("reduced LQG, unstable modes:", cheap.lq.loop("LQG").unstable_modes)
+
+# %% [markdown]
+# ```{solution-end}
+# ```
+#
+# ```{exercise} The other reading of Table 5
+# :label: ex-ch2-table5
+#
+# Make the $R = 0.22\,I$ reading the main one (`study.with_changes(table5_r="0.22")`) and
+# recompute Table 5. Which of its columns can have numbers, and why? Compare the LQR column
+# with the paper's. Does anything in this chapter decide between the two readings?
+# ```
+#
+# ```{solution-start} ex-ch2-table5
+# :class: dropdown
+# ```
+#
+# The reduced LQG of this reading is unstable with damping {glue:text}`t5_z:g` in modes 7-19
+# (mode {glue:text}`u022_t5`), so its column is blank, and the LQR column is
+# {glue:text}`r022_lo:.2f` to {glue:text}`r022_hi:.2f` times the paper's. The chapter's reason for the
+# rule was given before any comparison (the paper states $R$ through a rule, and with
+# $R = 0.22\,I$ the energy design overshoots that rule's 3 %); the paper's sentence on "higher
+# damping ratios" speaks for this reading. Neither reading reproduces the reduced LQG's loss.
+
+# %%
+alt = study.with_changes(table5_r="0.22").lq.table5()
+main = alt[alt.design.isin(["LQR", "LQG full model", "LQG"])]
+alt_wide = paper_beside_model(main, "design", "lb·in·cs")
+show(alt_wide, digits=1, index="mode")
+
+# %% [markdown]
+# ```{solution-end}
+# ```
+#
+# ## What you learned
+#
+# * The paper's rules, applied in code, set the designs: the 3 % rule gives $r$ =
+#   {glue:text}`r_rule:.3f` for $Q = I$ (paper 0.22, which the tables keep), and the
+#   three-times rule an alpha shift of {glue:text}`alpha_s:.1f` 1/s, a filter
+#   {glue:text}`ratio:.1f` times as fast as the regulator.
+# * With little process noise an alpha-shift filter mirrors the lightly damped poles about
+#   $-\alpha$: real parts {glue:text}`flt_lo:.1f` to {glue:text}`flt_hi:.1f` 1/s, near
+#   $-2\alpha$. Held out, the paper's filter column ({glue:text}`pflt_hi:.1f` to
+#   {glue:text}`pflt_lo:.1f` 1/s) agrees within {glue:text}`flt_err6:.1f` %: its own ratio is
+#   {glue:text}`paper_ratio:.2f`, the rule's "about three".
 # * Spillover: with no damping in modes 7-19 the reduced LQG destabilizes modes
-#   {glue:text}`unstable` (paper: {glue:text}`unstable_paper`); modes {glue:text}`clearly`
-#   clearly, the others by less than {glue:text}`others3:.3f` 1/s. A damping ratio of
-#   {glue:text}`z3:.5f` in the unmodelled modes, with the same controller, stabilizes the loop.
-# * Table 3: LQR indices with a median error of {glue:text}`t3_lqr_med:.1f` % (largest
-#   {glue:text}`t3_lqr_max:.0f` %); the paper's 0.001 does not stabilize our three-sensor LQG,
-#   {glue:text}`z_lqg3:g` does.
-# * Table 5: with $r$ re-selected by the rule the LQR column (median error
-#   {glue:text}`t5_lqr_med:.0f` %, largest {glue:text}`t5_lqr_max:.0f` %) and the small loss of
-#   the full-model LQG are reproduced; the strong deterioration of the paper's reduced LQG is
-#   not: no stable reading of $Q_R$ and $R$ gives more than {glue:text}`t5r_best:.1f` times the
-#   LQR index in mode 6 (paper {glue:text}`det_p_6:.1f`). A loss that large needs an
-#   unmodelled mode within {glue:text}`t5m_margin3:.0e` 1/s of instability, at a control weight
-#   where the LQR column is off by at least {glue:text}`t5m_lqr:.0f` % (median).
+#   {glue:text}`unstable` (paper: {glue:text}`unstable_paper`); only {glue:text}`clearly` are
+#   clearly unstable in both. A damping of {glue:text}`z3:.4f` in modes 7-19 stabilizes the
+#   loop, more than the paper's 0.001, so Table 3's three-sensor LQG column cannot be computed
+#   at 0.001; the extra column uses {glue:text}`z_lqg3:g`.
+# * The LQR damping of Table 2 agrees within {glue:text}`t2_lqr_max:.1f` %, the LQR indices of
+#   Table 3 with a median error of {glue:text}`t3_lqr_med:.1f` %; the observer's cost in modes
+#   2-6 is {glue:text}`obs_m_lo:.0f` to {glue:text}`obs_m_hi:.0f` % (paper
+#   {glue:text}`obs_p_lo:.0f` to {glue:text}`obs_p_hi:.0f` %).
+# * Table 5 leaves $R$ open: the rule's $r$ = {glue:text}`r_energy:.2f` is this book's reading.
+#   It gives the LQR column (median error {glue:text}`t5_lqr_med:.0f` %) and the full-model
+#   LQG's small loss; no reading gives the reduced LQG's loss of a factor
+#   {glue:text}`det_p_6:.1f` in mode 6, which in this model needs an unmodelled mode within
+#   {glue:text}`t5m_margin3:.0e` 1/s of instability. Chapter 3 compares these LQ designs with the
+#   paper's direct rate feedback ({term}`DRF`) laws.

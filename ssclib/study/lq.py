@@ -41,12 +41,61 @@ from ._rows import extra_rows, paper_rows, per_mode, with_error
 from .lq_table5 import LQTable5
 from .study import LabModels, memo
 
-__all__ = ["LQ_WEIGHTS", "LQ_DESIGNS", "LQLoop", "LQDesigns"]
+__all__ = ["LQ_WEIGHTS", "LQ_DESIGNS", "LQ_SETTINGS", "LQLoop", "LQDesigns", "paper_beside_model"]
 
 #: State weights of the LQ designs: ``Q = I`` (Tables 2-4) or the strain energy of Eq. (36) (Table 5).
 LQ_WEIGHTS = ("identity", "energy")
 #: Closed loops of chapter 2 (labels of the reproduction contract).
 LQ_DESIGNS = ("LQR", "LQG full", "LQG", "LQG 5-sensor")
+#: The scenario settings the LQ designs of chapter 2 depend on (:meth:`LQDesigns.settings`).
+LQ_SETTINGS = ("n_modelled", "lq_r", "lq_target_zeta", "kalman_ratio", "kalman_alpha", "kalman_w",
+               "kalman_v", "higher_mode_damping_table3", "table5_higher_modes", "table5_r")
+
+
+def paper_beside_model(df: pd.DataFrame, key: str, unit: str = "", labels=None) -> pd.DataFrame:
+    """A tidy table of the paper's and the model's values as columns side by side, for reading.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Tidy rows ``mode``, ``key``, ``paper``, ``model`` (as :meth:`LQDesigns.table2` and the
+        other tables return them).
+    key : str
+        The column naming the design or the table column (``'design'``, ``'column'``).
+    unit : str
+        Unit appended to every heading, e.g. ``'1/s'``; none by default.
+    labels : sequence of str, optional
+        The values of ``key`` to show, in order; default all, in the order of ``df``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``mode`` and, per label, ``'<label>, paper (<unit>)'`` and ``'<label>, model (<unit>)'``;
+        a label the paper has no value for (an extra design) has its model column only.
+
+    Raises
+    ------
+    KeyError
+        If ``df`` lacks one of the columns or a label is not in ``df[key]``.
+    """
+    need = ["mode", key, "paper", "model"]
+    missing = [c for c in need if c not in df.columns]
+    if missing:
+        raise KeyError(f"df has no columns {missing}; it needs {need}.")
+    order = list(dict.fromkeys(df[key])) if labels is None else list(labels)
+    absent = [lab for lab in order if lab not in set(df[key])]
+    if absent:
+        raise KeyError(f"no rows with {key} {absent}; the table has {list(dict.fromkeys(df[key]))}.")
+    suffix = f" ({unit})" if unit else ""
+    out = pd.DataFrame({"mode": sorted(df["mode"].unique())})
+    for lab in order:
+        rows = df[df[key] == lab].set_index("mode")
+        for kind in ("paper", "model"):
+            col = rows[kind].reindex(out["mode"]).to_numpy(dtype=float)
+            if kind == "paper" and np.isnan(col).all():
+                continue
+            out[f"{lab}, {kind}{suffix}"] = col
+    return out
 
 
 def _check_weight(weight):
@@ -472,3 +521,116 @@ class LQDesigns(LQTable5):
              self.stabilizing_higher_mode_damping("LQG 5-sensor"), "1", "same for the 5-sensor LQG"),
         ]
         return pd.DataFrame(rows, columns=["name", "paper", "model", "unit", "note"])
+
+    # -- chapter 2's summaries (tables for reading)
+    def settings(self) -> pd.DataFrame:
+        """The scenario settings of the LQ designs (:data:`LQ_SETTINGS`) with their tags.
+
+        Columns ``setting`` (the field's name), ``value`` (as text, with its unit unless the
+        setting is a pure number), ``tag`` (``paper``, ``choice`` or ``fitted``) and ``note``
+        (the paper's sentence or the reason for the choice), from
+        :meth:`ssclib.study.scenario.Scenario.table`.
+        """
+        t = self.scenario.table().set_index("name").loc[list(LQ_SETTINGS)].reset_index()
+        value = [str(v) if (not u or u.startswith("1") or v is None) else f"{v} {u}"
+                 for v, u in zip(t["value"], t["unit"])]
+        return pd.DataFrame({"setting": t["name"], "value": value, "tag": t["source"], "note": t["note"]})
+
+    @memo
+    def _kalman_noise_sweep(self, factors: tuple) -> pd.DataFrame:
+        from ..core.statespace import TIME_UNIT_CS
+
+        rows = []
+        for f in factors:
+            w = self.scenario.kalman_w * f
+            other = self if f == 1.0 else self.study.with_changes(kalman_w=w).lq
+            rp = other.filter_tracking().roots.real / TIME_UNIT_CS
+            rows.append((w, other.kalman_alpha() / TIME_UNIT_CS, float(rp.max()), float(rp.min()),
+                         other.filter_regulator_ratio()))
+        return pd.DataFrame(rows, columns=["W (times I)", "alpha (1/s)", "slowest filter RP (1/s)",
+                                           "fastest filter RP (1/s)", "filter/regulator ratio"])
+
+    def kalman_noise_sweep(self, factors=(1e-2, 1.0, 1e2)) -> pd.DataFrame:
+        """The full-order Kalman filter (Eq. 11) with the process noise ``W`` scaled by ``factors``.
+
+        The paper (Sec. III): "The alpha shift dominated the design, whereas the noise matrices
+        had an insignificant influence." For each factor a study with ``kalman_w`` times the
+        factor (column ``W (times I)``): its alpha shift (``alpha (1/s)``; by the three-times
+        rule, :meth:`kalman_alpha`, unless the scenario fixes ``kalman_alpha``), the slowest and
+        the fastest real part of ``A - K C`` (``slowest filter RP (1/s)``, ``fastest filter RP
+        (1/s)``) and the filter-to-regulator ratio (:meth:`filter_regulator_ratio`). Cached.
+
+        Raises
+        ------
+        ValueError
+            If a factor is not a positive finite number.
+        """
+        fs = tuple(float(f) for f in np.atleast_1d(factors))
+        if not fs or any(not (np.isfinite(f) and f > 0) for f in fs):
+            raise ValueError(f"factors must be positive and finite, got {factors!r}.")
+        return self._kalman_noise_sweep(fs)
+
+    def table4_agreement(self) -> pd.DataFrame:
+        """Agreement of the Table 4 root columns with the paper, modelled and unmodelled modes apart.
+
+        One row per column of :meth:`table4` with real parts (the full-order regulator and
+        filter, the reduced LQG with 3 and 5 sensors) and per group of modes (``1-6``, ``7-19``):
+        the largest and the median ``|model/paper - 1|`` (columns ``largest |error| (%)``,
+        ``median |error| (%)``).
+        """
+        t4 = self.table4()
+        n_r, n = self.scenario.n_modelled, int(t4["mode"].max())
+        groups = {f"1-{n_r}": (1, n_r), f"{n_r + 1}-{n}": (n_r + 1, n)}
+        rows = []
+        for col in ("LQG full regulator RP", "LQG full filter RP", "LQG RP", "LQG 5-sensor RP"):
+            for label, (lo, hi) in groups.items():
+                e = t4.loc[(t4.column == col) & t4["mode"].between(lo, hi), "error %"].abs()
+                rows.append((col, label, float(e.max()), float(e.median())))
+        return pd.DataFrame(rows, columns=["column", "modes", "largest |error| (%)", "median |error| (%)"])
+
+    def spillover_summary(self) -> pd.DataFrame:
+        """Which modes the LQ loops destabilize (paper's zero damping in modes 7-19), model and paper.
+
+        Rows ``LQR`` (the full-order regulator, Table 4's regulator column), ``LQG`` and
+        ``LQG 5-sensor`` (the reduced-model design on the full plant, Eq. 21): the unstable modes
+        (real part >= 0; the paper's from its Table 4 columns, as text) and the largest real part
+        of the roots of modes 7-19 (``largest RP of 7-19, model (1/s)``, ``... paper (1/s)``).
+        """
+        from .text import mode_numbers_text
+
+        pub4 = paper.table(4, wide=True)
+        n_r = self.scenario.n_modelled
+        rows = []
+        for d, col in (("LQR", "LQG full regulator RP"), ("LQG", "LQG RP"), ("LQG 5-sensor", "LQG 5-sensor RP")):
+            loop = self.loop(d)
+            rows.append((d, mode_numbers_text(loop.unstable_modes), mode_numbers_text(pub4.index[pub4[col] >= 0]),
+                         float(loop.roots.real[n_r:].max()), float(pub4[col].iloc[n_r:].max())))
+        return pd.DataFrame(rows, columns=["design", "unstable modes, model", "unstable modes, paper",
+                                           "largest RP of 7-19, model (1/s)", "largest RP of 7-19, paper (1/s)"])
+
+    def higher_mode_damping_sweep(self, dampings=None, designs=("LQG", "LQG 5-sensor")) -> pd.DataFrame:
+        """Largest real part of a reduced LQG loop against the damping ratio of modes 7-19.
+
+        The controller stays the one designed on the reduced model (see
+        :meth:`stabilizing_higher_mode_damping`); only the plant's damping of modes 7-19 changes.
+        ``dampings`` default: 0 to 0.003 in steps of 0.00025. Columns ``damping``, ``design``,
+        ``largest RP (1/s)`` (all eigenvalues of ``A_E``, Eq. 21) and ``least stable mode`` (the
+        structural mode with the largest real part). Every loop is cached.
+
+        Raises
+        ------
+        ValueError
+            For a negative or non-finite damping, or a design not in :data:`LQ_DESIGNS`.
+        """
+        z = np.linspace(0.0, 0.003, 13) if dampings is None else np.atleast_1d(np.asarray(dampings, float))
+        if z.size == 0 or not np.all(np.isfinite(z)) or np.any(z < 0):
+            raise ValueError(f"dampings must be finite and >= 0, got {dampings!r}.")
+        bad = [d for d in designs if d not in LQ_DESIGNS]
+        if bad:
+            raise ValueError(f"designs must be among {LQ_DESIGNS}, got {bad}.")
+        rows = []
+        for d in designs:
+            for zi in z:
+                loop = self.loop(d, float(zi))
+                rows.append((float(zi), d, loop.max_real_part, int(np.argmax(loop.roots.real)) + 1))
+        return pd.DataFrame(rows, columns=["damping", "design", "largest RP (1/s)", "least stable mode"])

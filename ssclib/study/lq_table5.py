@@ -42,7 +42,7 @@ class LQTable5:
 
         The control weight is not stated with this Q. ``model`` uses the reading of
         ``scenario.table5_r``: by default ``R = r I`` re-selected by the same 3 % rule
-        (:meth:`control_weight_rule` ``('energy')``); extra designs ``... (R = ...)`` give the
+        (:meth:`~ssclib.study.lq.LQDesigns.control_weight_rule` ``('energy')``); extra designs ``... (R = ...)`` give the
         other reading (blank and a note where the loop is unstable). ``LQG full model`` is the
         full-order LQG (filter on the unreduced model, Eqs. 17-19); ``LQG`` the reduced design on
         the full plant (Eqs. 22-24). Higher-mode damping ``scenario.table5_higher_modes``.
@@ -51,17 +51,20 @@ class LQTable5:
         n_r = self.scenario.n_modelled
         (r_main, _), (r_other, other_label) = self._table5_r()
         names = {"LQR": "LQR", "LQG full model": "LQG full", "LQG": "LQG"}
-        rows = {label: self.loop(d, z, "energy", r_main).index() for label, d in names.items()}
-        df = paper_rows(paper.table(5), "design", tuple(names), rows)
-        df["note"] = ""
+
+        def indices(d, r):
+            loop = self.loop(d, z, "energy", r)
+            try:
+                return loop.index(), ""
+            except UnstableLoopError:
+                return np.full(n_r, np.nan), f"unstable (mode {', '.join(str(k) for k in loop.unstable_modes)})"
+
+        main = {label: indices(d, r_main) for label, d in names.items()}
+        df = paper_rows(paper.table(5), "design", tuple(names), {k: v[0] for k, v in main.items()})
+        df["note"] = [main[d][1] for d in df["design"]]
         extra = []
         for label, d in names.items():
-            loop = self.loop(d, z, "energy", r_other)
-            try:
-                J, note = loop.index(), ""
-            except UnstableLoopError:
-                J = np.full(n_r, np.nan)
-                note = f"unstable (mode {', '.join(str(k) for k in loop.unstable_modes)})"
+            J, note = indices(d, r_other)
             extra += [(i + 1, f"{label} (R = {other_label})", np.nan, J[i], note) for i in range(n_r)]
         extra = pd.DataFrame(extra, columns=["mode", "design", "paper", "model", "note"])
         return with_error(pd.concat([df, extra], ignore_index=True))
@@ -79,9 +82,9 @@ class LQTable5:
 
         The paper states neither the reduced state weight nor ``R`` used with Eq. (36). One row
         per reading: ``Q_R`` of :data:`TABLE5_REDUCED_WEIGHTS` times ``R`` = 0.22 I (``r`` =
-        ``scenario.lq_r``) or the full-model 3 % rule (:meth:`control_weight_rule`
+        ``scenario.lq_r``) or the full-model 3 % rule (:meth:`~ssclib.study.lq.LQDesigns.control_weight_rule`
         ``('energy')``), the same ``R`` in the LQR, the reduced design and the indices. The
-        filter is :meth:`kalman` ``('reduced')`` as designed; the plant has higher-mode damping
+        filter is :meth:`~ssclib.study.lq.LQDesigns.kalman` ``('reduced')`` as designed; the plant has higher-mode damping
         ``scenario.table5_higher_modes``; every index uses the full energy weight (cs units).
 
         Columns: ``Q_R``, ``R`` (label), ``r``; ``LQR mode 6`` (full-state LQR index of the
@@ -89,7 +92,7 @@ class LQTable5:
         plant, Eqs. 22-24; blank where the loop is unstable, ``note`` says which modes);
         ``LQG/LQR mode 6``; ``spillover RP 1/s`` (largest real part of the roots of modes 7-19)
         and ``spillover / Q = I`` (that real part over the same of the paper's ``Q = I``,
-        ``R = 0.22 I`` LQG, :meth:`loop` ``('LQG', table5_higher_modes)``). The row ``modal``,
+        ``R = 0.22 I`` LQG, :meth:`~ssclib.study.lq.LQDesigns.loop` ``('LQG', table5_higher_modes)``). The row ``modal``,
         ``3 % rule`` is the ``LQG`` model column of :meth:`table5` (with the default
         ``table5_r``).
         """
