@@ -418,9 +418,9 @@ glue_all({
 # The reduced-model LQG shows what the paper reports. In modes 1-6 its real parts stay within
 # {glue:text}`near_reg:.0f` % of the full-order regulator's (paper: {glue:text}`near_reg_p:.0f` %),
 # and within {glue:text}`near_red:.1f` % of those of the regulator designed on the reduced model
-# itself: the change in modes 1-6 is the reduced design's own (its $Q = I$ weights the twelve
-# states of the six-mode model, not the 38 of the structure), not an effect of the estimator or
-# of the unmodelled modes. In modes 7-19 the real parts collapse from the regulator's
+# itself: the change in modes 1-6 is the reduced design's own (its $Q = I$ weights the
+# {glue:text}`n_ctrl` states of the six-mode model, not the {glue:text}`n_plant` of the
+# structure), not an effect of the estimator or of the unmodelled modes. In modes 7-19 the real parts collapse from the regulator's
 # {glue:text}`reg_hi_lo:.2f` to {glue:text}`reg_hi_hi:.2f` 1/s towards the axis, and some cross
 # it. With three sensors the model has {glue:text}`n_unstable` unstable modes,
 # {glue:text}`unstable`; the paper names {glue:text}`unstable_paper`; both have
@@ -873,8 +873,8 @@ glue_all({
 
 # %%
 fast = study.with_changes(kalman_alpha=0.3)
-rp_fast = fast.lq.filter_tracking().roots.real / TIME_UNIT_CS
-print(f"filter real parts {rp_fast.min():.1f} to {rp_fast.max():.1f} 1/s")
+rp = fast.lq.filter_tracking().roots.real / TIME_UNIT_CS
+print(f"filter real parts {rp.min():.1f} to {rp.max():.1f} 1/s")
 print(f"filter / regulator: {fast.lq.filter_regulator_ratio():.2f}")
 
 # %% [markdown]
@@ -961,9 +961,11 @@ for z in (0.95 * exact, 1.05 * exact):
 
 # %%
 cheap = study.with_changes(lq_r=0.5)
-print("damping of modes 1-6:", np.round(cheap.lq.loop("LQR").zeta[:6], 3))
+zeta = cheap.lq.loop("LQR").zeta[:6]
+print("damping of modes 1-6:", np.round(zeta, 3))
 print(f"alpha {cheap.lq.kalman_alpha() / TIME_UNIT_CS:.1f} 1/s")
-print("reduced LQG, unstable modes:", cheap.lq.loop("LQG").unstable_modes)
+unstable = cheap.lq.loop("LQG").unstable_modes
+print("reduced LQG, unstable modes:", unstable)
 
 # %% [markdown]
 # ```{solution-end}

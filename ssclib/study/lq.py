@@ -613,7 +613,7 @@ class LQDesigns(LQTable5):
 
         The controller stays the one designed on the reduced model (see
         :meth:`stabilizing_higher_mode_damping`); only the plant's damping of modes 7-19 changes.
-        ``dampings`` default: 0 to 0.003 in steps of 0.00025. Columns ``damping``, ``design``,
+        ``dampings`` default: 0 to 0.003 in steps of 0.0005. Columns ``damping``, ``design``,
         ``largest RP (1/s)`` (all eigenvalues of ``A_E``, Eq. 21) and ``least stable mode`` (the
         structural mode with the largest real part). Every loop is cached.
 
@@ -622,7 +622,7 @@ class LQDesigns(LQTable5):
         ValueError
             For a negative or non-finite damping, or a design not in :data:`LQ_DESIGNS`.
         """
-        z = np.linspace(0.0, 0.003, 13) if dampings is None else np.atleast_1d(np.asarray(dampings, float))
+        z = np.linspace(0.0, 0.003, 7) if dampings is None else np.atleast_1d(np.asarray(dampings, float))
         if z.size == 0 or not np.all(np.isfinite(z)) or np.any(z < 0):
             raise ValueError(f"dampings must be finite and >= 0, got {dampings!r}.")
         bad = [d for d in designs if d not in LQ_DESIGNS]
