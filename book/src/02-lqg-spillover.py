@@ -6,10 +6,10 @@
 # ({term}`LQG`) control. A controller of the full 19-degree-of-freedom ({term}`DOF`) model is
 # too large for the laboratory hardware, so the LQG controller is designed on a reduced model of
 # six modes and then connected to the real structure. This chapter recomputes the paper's linear
-# quadratic ({term}`LQ`) results on the structure reconstructed in chapter 1 and shows the price of the reduction: the
-# modelled modes are controlled almost as well as by the full-state regulator, but the
-# unmodelled modes lose nearly all their stability margin, and some become unstable
-# ({term}`spillover`).
+# quadratic ({term}`LQ`) results on the structure reconstructed in chapter 1 and shows the price
+# of the reduction: the modelled modes are controlled almost as well as by the full-state
+# regulator, but the unmodelled modes lose nearly all their stability margin, and some become
+# unstable ({term}`spillover`).
 #
 # None of the LQ numbers below entered the reconstruction of chapter 1: they are its test, and
 # they are reported as they come. Where the paper leaves a setting open, the chapter says which
