@@ -41,6 +41,7 @@ from ssclib.study import Study
 
 style.use_book_style()
 study = Study()
+study
 
 # %% [markdown]
 # ## The structure
