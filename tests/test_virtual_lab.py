@@ -227,3 +227,103 @@ def test_virtual_lab_damping_stabilizes_every_law(study):
     assert study.scenario.vlab_higher_mode_damping > max(z_d.values())
     for d in ssclib.study.VLAB_DESIGNS:
         assert study.vlab.lab(d).is_stable()
+
+
+# ---------------------------------------------------------------------------------------------
+# The damping of modes 7-19 as a choice (chapter 5): candidates, thresholds, estimator errors
+# ---------------------------------------------------------------------------------------------
+
+
+def test_damping_multiples_are_of_the_measured_damping(study):
+    from ssclib.model import paper
+
+    measured = paper.open_loop_damping()[: study.scenario.n_modelled]
+    np.testing.assert_allclose(study.vlab.damping_multiples(0.02), 0.02 / measured, rtol=1e-14)
+    # Table 4: RP -0.05 at 12 rad/s for mode 1, so its damping ratio is about 0.42 %
+    assert study.vlab.damping_multiples(0.02)[0] == pytest.approx(0.02 / (0.05 / np.hypot(0.05, 12.0)))
+    for bad in (-0.01, np.nan):
+        with pytest.raises(ValueError, match="zeta"):
+            study.vlab.damping_multiples(bad)
+
+
+@pytest.fixture(scope="module")
+def thresholds(study):
+    return study.vlab.stability_thresholds().set_index("design")
+
+
+def test_stability_thresholds_agree_with_the_loops(study, thresholds):
+    """Each threshold separates an unstable loop (just below) from a stable one (just above)."""
+    t = thresholds
+    assert t.loc["LQG", "continuous"] == study.lq.stabilizing_higher_mode_damping("LQG")
+    src = study.scenario.vlab_drf_source
+    for d in ssclib.study.DIGITAL_DESIGNS:
+        assert t.loc[d, "virtual lab"] == study.digital.stabilizing_higher_mode_damping(d, drf_source=src)
+        z = t.loc[d, "virtual lab"]
+        assert z > 0
+        assert not study.vlab.lab(d, higher_modes=z * (1 - 1e-3)).is_stable()
+        assert study.vlab.lab(d, higher_modes=z * (1 + 1e-3)).is_stable()
+    for d in ssclib.study.DRF_DESIGNS:
+        # positive definite colocated rate feedback: the continuous loop is stable without damping
+        assert t.loc[d, "continuous"] == 0.0
+        assert np.linalg.eigvals(study.vlab.theory_loop(d, 0.0).A).real.max() < 0
+    with pytest.raises(ValueError, match="design"):
+        study.vlab.stability_thresholds(designs=("open loop",))
+
+
+def test_stability_by_damping_matches_the_thresholds(study, thresholds):
+    z_lqg = thresholds.loc["LQG", "virtual lab"]
+    z_drf = thresholds.loc[list(ssclib.study.DRF_DESIGNS), "virtual lab"].max()
+    zetas = [0.0, 0.5 * (z_drf + z_lqg), 2 * z_lqg]
+    t = study.vlab.stability_by_damping(zetas)
+    assert list(t["higher_modes"]) == zetas
+    assert list(t["unstable"]) == ["MFDRF, LQDRF, LQG", "LQG", ""]
+    for row in t.itertuples():
+        for d in ssclib.study.DIGITAL_DESIGNS:
+            lab = study.vlab.lab(d, higher_modes=row.higher_modes)
+            assert getattr(row, d) == pytest.approx(np.log(lab.spectral_radius()) / lab.dt, rel=1e-12)
+            assert (getattr(row, d) < 0) == lab.is_stable()
+    mult = study.vlab.damping_multiples(zetas[-1])
+    assert t["least x measured"].iloc[-1] == mult.min() and t["most x measured"].iloc[-1] == mult.max()
+
+
+def test_fig5_by_damping_column_of_the_scenario_is_the_fig5_table(study):
+    z = study.scenario.vlab_higher_mode_damping
+    t = study.vlab.fig5_by_damping([0.0, z]).set_index(["feature", "quantity"])
+    fig5 = study.vlab.fig5_table().set_index(["feature", "quantity"])
+    comp = study.vlab.feature_comparison("MFDRF", "w6").set_index("feature")
+    col = f"{z:g}"
+    for feature in comp.index:
+        assert t.loc[(feature, "frequency"), col] == fig5.loc[(feature, "frequency"), "model"]
+        assert t.loc[(feature, "theory magnitude"), col] == fig5.loc[(feature, "theory magnitude"), "model"]
+        # the noise-free measurement: the lab's exact DFRF, located on the same fine grid
+        assert t.loc[(feature, "experiment magnitude"), col] == pytest.approx(comp.loc[feature, "lab exact |H|"])
+    # without damping the virtual lab's MFDRF loop is unstable: nothing to measure
+    assert not study.vlab.lab("MFDRF", higher_modes=0.0).is_stable()
+    assert t.xs("experiment magnitude", level="quantity")["0"].isna().all()
+    assert t.xs("theory magnitude", level="quantity")["0"].notna().all()
+    np.testing.assert_array_equal(t["paper"].to_numpy(), fig5["paper"].loc[t.index].to_numpy())
+
+
+def test_estimator_errors_are_the_measurements_errors(study):
+    errors = study.vlab.estimator_errors(designs=("MFDRF",)).set_index("estimator")
+    for method in ("single", "h1"):
+        m = study.vlab.measurement("MFDRF", method)
+        e = m.error("exact")[:, 1]
+        assert errors.loc[method, "median vs exact %"] == pytest.approx(100 * np.median(e))
+        assert errors.loc[method, "95th pct vs exact %"] == pytest.approx(100 * np.percentile(e, 95))
+        assert errors.loc[method, "record s"] == m.seconds
+    # the averaged H1 takes the longer record
+    assert errors.loc["h1", "record s"] > errors.loc["single", "record s"]
+    with pytest.raises(KeyError, match="probe"):
+        study.vlab.estimator_errors(probe="w5")
+
+
+def test_settling_errors_fall_with_settling(study):
+    t = study.vlab.settling_errors((0, 1))
+    err = t["median vs exact %"].to_numpy()
+    assert list(t["settling periods"]) == [0, 1, "steady state"]
+    assert err[0] > err[1] > err[2]
+    assert np.isnan(t["settling s"].iloc[-1])
+    for bad in (-1, 1.5, True):
+        with pytest.raises(ValueError, match="settle_periods"):
+            study.vlab.settling_errors((bad,))

@@ -1,161 +1,278 @@
 # %% [markdown]
 # # The experiment, repeated in a virtual laboratory
 #
-# The paper tested its three laws on the real structure (Sections IV and V): it measured
-# displacement frequency response functions (DFRFs, in./lb) with random excitation for the open
-# loop, MFDRF, LQDRF and the reduced LQG, found them in agreement with theory (Fig. 5), and saw
-# none of the spillover instabilities its analysis predicted for LQG, which it put down to the
-# inherent damping of the higher modes that its model left out.
+# The paper tested its three control laws on the real structure (Sections IV and V). It measured
+# displacement frequency response functions ({term}`DFRF`s: the displacement at one point per
+# unit force at another, in./lb, a kind of frequency response function, {term}`FRF`) with
+# random excitation, for the open loop and three closed loops: minimized maximum force direct
+# rate feedback ({term}`MFDRF`), linear quadratic direct rate feedback ({term}`LQDRF`) and the
+# reduced-model linear-quadratic-Gaussian controller ({term}`LQG`). It found them in agreement
+# with its theory (Fig. 5), and it saw none of the spillover instabilities its analysis predicted
+# for LQG, which it put down to the inherent damping of the higher modes that its model left out.
 #
 # The structure is not at hand, so this chapter builds a stand-in: a time-domain simulation of
-# the full structure under the emulated PC-1000 with the hardware's signal chain. It measures
-# DFRFs on it the paper's way and the better way, and then asks the spillover question of the
-# virtual lab.
+# the full structure under the emulated PC-1000 controller with the hardware's signal chain. It
+# measures DFRFs on it the paper's way and the better way, and then asks the spillover question
+# of the virtual lab. One setting of the virtual lab, the damping of the modes the paper could
+# not measure, decides that question; it is a choice of this book, and the chapter shows what
+# the other choices give before it compares anything with the paper.
+#
+# **In this chapter you will learn**
+#
+# * how a virtual laboratory closes the loop of the full structure, the signal chain and a
+#   digital controller exactly in discrete time;
+# * how to present a setting nobody measured: the reason for the value, and the results of the
+#   alternatives beside it;
+# * why the paper's single-period DFRF is exact for periodic excitation once the structure has
+#   settled, and how it compares with the averaged, windowed $H_1$ estimate;
+# * how to take the gap between a measurement and its theory apart into the hardware's share
+#   and the estimator's;
+# * what the laboratory's stable LQG loop says about the damping of the unmodelled modes.
 
 # %%
-import time
-
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
-from ssclib.notebook import glue, mode_numbers_text
 
-import ssclib
-from ssclib import plots
+from ssclib import plots, style
 from ssclib.experiment import samples_for_resolution
 from ssclib.model import paper
-from ssclib.study import Study
+from ssclib.model.lab import PAIRS
+from ssclib.notebook import glue_all, mode_numbers_text, show
+from ssclib.study import DRF_DESIGNS, VLAB_DESIGNS, Study
 
+style.use_book_style()
 study = Study()
+sc = study.scenario
 
-pd.set_option("display.precision", 4)
-print(f"ssclib {ssclib.__version__}")
+# %% tags=["remove-input"]
+from ssclib.study.digital import HOLD_LAG_STEPS
 
-
-# %%
-def listing(items):
-    """'4, 6 and 8' from ('4', '6', '8')."""
-    items = [str(x) for x in items]
-    return ", ".join(items[:-1]) + " and " + items[-1] if len(items) > 1 else items[0]
-
-
-n_dof, n_R = int(paper.value("n")), study.scenario.n_modelled
-facts = {
-    "probes_gp": listing(p[1:] for p in study.scenario.vlab_probes), "exc_gp": study.scenario.vlab_excitation[1:],
-    "pairs_gp": listing(p[1:] for p in ssclib.model.lab.PAIRS), "df": study.scenario.vlab_resolution_hz,
+n_dof, n_R = int(paper.value("n")), sc.n_modelled
+zeta_ol = paper.open_loop_damping()[:n_R]  # measured damping of modes 1-6 (Table 4)
+glue_all({
+    "probes_gp": mode_numbers_text([p[1:] for p in sc.vlab_probes]), "exc_gp": sc.vlab_excitation[1:],
+    "pairs_gp": mode_numbers_text([p[1:] for p in PAIRS]), "df": sc.vlab_resolution_hz,
     "n_dof": n_dof, "lo_modes": f"1-{n_R}", "hi_modes": f"{n_R + 1}-{n_dof}",
-    "amp": float(paper.value("sensor amplifier gain")), "fs_drf": study.scenario.drf_rate_hz,
-    "fs_lqg": 1.0 / study.scenario.lqg_dt, "delay": study.scenario.pc1000_delay_steps, "hold": ssclib.study.digital.HOLD_LAG_STEPS,
-    "f_out": study.scenario.output_filter_hz, "zeta_paper": float(paper.value("higher-mode damping Table 3")),
-    "spill_modes": listing(paper.value("LQG spillover modes")),
-}
-for k, v in facts.items():
-    glue(k, v, display=False)
-print(facts)
+    "amp": sc.sensor_amplifier, "fs_drf": sc.drf_rate_hz, "fs_lqg": 1.0 / sc.lqg_dt,
+    "delay": sc.pc1000_delay_steps, "hold": HOLD_LAG_STEPS, "f_out": sc.output_filter_hz,
+    "fc_sensor": sc.sensor_filter_hz, "zeta_hi": sc.vlab_higher_mode_damping,
+    "zeta_t3": sc.higher_mode_damping_table3, "probe_noise_mil": sc.vlab_probe_noise_rms * 1e3,
+    "exc_rms": sc.vlab_excitation_rms, "spill_modes": mode_numbers_text(paper.value("LQG spillover modes")),
+    "zeta_ol_min": 100 * zeta_ol.min(), "zeta_ol_max": 100 * zeta_ol.max(),
+    "band_lo": sc.vlab_band_hz[0], "band_hi": sc.vlab_band_hz[1], "f_step": sc.vlab_feature_step_hz,
+    "describe_zeta_hi": sc.describe("vlab_higher_mode_damping"),
+    "describe_drf_source": sc.describe("vlab_drf_source"),
+})
+try_fields = ("vlab_higher_mode_damping", "vlab_drf_source", "vlab_probe_noise_rms",
+              "vlab_excitation_rms", "vlab_seed", "vlab_h1_averages", "pc1000_delay_steps",
+              "sensor_filter_hz", "output_filter_hz")
+glue_all({f"tag_{n}": sc.source(n) for n in try_fields})
 
 # %% [markdown]
 # ## The paper's measurement
 #
 # DFRFs were measured at grid points {glue:text}`probes_gp` with random excitation added to the
 # command of the actuator at grid point {glue:text}`exc_gp`. One excitation period gave a
-# frequency resolution of {glue:text}`df:.4f` Hz; the FFT of each response was divided by the FFT
-# of the excitation, with no window and no averaging.
+# frequency resolution of {glue:text}`df:.4f` Hz; the fast Fourier transform ({term}`FFT`) of each
+# response was divided by the FFT of the excitation, with no window and no averaging.
 #
 # ## The virtual laboratory
 #
 # {func}`ssclib.experiment.vlab.virtual_lab` closes the loop of a continuous structure, the signal
-# chain and a digital controller, exactly in discrete time ({func}`ssclib.digital.sampled.sampled_closed_loop`),
-# and `study.vlab.lab` applies it to the lab:
+# chain and a digital controller, exactly in discrete time
+# ({func}`ssclib.digital.sampled.sampled_closed_loop`), and `study.vlab.lab(design)` applies it to
+# the lab:
 #
-# * the {glue:text}`n_dof:d`-DOF structure with the measured damping of modes
-#   {glue:text}`lo_modes` (Table 4) and a damping ratio of modes {glue:text}`hi_modes` that the
-#   paper did not know: here {glue:text}`zeta_hi:.3f`, a choice discussed in the last section;
+# * the {glue:text}`n_dof`-degree-of-freedom structure of chapter 1 with the measured damping of
+#   modes {glue:text}`lo_modes` (Table 4) and a damping ratio of modes {glue:text}`hi_modes` that
+#   the paper did not know: {glue:text}`zeta_hi`, a {glue:text}`tag_vlab_higher_mode_damping`
+#   of this book (next section);
 # * velocity sensors at grid points {glue:text}`pairs_gp`, each with the amplifier of gain
-#   {glue:text}`amp:.0f` and a single RC low-pass with corner {glue:text}`fc_sensor:.0f` Hz (the
-#   paper does not give $f_c$; chapter 4 chose it);
-# * the PC-1000 of Eq. (37) with the law's coefficient matrix, at {glue:text}`fs_drf:.0f`
-#   samples/s for the DRF laws and the open loop, {glue:text}`fs_lqg:.0f` samples/s for LQG; its
-#   output is delayed by {glue:text}`delay:.2f` sampling periods (a transport delay; the
-#   converter's zero-order hold adds its own {glue:text}`hold:.1f` period), smoothed by the
-#   {glue:text}`f_out:.0f` Hz RC filters and passed to the current amplifiers;
-# * the excitation, added to the command of the actuator at grid point {glue:text}`exc_gp`
-#   after the converter (it does not pass through the controller's delay), and proximity probes
-#   at grid points {glue:text}`probes_gp` reading the displacements at the sampling rate with
-#   white noise of {glue:text}`probe_noise_mil:.1f` mil rms.
+#   {glue:text}`amp:.0f` and a single resistor-capacitor low-pass ({term}`RC filter`) with corner
+#   {glue:text}`fc_sensor:.0f` Hz (the paper does not give $f_c$; chapter 4 chose it);
+# * the {term}`PC-1000` of Eq. (37) with the law's coefficient matrix, at {glue:text}`fs_drf:.0f`
+#   samples/s for the direct rate feedback ({term}`DRF`) laws and the open loop,
+#   {glue:text}`fs_lqg:.0f` samples/s for LQG; its output is delayed by {glue:text}`delay:.2f`
+#   sampling periods (a transport delay; the converter's zero-order hold, {term}`ZOH`, adds its
+#   own {glue:text}`hold:.1f` period on average), smoothed by the {glue:text}`f_out:.0f` Hz RC
+#   filters and passed to the current amplifiers;
+# * the excitation, added to the command of the actuator at grid point {glue:text}`exc_gp` after
+#   the converter (it does not pass through the controller's delay), and proximity probes at grid
+#   points {glue:text}`probes_gp` reading the displacements at the sampling rate with white noise
+#   of {glue:text}`probe_noise_mil:.1f` mil rms.
 #
 # The chain is calibrated: the PC-1000's matrix works in in./s and lb, so the sensor coil and
 # converter scaling undo the amplifier's factor of {glue:text}`amp:.0f` and one pound of command
 # gives one pound of force. The gains stay explicit fields of
-# {class}`ssclib.experiment.vlab.SignalChain`, whose product is the loop gain; a mis-calibrated lab is
-# one field away.
+# {class}`ssclib.experiment.vlab.SignalChain`, whose product is the loop gain; a mis-calibrated
+# lab is one field away. The settings this chapter uses, each with its tag (`paper`: stated in
+# the paper; `choice`: this book's, where the paper is silent) and its source or reason:
 
 # %%
-chain = study.vlab.chain()
-glue("zeta_hi", study.scenario.vlab_higher_mode_damping)
-glue("fc_sensor", chain.sensor_filter_hz)
-glue("probe_noise_mil", study.scenario.vlab_probe_noise_rms * 1e3)
-glue("exc_rms", study.scenario.vlab_excitation_rms)
-labs = {d: study.vlab.lab(d) for d in ssclib.study.VLAB_DESIGNS}
-pd.DataFrame(
-    {
-        "samples/s": [lab.fs for lab in labs.values()],
-        "loop states": [lab.Phi.shape[0] for lab in labs.values()],
-        "spectral radius": [round(lab.spectral_radius(), 6) for lab in labs.values()],
-    },
-    index=list(labs),
-)
+used = ["vlab_higher_mode_damping", "vlab_drf_source", "vlab_probes",
+        "vlab_excitation", "vlab_resolution_hz", "vlab_band_hz",
+        "vlab_excitation_rms", "vlab_probe_noise_rms", "vlab_seed",
+        "vlab_h1_averages", "vlab_h1_overlap", "drf_rate_hz", "lqg_dt",
+        "pc1000_delay_steps", "sensor_amplifier", "sensor_filter_hz",
+        "output_filter_hz"]
+settings = sc.table().set_index("name").loc[used].reset_index()
+show(settings, {"name": "setting", "value": "value", "unit": "unit",
+                "source": "tag", "note": "source or reason"})
 
 # %% [markdown]
-# The DRF gains are this project's designs of chapter 3 ({meth}`ssclib.study.drf.DRFDesigns.design`;
-# `study.scenario.vlab_drf_source` is `'model'`; `'paper'` would run the published Table 1 gains).
-# They are close to the published ones, and the last column shows what the difference does to
-# the four features of Fig. 5 (theory, MFDRF, grid point 6, in per cent).
+# The four loops of the virtual lab with the book's settings: the sampling rate, the number of
+# states of the sampled loop (structure, filters, delay and controller), and the largest real
+# part of its roots, $\ln(\max|z|)/\Delta t$, negative for a stable loop:
 
-# %%
-# NBVAL_CHECK_OUTPUT
-print(f"DRF gains: {study.scenario.vlab_drf_source!r}")
-for d in ssclib.study.DRF_DESIGNS:
-    D = study.drf.gain(d, study.scenario.vlab_drf_source)
-    print(f"{d} D (lb-s/in.), rows/columns at grid points {facts['pairs_gp']}:\n{np.round(D, 4) + 0.0}")
-gain_effect = pd.DataFrame({s: study.vlab.fig5_table(s)["model"] for s in ("model", "paper")})
-gain_effect.index = study.vlab.fig5_table()["feature"] + ", " + study.vlab.fig5_table()["quantity"]
-gain_effect["model vs paper gains %"] = 100 * (gain_effect["model"] / gain_effect["paper"] - 1)
-print(gain_effect.round(4).to_string())
+# %% tags=["nbval-check-output"]
+labs = {d: study.vlab.lab(d) for d in VLAB_DESIGNS}
+loops = pd.DataFrame({
+    "loop": list(labs),
+    "samples/s": [lab.fs for lab in labs.values()],
+    "states": [lab.Phi.shape[0] for lab in labs.values()],
+    "max real": [np.log(lab.spectral_radius()) / lab.dt
+                 for lab in labs.values()],
+})
+show(loops, {"loop": "loop", "samples/s": "samples/s",
+             "states": "loop states", "max real": "largest real part (1/s)"},
+     digits={"samples/s": 0, "largest real part (1/s)": 3})
+
+# %% tags=["remove-input"]
+rp_ol = paper.open_loop_roots()[:n_R].real
+glue_all({"ol_rp": loops["max real"][0], "ol_rp_paper": rp_ol.max(),
+          "ol_mode": int(np.argmax(rp_ol)) + 1})
+
+# %% [markdown]
+# The open loop's largest real part, {glue:text}`ol_rp:.3f` 1/s, is the decay rate of its
+# least damped mode: mode {glue:text}`ol_mode`, whose real part in Table 4 is
+# {glue:text}`ol_rp_paper:.2f` 1/s.
+#
+# ## The damping of modes 7-19: a choice
+#
+# The paper included "inherent damping equivalent to the measured open-loop damping for only the
+# first six modes", because for the higher modes "actual damping ratios could not be
+# determined"; for its Table 3 it added {glue:text}`zeta_t3` to them, which it calls "a low
+# estimate of the actual levels". A simulation has to put some value there. The book's:
+#
+# > {glue:text}`describe_zeta_hi`
+#
+# Said plainly: {glue:text}`zeta_hi` is {glue:text}`mult_lo:.1f` to {glue:text}`mult_hi:.0f`
+# times the damping the paper measured in modes {glue:text}`lo_modes`
+# ({glue:text}`zeta_ol_min:.2f` to {glue:text}`zeta_ol_max:.2f` %, from the roots of Table 4).
+# It is not an extrapolation of this structure's measured damping. The argument for more damping
+# in the higher modes is that they bend the beam between the clamps of the coils and the cables,
+# where friction dissipates energy, while the lowest modes mostly swing the beam on its cables
+# (chapter 1); it is an argument, not a measurement. And the value was chosen knowing what the
+# paper observed, that the LQG loop stayed stable in the laboratory, so the virtual lab cannot
+# confirm that observation: it can only say how much damping the observation requires.
+#
+# What the choice decides, before anything is compared with the paper: four candidates, the
+# paper's analysis (none), its Table 3 value, the damping of the best-damped of modes 1-6
+# (modes 7-19 as damped as the lowest modes at best), and the book's choice. For each, the
+# value as multiples of the largest and of the smallest measured damping ratio of modes 1-6,
+# the largest real part of each law's loop in the virtual lab (1/s), and the laws that are
+# unstable:
+
+# %% tags=["nbval-check-output"]
+zeta_ol = paper.open_loop_damping()[:sc.n_modelled]  # measured, modes 1-6
+candidates = {"paper's analysis": 0.0,
+              "paper's Table 3": sc.higher_mode_damping_table3,
+              "best-damped mode 1-6": float(zeta_ol.max()),
+              "book's choice": sc.vlab_higher_mode_damping}
+alt = study.vlab.stability_by_damping(list(candidates.values()))
+alt.insert(0, "candidate", list(candidates))
+show(alt, {"candidate": "candidate", "higher_modes": "damping ratio",
+           "least x measured": "x measured (least)",
+           "most x measured": "x measured (most)", "MFDRF": "MFDRF (1/s)",
+           "LQDRF": "LQDRF (1/s)", "LQG": "LQG (1/s)",
+           "unstable": "unstable"},
+     digits={"damping ratio": "g3", "x measured (least)": 2,
+             "x measured (most)": 2, "MFDRF (1/s)": 3, "LQDRF (1/s)": 3,
+             "LQG (1/s)": 3}, index="candidate")
+
+# %% [markdown]
+# The same candidates for the four features of Fig. 5 the paper quotes (MFDRF, response at grid
+# point 6): the continuous theory's frequency and magnitude, and the magnitude the virtual lab
+# would measure without noise (its exact DFRF, a dash where its loop is unstable and has nothing
+# to measure). Frequencies in Hz, magnitudes in in./lb:
+
+# %% tags=["nbval-check-output"]
+by_zeta = study.vlab.fig5_by_damping(list(candidates.values()))
+heads = {"feature": "feature", "quantity": "quantity", "paper": "paper"}
+heads |= {f"{z:g}": f"{name} ({z:.3g})" for name, z in candidates.items()}
+show(by_zeta, heads, digits="g4")
+
+# %% tags=["remove-input"]
+mult = alt.set_index("candidate").loc["book's choice"]
+zcols = [f"{z:g}" for z in candidates.values()]
+stable_cols = [c for c in zcols if by_zeta[c].notna().all()]
+spread = by_zeta[stable_cols].max(axis=1) / by_zeta[stable_cols].min(axis=1) - 1
+lqg_stable = alt.loc[alt["LQG"] < 0, "candidate"].tolist()
+glue_all({
+    "mult_lo": mult["least x measured"], "mult_hi": mult["most x measured"],
+    "fig5_spread": 100 * spread.max(),
+    "stable_candidates": ", ".join(n for n, c in zip(candidates, zcols) if c in stable_cols) or "none",
+    "drf_unstable_at": ", ".join(alt.loc[alt["unstable"].str.contains("DRF"), "candidate"]) or "none",
+    "lqg_stable_candidates": ", ".join(lqg_stable) or "none of them",
+    "zeta_best": zeta_ol.max(),
+})
+
+# %% [markdown]
+# The features the paper quotes do not depend on the choice: among the candidates whose virtual
+# lab is stable ({glue:text}`stable_candidates`), no feature changes by more than
+# {glue:text}`fig5_spread:.2f` %. So the comparison with Fig. 5 that follows is not tuned by
+# the damping of modes 7-19. Two things do depend on it. For the {glue:text}`drf_unstable_at`
+# even the virtual lab's DRF loops are unstable, so the lab could
+# not measure them at all (the section on spillover explains why). And the LQG loop of the
+# virtual lab is stable only for {glue:text}`lqg_stable_candidates`: had the book taken
+# modes 7-19 to be as damped as the best-damped measured mode ({glue:text}`zeta_best:.4f`), its
+# virtual lab would contradict the paper's observation. The last section turns this around and
+# asks how much damping the observation requires.
+#
+# ## The DRF gains
+#
+# The DRF gains are this book's designs of chapter 3 ({meth}`ssclib.study.drf.DRFDesigns.design`):
+#
+# > {glue:text}`describe_drf_source`
+#
+# They are close to the published ones; the table shows what the difference does to the features
+# of Fig. 5 (MFDRF, grid point 6; the experiment magnitude is the simulated measurement).
+
+# %% tags=["nbval-check-output"]
+gp = mode_numbers_text([p[1:] for p in PAIRS])
+for d in DRF_DESIGNS:
+    print(f"{d} D (lb-s/in.), rows and columns at grid points {gp}:")
+    print(np.round(study.drf.gain(d, sc.vlab_drf_source), 4) + 0.0)
+book, table1 = study.vlab.fig5_table("model"), study.vlab.fig5_table("paper")
+change = 100 * (book["model"] / table1["model"] - 1)
+gains = book[["feature", "quantity", "unit"]].assign(
+    book=book["model"], table1=table1["model"], change=change.round(2) + 0.0)
+show(gains, {"feature": "feature", "quantity": "quantity", "unit": "unit",
+             "book": "book's gains", "table1": "Table 1 gains",
+             "change": "book's vs Table 1 (%)"},
+     digits={"book's gains": "g4", "Table 1 gains": "g4",
+             "book's vs Table 1 (%)": 2})
+
+# %% tags=["remove-input"]
+glue_all({"gain_effect_max": change.abs().max()})
 
 # %% [markdown]
 # ## Theory
 #
 # The theoretical DFRF is that of the continuous full-order closed loop, from the excitation
 # force at grid point {glue:text}`exc_gp` to the displacements
-# (`ssclib.study.vlab.VirtualLabStudy.dfrf_theory`, {func}`ssclib.experiment.frf.frf_theory`): the plant for the
-# open loop, $A - BDC$ for the DRF laws (Eq. 31), and $A_E$ of Eq. (21) for the reduced LQG on the
-# full structure,
+# ({meth}`ssclib.study.vlab.VirtualLabStudy.dfrf_theory`, {func}`ssclib.experiment.frf.frf_theory`):
+# the plant for the open loop, $A - BDC$ for the DRF laws (Eq. 31), and $A_E$ of Eq. (21) for
+# the reduced LQG on the full structure,
 #
 # $$
-# H(j\omega) = C_d\,(j\omega I - A_{cl})^{-1} b_9 .
+# H(j\omega) = C_d\,(j\omega I - A_{cl})^{-1} b_9 ,
 # $$
 #
-# The theory uses the same higher-mode damping as the virtual lab. Without it (the paper's
-# analysis) the LQG loop is unstable and has no frequency response to speak of; for the DRF
-# laws it hardly matters in the band of Fig. 5 (MFDRF, grid point 6):
-
-# %%
-# NBVAL_CHECK_OUTPUT
-f_fine = np.arange(*study.scenario.vlab_band_hz, study.scenario.vlab_feature_step_hz)
-H0 = study.vlab.dfrf_theory("MFDRF", f_fine, higher_modes=0.0)[:, 1]
-Hz = study.vlab.dfrf_theory("MFDRF", f_fine)[:, 1]
-t0 = study.vlab.dfrf_features(f_fine, H0).set_index("feature")
-tz = study.vlab.dfrf_features(f_fine, Hz).set_index("feature")
-damping_effect = pd.DataFrame({"f (Hz), zeta_hi = 0": t0["frequency"].round(3),
-                               "|H|, zeta_hi = 0": t0["magnitude"].round(4),
-                               "|H|, virtual lab damping": tz["magnitude"].round(4),
-                               "change %": (100 * (tz["magnitude"] / t0["magnitude"] - 1)).round(2) + 0.0})
-print(damping_effect.to_string())
-glue("max_damping_effect", damping_effect["change %"].abs().max())
-
-# %% [markdown]
-# The higher-mode damping changes the MFDRF features by at most
-# {glue:text}`max_damping_effect:.2f` %.
+# with $C_d$ the probes' displacement rows and $b_9$ the column of the actuator at grid point
+# {glue:text}`exc_gp`. The theory uses the same damping of modes {glue:text}`hi_modes` as the
+# virtual lab (the tables above show how little that matters for the DRF laws).
 #
 # ## Measuring the DFRFs the paper's way
 #
@@ -163,7 +280,7 @@ glue("max_damping_effect", damping_effect["change %"].abs().max())
 # random-phase multisine ({func}`ssclib.experiment.simulate.band_limited_noise`, `kind='periodic'`):
 # every FFT bin from {glue:text}`band_lo:.2f` to {glue:text}`band_hi:.0f` Hz gets the same
 # amplitude and a random phase, {glue:text}`exc_rms:.2f` lb rms in all. Its period is
-# $N = f_s / \Delta f$ samples, {glue:text}`n_period:d` at {glue:text}`fs_drf:.0f` samples/s for
+# $N = f_s / \Delta f$ samples, {glue:text}`n_period` at {glue:text}`fs_drf:.0f` samples/s for
 # $\Delta f$ = {glue:text}`df:.4f` Hz ({glue:text}`t_period:.1f` s). For a periodic excitation
 # whose period is the record, once the response is periodic, the ratio of FFTs is exact at every
 # excited bin: no leakage, so no window, and nothing to average but the probe noise. This is why
@@ -171,137 +288,143 @@ glue("max_damping_effect", damping_effect["change %"].abs().max())
 # ({meth}`ssclib.experiment.vlab.VirtualLab.periodic_state`), as after a long wait; the effect of
 # starting too soon is shown further down.
 
-# %%
-glue("band_lo", study.scenario.vlab_band_hz[0])
-glue("band_hi", study.scenario.vlab_band_hz[1])
-n_period = samples_for_resolution(study.scenario.drf_rate_hz, study.scenario.vlab_resolution_hz)
-glue("n_period", int(n_period), display=False)
-glue("t_period", n_period / study.scenario.drf_rate_hz)
-t_start = time.perf_counter()
-single = {d: study.vlab.measurement(d, "single") for d in ssclib.study.VLAB_DESIGNS}
-wall = time.perf_counter() - t_start
-sim = sum(m.seconds for m in single.values())
-print(f"{len(single)} single-period measurements of {n_period} samples, {sim:.1f} s simulated in {wall:.2f} s wall")
+# %% tags=["nbval-check-output"]
+n_period = samples_for_resolution(sc.drf_rate_hz, sc.vlab_resolution_hz)
+single = {d: study.vlab.measurement(d, "single") for d in VLAB_DESIGNS}
+seconds = sum(m.seconds for m in single.values())
+print(f"{len(single)} single-period measurements of {n_period} samples: "
+      f"{seconds:.1f} s simulated")
+
+# %% tags=["remove-input"]
+glue_all({"n_period": int(n_period), "t_period": n_period / sc.drf_rate_hz})
 
 # %% [markdown]
 # ## Fig. 5 recreated
 #
-# The magnitude of the DFRF at grid point 6 due to excitation at grid point {glue:text}`exc_gp`,
-# in in./lb against frequency in Hz, for the four loops: the simulated measurement on the left
-# (a, c, e, g), the full-order theory on the right (b, d, f, h), as the paper's Fig. 5 pairs
-# them. The markers in c and d are the MFDRF values the paper quotes from its experiment and its
-# theory.
+# {numref}`fig-ch5-fig5` puts the simulated measurement of each loop beside its theory, as the
+# paper's Fig. 5 pairs its experiment (a, c, e, g) with its theory (b, d, f, h);
+# {numref}`fig-ch5-probes` shows the other two probes.
 
-# %%
-axes = plots.plot_dfrf_pairs(single, probe_index=study.scenario.vlab_probes.index("w6"))
-axes[0, 0].figure.suptitle(f"|DFRF| at grid point 6 due to excitation at grid point {facts['exc_gp']} "
-                           "(virtual lab)", y=1.0)
-quoted = paper.fig5().pivot(index="feature", columns="quantity", values="paper")
-row = list(ssclib.study.VLAB_DESIGNS).index("MFDRF")
-for col, quantity in ((0, "experiment magnitude"), (1, "theory magnitude")):
-    axes[row, col].plot(quoted["frequency"], quoted[quantity], "o", mfc="none", color="tab:red",
-                        label="paper (Sec. V)")
-axes[row, 1].legend(fontsize=8)
+# %% mystnb={"figure": {"caption": "The paper's Fig. 5 recreated: magnitude of the DFRF at grid point 6 due to excitation at grid point 9 for the four loops, the virtual lab's single-period measurement on the left (a, c, e, g), the full-order continuous theory on the right (b, d, f, h). The crosses in c and d are the four MFDRF values the paper quotes from its experiment and its theory (Sec. V). Each loop has its colour and line style throughout the book.", "name": "fig-ch5-fig5"}} tags=["hide-input"]
+quoted = paper.fig5().pivot(index="feature", columns="quantity",
+                            values="paper")
+plots.plot_dfrf_pairs(single, probe_index=sc.vlab_probes.index("w6"),
+                      paper_marks={"MFDRF": quoted})
 plt.tight_layout()
 plt.show()
 
-# %% [markdown]
-# The other two probes, measurement (colour) over theory (black, dashed), all four loops:
-
-# %%
-fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
-colors = dict(zip(ssclib.study.VLAB_DESIGNS, ["0.5", "tab:blue", "tab:green", "tab:red"]))
+# %% mystnb={"figure": {"caption": "The DFRFs at grid points 4 and 8 due to excitation at grid point 9: the virtual lab's single-period measurement of each loop (its colour and line style) over the continuous theory (thin black line).", "name": "fig-ch5-probes"}} tags=["hide-input"]
+fig, axes = plt.subplots(2, 1, figsize=style.figsize(6.0), sharex=True)
 for ax, probe in zip(axes, ("w4", "w8")):
-    j = study.scenario.vlab_probes.index(probe)
+    j = sc.vlab_probes.index(probe)
     for d, m in single.items():
-        ax.semilogy(m.f, np.abs(m.H[:, j]), color=colors[d], lw=0.9, label=d)
-        ax.semilogy(m.f, np.abs(m.theory[:, j]), color="k", lw=0.5, ls="--")
-    ax.set_title(f"|DFRF| at grid point {probe[1:]}, excitation at {facts['exc_gp']}")
-    ax.set_xlabel("frequency (Hz)")
+        ax.semilogy(m.f, np.abs(m.theory[:, j]), color="k", lw=0.5)
+        ax.semilogy(m.f, np.abs(m.H[:, j]), lw=1.0, label=d,
+                    **style.design_style(d, marker=None))
+    ax.set_title(f"grid point {probe[1:]}, excitation at grid point 9")
+    ax.set_ylabel("|DFRF| (in./lb)")
     ax.grid(True, which="both", lw=0.3)
-axes[0].set_ylabel("|DFRF| (in./lb)")
-axes[1].legend()
+axes[1].plot([], [], color="k", lw=0.5, label="theory")
+axes[1].set_xlabel("frequency (Hz)")
+axes[1].legend(ncol=5, fontsize=8, loc="lower left")
+plt.tight_layout()
 plt.show()
 
 # %% [markdown]
 # ## The values quoted for Fig. 5
 #
 # The paper quotes four features of the MFDRF response at grid point 6. The table puts them
-# beside this project's: the frequency and the theory magnitude from the continuous theory (on
-# a {glue:text}`f_step:.3f` Hz grid), the experiment magnitude from the simulated single-period
+# beside this book's: the frequency and the theory magnitude from the continuous theory (on a
+# {glue:text}`f_step:.3f` Hz grid), the experiment magnitude from the simulated single-period
 # measurement (on its {glue:text}`df:.4f` Hz grid, the extremum refined by a parabola through
 # three bins in dB). This is `fig5.csv` of `python -m ssclib reproduce`
-# (`study.vlab.fig5_table`).
+# ({meth}`ssclib.study.vlab.VirtualLabStudy.fig5_table`).
 
-# %%
-# NBVAL_CHECK_OUTPUT
-glue("f_step", study.scenario.vlab_feature_step_hz)
+# %% tags=["nbval-check-output"]
 fig5 = study.vlab.fig5_table()
-print(fig5.round({"paper": 4, "model": 4, "error %": 1}).to_string(index=False))
-for feat, qty, pub, model, err in fig5[["feature", "quantity", "paper", "model", "error %"]].itertuples(index=False):
-    key = f"{feat}_{qty}".replace(" ", "_")
-    glue(f"fig5_{key}", model)
-    glue(f"fig5paper_{key}", pub)
-    glue(f"fig5err_{key}", err)
+show(fig5, {"feature": "feature", "quantity": "quantity", "unit": "unit",
+            "paper": "paper", "model": "this book",
+            "error %": "book vs paper (%)"},
+     digits={"paper": "g4", "this book": "g4", "book vs paper (%)": 1})
 
 # %% [markdown]
-# The acceptance criteria of the reconstruction (`study.vlab.fig5_criteria`): each feature's
-# frequency within {glue:text}`tol_f:.0f` % of the paper's; the theory magnitude within
-# {glue:text}`tol_th:.0f` % of the paper's (a factor of {glue:text}`tol_th2:.0f` at the second
-# peak, see below); the simulated measurement within {glue:text}`tol_meas:.0f` % of this
-# project's theory.
+# The acceptance criteria of the reconstruction
+# ({meth}`ssclib.study.vlab.VirtualLabStudy.fig5_criteria`): each feature's frequency within
+# {glue:text}`tol_f:.0f` % of the paper's; the theory magnitude within a ratio of
+# {glue:text}`tol_th` of the paper's ({glue:text}`tol_th2:.0f` at the second peak, see below);
+# the simulated measurement within {glue:text}`tol_meas:.0f` % of this book's theory. The
+# limits, the feature bands and the grid are settings of the scenario ({glue:text}`crit_tags`),
+# fixed as the acceptance of the reconstruction before the comparison.
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 crit = study.vlab.fig5_criteria()
-print(crit.round(3).to_string(index=False))
-glue("tol_f", 100 * study.scenario.fig5_frequency_tol)
-glue("tol_th", 100 * (dict(study.scenario.fig5_theory_tol)["first peak"] - 1))
-glue("tol_th2", dict(study.scenario.fig5_theory_tol)["second peak"])
-glue("tol_meas", 100 * study.scenario.fig5_measurement_tol)
-glue("max_f_err", crit["frequency error %"].abs().max())
-glue("max_th_err", 100 * (crit["theory ratio"].max() - 1))
-glue("max_meas_err", crit["measured vs theory %"].abs().max())
-print(f"all criteria met: {bool(crit['pass'].all())}")
-print(f"largest frequency error at the {crit.loc[crit['frequency error %'].abs().idxmax(), 'feature']}")
+show(crit, {"feature": "feature",
+            "frequency error %": "frequency vs paper (%)",
+            "theory ratio": "theory magnitude ratio",
+            "theory ratio limit": "ratio limit",
+            "measured vs theory %": "measured vs theory (%)", "pass": "met"},
+     digits={"frequency vs paper (%)": 1, "theory magnitude ratio": 3,
+             "ratio limit": 1, "measured vs theory (%)": 1})
 
-# %%
-# NBVAL_CHECK_OUTPUT
-loop = study.vlab.theory_loop("MFDRF", 0.0)
-lam = np.linalg.eigvals(loop.A) / loop.time_unit
+# %% tags=["remove-input"]
+tol = dict(sc.fig5_theory_tol)
+loop1 = study.vlab.theory_loop("MFDRF", 0.0)
+lam = np.linalg.eigvals(loop1.A) / loop1.time_unit
 lam1 = min(lam[lam.imag > 0], key=abs)  # mode 1 under MFDRF, 1/s
-t4 = paper.table(4)
 fn1, z1, f1q = abs(lam1) / (2 * np.pi), -lam1.real / abs(lam1), quoted.loc["first peak", "frequency"]
 models = study.models()
 phi2 = models.modes.Phi[models.structure.index([f"w{g}" for g in range(1, 10)]), 1]
-extra = {"rp_model": lam1.real, "rp_paper": t4.query("mode == 1 and column == 'MFDRF RP'")["paper"].iloc[0],
-         "fn1": fn1, "z1": z1, "f_peak1": fn1 * np.sqrt(1 - 2 * z1**2),
-         "z_req": np.sqrt((1 - (f1q / fn1) ** 2) / 2),
-         "node6": 100 * abs(phi2[5]) / np.abs(phi2).max(),
-         "paper_exp_vs_th_2": 100 * (quoted.loc["second peak", "experiment magnitude"]
-                                     / quoted.loc["second peak", "theory magnitude"] - 1)}
-for k, v in extra.items():
-    glue(k, v)
-print({k: round(float(v), 2) for k, v in extra.items()})
+t4 = paper.table(4)
+failed = crit.loc[~crit["pass"], "feature"].tolist()
+crit_fields = ("fig5_frequency_tol", "fig5_theory_tol", "fig5_measurement_tol", "fig5_bands",
+               "vlab_feature_step_hz")
+glue_all({
+    "crit_tags": "; ".join(f"{n}: {sc.source(n)}" for n in crit_fields),
+    "tol_f": 100 * sc.fig5_frequency_tol, "tol_th": tol["first peak"], "tol_th2": tol["second peak"],
+    "tol_meas": 100 * sc.fig5_measurement_tol,
+    "max_f_err": crit["frequency error %"].abs().max(), "max_th_err": 100 * (crit["theory ratio"].max() - 1),
+    "max_meas_err": crit["measured vs theory %"].abs().max(),
+    "criteria_text": "all criteria are met" if not failed else f"the criteria fail at the {', '.join(failed)}",
+    "largest_f_feature": crit.loc[crit["frequency error %"].abs().idxmax(), "feature"],
+    "rp_model": lam1.real, "rp_paper": t4.query("mode == 1 and column == 'MFDRF RP'")["paper"].iloc[0],
+    "fn1": fn1, "z1": z1, "f_peak1": fn1 * np.sqrt(1 - 2 * z1**2), "z_req": np.sqrt((1 - (f1q / fn1) ** 2) / 2),
+    "node6": 100 * abs(phi2[5]) / np.abs(phi2).max(),
+    "paper_exp_vs_th_2": 100 * (quoted.loc["second peak", "experiment magnitude"]
+                                / quoted.loc["second peak", "theory magnitude"] - 1),
+})
+f5 = fig5.set_index(["feature", "quantity"])
+p1, p2 = ("first peak", "frequency"), ("first peak", "theory magnitude")
+s1, s2 = ("second peak", "theory magnitude"), ("second peak", "experiment magnitude")
+glue_all({
+    "fig5_first_peak_frequency": f5.loc[p1, "model"], "fig5paper_first_peak_frequency": f5.loc[p1, "paper"],
+    "fig5err_first_peak_frequency": f5.loc[p1, "error %"],
+    "fig5_first_peak_theory_magnitude": f5.loc[p2, "model"],
+    "fig5paper_first_peak_theory_magnitude": f5.loc[p2, "paper"],
+    "fig5_second_peak_theory_magnitude": f5.loc[s1, "model"],
+    "fig5paper_second_peak_theory_magnitude": f5.loc[s1, "paper"],
+    "fig5_second_peak_experiment_magnitude": f5.loc[s2, "model"],
+    "fig5paper_second_peak_experiment_magnitude": f5.loc[s2, "paper"],
+    "fig5err_second_peak_experiment_magnitude": f5.loc[s2, "error %"],
+})
 
 # %% [markdown]
-# The reconstructed structure puts the MFDRF loop's first peak at
-# {glue:text}`fig5_first_peak_frequency:.2f` Hz against the paper's
-# {glue:text}`fig5paper_first_peak_frequency:.2f` ({glue:text}`fig5err_first_peak_frequency:+.1f` %),
-# with magnitude {glue:text}`fig5_first_peak_theory_magnitude:.3f` in./lb against
-# {glue:text}`fig5paper_first_peak_theory_magnitude:.2f`. Over the four features the frequencies
-# agree within {glue:text}`max_f_err:.1f` % and the theory magnitudes within
-# {glue:text}`max_th_err:.1f` %, and the simulated measurement is within
-# {glue:text}`max_meas_err:.1f` % of the theory: all criteria are met, the theory's with room
-# to spare. The first peak's frequency is the largest departure, and the difference lies with
-# the paper's quoted value. This project's MFDRF root of mode 1 has the real part
-# {glue:text}`rp_model:.2f` 1/s, the paper's Table 4 {glue:text}`rp_paper:.2f` 1/s; a single mode
-# with this root (natural frequency {glue:text}`fn1:.2f` Hz, damping ratio {glue:text}`z1:.3f`)
-# has its displacement peak at $f_n\sqrt{1 - 2\zeta^2}$ = {glue:text}`f_peak1:.2f` Hz. A peak
-# at {glue:text}`fig5paper_first_peak_frequency:.2f` Hz would need a damping ratio of
+# Over the four features the frequencies agree within {glue:text}`max_f_err:.1f` % and the
+# theory magnitudes within {glue:text}`max_th_err:.1f` %, and the simulated measurement is within
+# {glue:text}`max_meas_err:.1f` % of the theory: {glue:text}`criteria_text`. The largest
+# departure in frequency is at the {glue:text}`largest_f_feature`, where the reconstructed
+# structure puts the MFDRF loop's peak at {glue:text}`fig5_first_peak_frequency:.2f` Hz
+# against the paper's {glue:text}`fig5paper_first_peak_frequency:.2f`
+# ({glue:text}`fig5err_first_peak_frequency:+.1f` %), with magnitude
+# {glue:text}`fig5_first_peak_theory_magnitude:.3f` in./lb against
+# {glue:text}`fig5paper_first_peak_theory_magnitude:.2f`. The difference lies with the paper's
+# quoted value. This book's MFDRF root of mode 1 has the real part {glue:text}`rp_model:.2f` 1/s,
+# the paper's Table 4 {glue:text}`rp_paper:.2f` 1/s; a single mode with this root (natural
+# frequency {glue:text}`fn1:.2f` Hz, damping ratio {glue:text}`z1:.3f`) has its displacement peak
+# at $f_n\sqrt{1 - 2\zeta^2}$ = {glue:text}`f_peak1:.2f` Hz. A peak at
+# {glue:text}`fig5paper_first_peak_frequency:.2f` Hz would need a damping ratio of
 # {glue:text}`z_req:.2f`. The quoted frequency does not follow from the paper's own eigenvalues,
-# and the published gains give the same peak as this project's (gain table above), so this
-# difference is not one of the reconstruction.
+# and the published gains move the features by at most {glue:text}`gain_effect_max:.1f` % (the
+# gain table above), so this difference is not one of the reconstruction.
 #
 # The second peak (mode 2) is the feature most sensitive to the reconstruction: grid point 6
 # lies close to a node of mode 2 (its amplitude there is {glue:text}`node6:.0f` % of the mode's
@@ -316,263 +439,485 @@ print({k: round(float(v), 2) for k, v in extra.items()})
 #
 # ## Where the simulated measurement departs from theory, and why
 #
-# Three curves take the measurement apart (`study.vlab.feature_comparison`): the
-# continuous theory, the *exact* DFRF of the virtual lab (the discrete loop's frequency response,
+# Three curves take the measurement apart
+# ({meth}`ssclib.study.vlab.VirtualLabStudy.feature_comparison`): the continuous theory, the
+# *exact* DFRF of the virtual lab (the discrete loop's frequency response,
 # {meth}`ssclib.experiment.vlab.VirtualLab.frf`: what a noise-free, settled, perfectly resolved
 # measurement gives), and the estimate. Theory to exact is the hardware: hold, delay and filters
 # change the loop a little. Exact to estimate is the estimator: the {glue:text}`df:.4f` Hz grid,
-# the parabolic refinement of an extremum between bins, and the probe noise.
+# the parabolic refinement of an extremum between bins, and the probe noise. Frequencies in Hz,
+# magnitudes in in./lb:
 
-# %%
-# NBVAL_CHECK_OUTPUT
+# %% tags=["nbval-check-output"]
 comp = study.vlab.feature_comparison("MFDRF", "w6")
-print(comp.drop(columns="kind").round(4).to_string(index=False))
-glue("max_meas_vs_theory", comp["measured vs theory %"].abs().max())
-glue("max_meas_vs_exact", comp["measured vs exact %"].abs().max())
-worst = comp.loc[comp["measured vs exact %"].abs().idxmax(), "feature"]
-glue("worst_estimator_feature", str(worst), display=False)
-anti = comp.set_index("feature").loc["antiresonance"]
-glue("anti_bins", abs(anti["measured f"] - anti["lab exact f"]) / study.scenario.vlab_resolution_hz)
-print(f"largest estimator error at the {worst}")
+hardware = 100 * (comp["lab exact |H|"] / comp["theory |H|"] - 1)
+estimator = comp["measured vs exact %"]
+shown = comp.assign(hardware=hardware.round(1) + 0.0,  # no "-0.0"
+                    estimator=estimator.round(1) + 0.0)
+show(shown, {"feature": "feature", "lab exact f": "f exact",
+             "measured f": "f measured", "theory |H|": "|H| theory",
+             "lab exact |H|": "|H| exact", "measured |H|": "|H| measured",
+             "hardware": "exact vs theory (%)",
+             "estimator": "measured vs exact (%)"},
+     digits={"f exact": 3, "f measured": 3, "|H| theory": 4, "|H| exact": 4,
+             "|H| measured": 4, "exact vs theory (%)": 1,
+             "measured vs exact (%)": 1})
+
+# %% tags=["remove-input"]
+c = comp.set_index("feature")
+hw, est = hardware.abs().set_axis(c.index), estimator.abs().set_axis(c.index)
+peaks = c[c["kind"] == "max"]
+hw_larger = [f for f in c.index if hw[f] > est[f]]
+glue_all({
+    "max_meas_vs_theory": c["measured vs theory %"].abs().max(),
+    "max_meas_vs_exact": c["measured vs exact %"].abs().max(),
+    "hardware_features": "every feature" if len(hw_larger) == len(c) else
+    ("the " + ", ".join(hw_larger) if hw_larger else "no feature"),
+    "worst_estimator_feature": est.idxmax(),
+    "anti_bins": abs(c.loc["antiresonance", "measured f"] - c.loc["antiresonance", "lab exact f"]) / sc.vlab_resolution_hz,
+    "peak_bins": (peaks["measured f"] - peaks["lab exact f"]).abs().max() / sc.vlab_resolution_hz,
+})
 
 # %% [markdown]
 # At every feature the measurement is within {glue:text}`max_meas_vs_theory:.1f` % of the
-# theory, and within {glue:text}`max_meas_vs_exact:.1f` % of the exact DFRF of the lab: most of
-# the difference to theory is the hardware (the delay and the filters add phase lag to the rate
-# feedback, which shifts and reshapes the higher peaks), not the estimator. The estimator's share
-# is largest at the {glue:text}`worst_estimator_feature`, where the response, and so the
-# signal-to-noise ratio of the probes, is smallest; the antiresonance is also so broad and flat
-# that the noise moves its measured minimum {glue:text}`anti_bins:.0f` bins from the exact one,
-# while the peaks are located within a bin.
+# theory, and within {glue:text}`max_meas_vs_exact:.1f` % of the exact DFRF of the lab. The
+# hardware's share (exact vs theory) is the larger at {glue:text}`hardware_features`: the
+# delay and the filters add phase lag to the rate feedback, which shifts and reshapes the
+# peaks. The estimator's share (measured vs exact) is largest at the
+# {glue:text}`worst_estimator_feature`, where the response, and so the signal-to-noise ratio
+# of the probes, is smallest; the antiresonance is also so broad and flat that the noise moves
+# its measured minimum {glue:text}`anti_bins:.0f` bins from the exact one, while the peaks lie
+# within {glue:text}`peak_bins:.1f` bins of theirs.
 #
-# Across the whole band, the error of each estimate per bin (complex, so phase counts) against
-# the exact DFRF and against theory, and the error of the magnitude alone against theory:
+# Across the whole band, per bin: the complex error of each estimate (so phase counts) against
+# the exact DFRF (median and 95th percentile) and against theory, and the error of the magnitude
+# alone against theory, at grid point 6:
 
-# %%
-# NBVAL_CHECK_OUTPUT
-rows = []
-for d, m in single.items():
-    e_ex, e_th = m.error("exact")[:, 1], m.error("theory")[:, 1]
-    e_mag = np.abs(np.abs(m.H[:, 1]) / np.abs(m.theory[:, 1]) - 1)
-    rows.append((d, np.median(e_ex) * 100, np.percentile(e_ex, 95) * 100, np.median(e_th) * 100,
-                 np.median(e_mag) * 100))
-print(pd.DataFrame(rows, columns=["law", "median vs exact %", "95th pct vs exact %",
-                                  "median vs theory %", "median |H| vs theory %"]).round(2).to_string(index=False))
-f_lag = float(comp.set_index("feature").loc["antiresonance", "theory f"])
-for key, dt in (("lag_drf", 1 / study.scenario.drf_rate_hz), ("lag_lqg", study.scenario.lqg_dt)):
+# %% tags=["nbval-check-output"]
+errors = study.vlab.estimator_errors()
+heads = {"law": "loop", "median vs exact %": "median vs exact (%)",
+         "95th pct vs exact %": "95th percentile vs exact (%)",
+         "median vs theory %": "median vs theory (%)",
+         "median |H| vs theory %": "median of |H| vs theory (%)"}
+show(errors[errors["estimator"] == "single"], heads, digits=1)
+
+# %% tags=["remove-input"]
+m = single["MFDRF"]
+e = m.error("exact")[:, 1]
+worst_bins = e >= np.percentile(e, 95)
+f_lag = float(c.loc["antiresonance", "theory f"])
+lag = {}
+for key, dt in (("lag_drf", 1 / sc.drf_rate_hz), ("lag_lqg", sc.lqg_dt)):
     ratio = study.vlab.lab("open loop", dt=dt).frf([f_lag])[0, 1] / study.vlab.dfrf_theory("open loop", [f_lag])[0, 1]
-    glue(key, -np.degrees(np.angle(ratio)))
-glue("f_lag", f_lag)
+    lag[key] = -np.degrees(np.angle(ratio))
+e_row = errors.set_index(["law", "estimator"]).loc[("MFDRF", "single")]
+glue_all({
+    **lag, "f_lag": f_lag,
+    "phase_mfdrf": np.median(np.abs(np.degrees(np.angle(m.H[:, 1] / m.theory[:, 1])))),
+    "complex_mfdrf": e_row["median vs theory %"], "mag_mfdrf": e_row["median |H| vs theory %"],
+    "low_response": np.median(np.abs(m.exact[:, 1])) / np.median(np.abs(m.exact[worst_bins, 1])),
+})
 
 # %% [markdown]
-# The complex error against theory is mostly phase: the excitation reaches the structure through
-# the converter's hold and the {glue:text}`f_out:.0f` Hz smoothing filter, which the continuous
-# theory does not have. Their lag, read off the open loop of the virtual lab at the
-# antiresonance ({glue:text}`f_lag:.1f` Hz), is {glue:text}`lag_drf:.1f`° at
-# {glue:text}`fs_drf:.0f` samples/s and {glue:text}`lag_lqg:.1f`° at {glue:text}`fs_lqg:.0f`
-# samples/s (LQG); in the closed loops the controller's delay adds to it. The 95th percentile
-# against the exact DFRF comes from the bins of lowest response (antiresonances and the top of
-# the band), where the probe noise dominates.
+# The complex error against theory is larger than the magnitude's: for MFDRF its median is
+# {glue:text}`complex_mfdrf:.0f` % while the magnitude alone is off by
+# {glue:text}`mag_mfdrf:.0f` %; the rest is phase, with a median phase difference of
+# {glue:text}`phase_mfdrf:.0f`°.
+# The excitation reaches the structure through the converter's hold and the
+# {glue:text}`f_out:.0f` Hz smoothing filter, which the continuous theory does not have. Their
+# lag, read off the open loop of the virtual lab at the antiresonance ({glue:text}`f_lag:.1f` Hz),
+# is {glue:text}`lag_drf:.1f`° at {glue:text}`fs_drf:.0f` samples/s and {glue:text}`lag_lqg:.1f`°
+# at {glue:text}`fs_lqg:.0f` samples/s (LQG); in the closed loops the controller's delay adds to
+# it. The 95th percentile against the exact DFRF comes from the bins of lowest response: the
+# worst 5 % of the MFDRF bins have a median response {glue:text}`low_response:.0f` times below
+# that of all bins, so the probe noise dominates there.
 #
-# ## The better practice: averaged H1 with a window and coherence
+# ## The better practice: averaged $H_1$ with a window, and coherence
 #
-# With ordinary random noise (not periodic) a single record leaks, so the usual estimate is
-# $H_1 = S_{xy} / S_{xx}$ averaged over windowed segments (Welch's method;
-# {func}`ssclib.experiment.frf.frf_h1`, {func}`ssclib.experiment.vlab.dfrf_h1_averaged`), with the
-# coherence $\gamma^2 = |S_{xy}|^2 / (S_{xx} S_{yy})$ showing where the estimate can be trusted.
-# {glue:text}`h1_n:d` Hann-windowed segments of {glue:text}`df:.4f` Hz resolution with
-# {glue:text}`h1_overlap:.0f` % overlap take {glue:text}`h1_seconds:.1f` s of data.
+# With ordinary random noise (not periodic) a single record leaks, so the usual estimate is the
+# $H_1$ estimator ({term}`H1`), $H_1 = S_{xy} / S_{xx}$, averaged over windowed segments
+# (Welch's method; {func}`ssclib.experiment.frf.frf_h1`,
+# {func}`ssclib.experiment.vlab.dfrf_h1_averaged`), with the coherence
+# $\gamma^2 = |S_{xy}|^2 / (S_{xx} S_{yy})$ showing where the estimate can be trusted.
+# {glue:text}`h1_n` Hann-windowed segments of {glue:text}`df:.4f` Hz resolution with
+# {glue:text}`h1_overlap:.0f` % overlap take {glue:text}`h1_seconds:.1f` s of data
+# ({numref}`fig-ch5-h1`).
 
 # %%
 h1 = study.vlab.measurement("MFDRF", "h1")
-glue("h1_seconds", h1.seconds)
-glue("h1_n", int(study.scenario.vlab_h1_averages), display=False)
-glue("h1_overlap", 100 * study.scenario.vlab_h1_overlap)
-m1 = single["MFDRF"]
-fig, (ax, axc) = plt.subplots(2, 1, figsize=(9, 6), sharex=True, height_ratios=(3, 1))
-ax.semilogy(h1.f, np.abs(h1.H[:, 1]), color="tab:orange", lw=0.9,
-            label=f"H1, {study.scenario.vlab_h1_averages} averages, Hann")
-ax.semilogy(m1.f, np.abs(m1.H[:, 1]), color="tab:blue", lw=0.9, label="single period, no window")
-ax.semilogy(h1.f, np.abs(h1.theory[:, 1]), color="k", lw=0.6, ls="--", label="theory")
+
+# %% tags=["remove-input"]
+glue_all({"h1_seconds": h1.seconds, "h1_n": int(sc.vlab_h1_averages), "h1_overlap": 100 * sc.vlab_h1_overlap})
+
+# %% mystnb={"figure": {"caption": "The two estimators on the MFDRF loop at grid point 6: the paper's single period without a window (MFDRF's colour), the averaged H1 estimate with a Hann window (light blue) and the theory (thin black); below, the coherence of the H1 estimate, low where the estimate cannot be trusted.", "name": "fig-ch5-h1"}} tags=["hide-input"]
+m = single["MFDRF"]
+fig, (ax, axc) = plt.subplots(2, 1, figsize=style.figsize(4.8), sharex=True,
+                              height_ratios=(3, 1))
+h1_color = "#56B4E9"  # a colour no design of the book uses
+ax.semilogy(h1.f, np.abs(h1.H[:, 1]), color=h1_color, lw=1.2,
+            label=f"H1, {sc.vlab_h1_averages} averages, Hann")
+ax.semilogy(m.f, np.abs(m.H[:, 1]), lw=0.9, label="single period, no window",
+            **style.design_style("MFDRF", marker=None))
+ax.semilogy(h1.f, np.abs(h1.theory[:, 1]), color="k", lw=0.5, label="theory")
 ax.set_ylabel("|DFRF| (in./lb)")
-ax.set_title("MFDRF, grid point 6: the two estimators")
-ax.legend()
+ax.legend(fontsize=8)
 ax.grid(True, which="both", lw=0.3)
-axc.plot(h1.f, h1.coherence[:, 1], color="tab:orange", lw=0.8)
+axc.plot(h1.f, h1.coherence[:, 1], color=h1_color, lw=0.8)
 axc.set_ylabel("coherence")
 axc.set_xlabel("frequency (Hz)")
 axc.set_ylim(0, 1.05)
+plt.tight_layout()
 plt.show()
 
-# %%
-# NBVAL_CHECK_OUTPUT
-rows = []
-for d in ssclib.study.VLAB_DESIGNS:
-    for method in ("single", "h1"):
-        m = study.vlab.measurement(d, method)
-        e = m.error("exact")[:, 1]
-        rows.append((d, method, m.seconds, np.median(e) * 100, np.percentile(e, 95) * 100))
-est = pd.DataFrame(rows, columns=["law", "estimator", "record s", "median error %", "95th pct error %"])
-print(est.round(2).to_string(index=False))
-pick = est.set_index(["law", "estimator"])
-glue("h1_median_mfdrf", pick.loc[("MFDRF", "h1"), "median error %"])
-glue("single_median_mfdrf", pick.loc[("MFDRF", "single"), "median error %"])
-glue("h1_length_ratio", h1.seconds / m1.seconds)
-zeta_ol = paper.open_loop_damping()[:n_R]
-glue("zeta_ol_min", 100 * zeta_ol.min())
-glue("zeta_ol_max", 100 * zeta_ol.max())
+# %% [markdown]
+# The errors of both estimators against the exact DFRF of the lab, at grid point 6, with the
+# length of record each takes:
+
+# %% tags=["nbval-check-output"]
+show(errors, {"law": "loop", "estimator": "estimator",
+              "record s": "record (s)",
+              "median vs exact %": "median vs exact (%)",
+              "95th pct vs exact %": "95th percentile (%)"},
+     digits={"record (s)": 1, "median vs exact (%)": 2,
+             "95th percentile (%)": 1})
+
+# %% tags=["remove-input"]
+pick = errors.set_index(["law", "estimator"])
+p95 = pick["95th pct vs exact %"].unstack()
+h1_better = [d for d in VLAB_DESIGNS if p95.loc[d, "h1"] < p95.loc[d, "single"]]
+h1_worse = [d for d in VLAB_DESIGNS if d not in h1_better]
 sigma1 = float(-paper.open_loop_roots()[0].real)
-glue("sigma1", sigma1)
-glue("tau1", 1.0 / sigma1)
+glue_all({
+    "h1_median_mfdrf": pick.loc[("MFDRF", "h1"), "median vs exact %"],
+    "single_median_mfdrf": pick.loc[("MFDRF", "single"), "median vs exact %"],
+    "median_word": "smaller" if (pick.xs("single", level=1)["median vs exact %"]
+                                 < pick.xs("h1", level=1)["median vs exact %"]).all() else "not always smaller",
+    "h1_better_loops": ", ".join(h1_better) or "no loop", "h1_worse_loops": ", ".join(h1_worse) or "no loop",
+    "h1_length_ratio": h1.seconds / m.seconds, "sigma1": sigma1, "tau1": 1.0 / sigma1,
+})
 
 # %% [markdown]
-# Against the exact DFRF of the lab the single period has a median error of
-# {glue:text}`single_median_mfdrf:.2f` % (MFDRF, grid point 6), H1 with
-# {glue:text}`h1_n:d` averages {glue:text}`h1_median_mfdrf:.2f` %. With periodic excitation and
-# a settled structure the paper's single period has no leakage and no window bias at the
-# resonances, and its only error is noise, so its typical bin is the more accurate. The H1
-# estimate with random noise needs the Hann window against leakage, which biases the lightly
-# damped peaks (most of all the open loop's, with damping ratios of
-# {glue:text}`zeta_ol_min:.1f`-{glue:text}`zeta_ol_max:.1f` %, where its 95th percentile is
-# worst); its averaging beats the noise down at the weak bins, so for the closed loops its 95th
-# percentile is the smaller, with a record {glue:text}`h1_length_ratio:.1f` times as long. Its
-# coherence marks the antiresonances and the band edges as unreliable, which the single period
-# cannot tell. The paper's remark that its single-period DFRFs were "reasonably smooth and
-# repeatable" is what the theory of the estimator predicts for periodic random excitation.
+# The single period's median error is {glue:text}`median_word` than H1's for every loop (MFDRF:
+# {glue:text}`single_median_mfdrf:.2f` % against {glue:text}`h1_median_mfdrf:.2f` %). With
+# periodic excitation and a settled structure the paper's single period has no leakage and no
+# window bias at the resonances; its only error is noise. The H1 estimate with random noise needs
+# the Hann window against leakage, which biases the lightly damped peaks, most of all the open
+# loop's (damping ratios of {glue:text}`zeta_ol_min:.2f` to {glue:text}`zeta_ol_max:.2f` %); its
+# averaging beats the noise down at the weak bins, so its 95th percentile is the smaller for
+# {glue:text}`h1_better_loops` (and the larger for {glue:text}`h1_worse_loops`), with a record
+# {glue:text}`h1_length_ratio:.1f` times as long. Its coherence marks the antiresonances and the
+# band edges as unreliable, which the single period cannot tell. The paper's remark that its
+# single-period DFRFs were "reasonably smooth and repeatable" is what the theory of the estimator
+# predicts for periodic random excitation.
 #
 # The catch is settling. The single period is exact only when the response is periodic; the open
-# loop's first mode decays with a time constant of 1/{glue:text}`sigma1:.2f` =
+# loop's first mode decays with a time constant of $\tau$ = 1/{glue:text}`sigma1:.2f` =
 # {glue:text}`tau1:.0f` s (Table 4), so a record started too soon carries the start transient,
-# which leaks into every bin:
+# which leaks into every bin. The median error of the open loop's single-period estimate against
+# the exact DFRF, for records started some periods after the excitation is switched on:
 
-# %%
-# NBVAL_CHECK_OUTPUT
-rows = []
-for settle in (0, 1, 4):
-    m = study.vlab.measurement("open loop", "single", settle_periods=settle)
-    e = m.error("exact")[:, 1]
-    rows.append((settle, settle * m.seconds, np.median(e) * 100))
-m = single["open loop"]
-rows.append(("steady state", np.inf, np.median(m.error("exact")[:, 1]) * 100))
-print(pd.DataFrame(rows, columns=["settling periods", "settling s", "median error vs exact %"])
-      .round(2).to_string(index=False))
+# %% tags=["nbval-check-output"]
+settling = study.vlab.settling_errors((0, 1, 4))
+show(settling, {"settling periods": "settling periods",
+                "settling s": "settling (s)",
+                "median vs exact %": "median error (%)"}, digits=1)
+
+# %% tags=["remove-input"]
+t_settle = settling["settling s"].iloc[2]
+glue_all({"settle_err4": settling["median vs exact %"].iloc[2], "settle_s4": t_settle,
+          "settle_decay4": np.exp(-sigma1 * t_settle)})
 
 # %% [markdown]
-# ## Spillover: why the paper's LQG loop stayed stable
+# Even after {glue:text}`settle_s4:.0f` s of settling the median error is
+# {glue:text}`settle_err4:.0f` %: the first mode's start transient has decayed only to
+# $e^{-t/\tau}$ = {glue:text}`settle_decay4:.2f` of its size. The paper's single record was
+# exact only if its excitation had run long enough before it; the virtual lab's periodic steady
+# state is that long wait, computed at once.
+
+# %% [markdown]
+# ## Spillover: what the laboratory's stable LQG loop says
 #
 # The paper's analysis left modes {glue:text}`hi_modes` undamped and found the reduced LQG loop
 # unstable in modes {glue:text}`spill_modes` (Table 4); in the laboratory nothing of the kind
-# happened, which the paper ascribed to the real structure's damping of these modes. Two
-# thresholds tell how much damping it takes: the smallest uniform damping ratio of modes
-# {glue:text}`hi_modes` that stabilizes the continuous loop of Eq. (21)
-# (`study.lq.stabilizing_higher_mode_damping`), and the same for the virtual lab's sampled
-# loop with the delay and the filters (`study.digital.stabilizing_higher_mode_damping`).
+# happened, which the paper ascribed to the real structure's damping of these modes. The
+# observation is an inequality on the damping nobody measured: it must have been at least the
+# smallest uniform damping ratio of modes {glue:text}`hi_modes` that stabilizes the loop. The
+# thresholds ({meth}`ssclib.study.vlab.VirtualLabStudy.stability_thresholds`), for the continuous
+# loop of Eqs. (21) and (31) and for the virtual lab's sampled loop with the delay and the
+# filters, as damping ratios and as multiples of the measured damping of modes
+# {glue:text}`lo_modes`:
 
-# %%
-# NBVAL_CHECK_OUTPUT
-src = study.scenario.vlab_drf_source
-thr = {
-    ("LQG", "continuous"): study.lq.stabilizing_higher_mode_damping("LQG"),
-    ("LQG", "virtual lab"): study.digital.stabilizing_higher_mode_damping("LQG", drf_source=src),
-    ("MFDRF", "virtual lab"): study.digital.stabilizing_higher_mode_damping("MFDRF", drf_source=src),
-    ("LQDRF", "virtual lab"): study.digital.stabilizing_higher_mode_damping("LQDRF", drf_source=src),
-}
-print(pd.Series({f"{k[0]}, {k[1]}": round(v, 5) for k, v in thr.items()}, name="threshold damping ratio").to_string())
-for k, v in thr.items():
-    glue(f"thr_{k[0]}_{k[1].replace(' ', '_')}", float(v))
-    glue(f"thrpct_{k[0]}_{k[1].replace(' ', '_')}", float(100 * v))
-drf_thr = [v for k, v in thr.items() if k[0] in ssclib.study.DRF_DESIGNS]
-glue("thrpct_drf_min", 100 * min(drf_thr))
-glue("thrpct_drf_max", 100 * max(drf_thr))
-margin = study.scenario.vlab_higher_mode_damping / max(thr.values())
-glue("thr_margin", margin)
-print(f"virtual lab damping / largest threshold: {margin:.1f}")
+# %% tags=["nbval-check-output"]
+thr = study.vlab.stability_thresholds()
+for loop in ("continuous", "virtual lab"):
+    x = [study.vlab.damping_multiples(z) for z in thr[loop]]
+    thr[f"{loop} x"] = ["–" if k.max() == 0
+                        else f"{k.min():.2f}-{k.max():.2f}" for k in x]
+show(thr, {"design": "law", "continuous": "continuous",
+           "continuous x": "continuous, x measured",
+           "virtual lab": "virtual lab",
+           "virtual lab x": "virtual lab, x measured"},
+     digits="g3", index="law")
+
+# %% tags=["remove-input"]
+t = thr.set_index("design")
+lqg_c, lqg_v = t.loc["LQG", "continuous"], t.loc["LQG", "virtual lab"]
+drf_v = t.loc[list(DRF_DESIGNS), "virtual lab"]
+no_delay = study.digital.stabilizing_higher_mode_damping("LQG", delay_steps=0.0, drf_source=sc.vlab_drf_source)
+no_filter = study.digital.stabilizing_higher_mode_damping("LQG", sensor_fc_hz=None, drf_source=sc.vlab_drf_source)
+mult_v = study.vlab.damping_multiples(lqg_v)
+glue_all({
+    "thr_lqg_c": lqg_c, "thr_lqg_v": lqg_v, "thr_mfdrf_v": t.loc["MFDRF", "virtual lab"],
+    "thr_lqdrf_v": t.loc["LQDRF", "virtual lab"], "thr_drf_c_max": t.loc[list(DRF_DESIGNS), "continuous"].max(),
+    "thr_drf_v_max": drf_v.max(),
+    "lqg_c_vs_t3": lqg_c / sc.higher_mode_damping_table3, "lqg_v_vs_drf": lqg_v / drf_v.max(),
+    "thr_no_delay": no_delay, "thr_no_filter": no_filter,
+    "thr_mult_lo": mult_v.min(), "thr_mult_hi": mult_v.max(),
+    "choice_vs_thr": sc.vlab_higher_mode_damping / t["virtual lab"].max(),
+    "kalman_alpha_per_s": study.lq.kalman_alpha() / loop1.time_unit,
+})
 
 # %% [markdown]
-# The continuous LQG loop needs {glue:text}`thr_LQG_continuous:.4f`, close to the paper's
-# {glue:text}`zeta_paper:.3f` ("a low estimate of the actual levels"). The digital loop needs
-# more, {glue:text}`thr_LQG_virtual_lab:.4f`: the delay of {glue:text}`delay:.2f` sampling
-# periods at {glue:text}`fs_lqg:.0f` samples/s, the hold's half period and the sensor filter add
-# phase lag that the reduced-model observer does not know about, and it turns the weak spillover
-# of the unmodelled modes further towards instability. Even the DRF laws, stable for any
-# positive definite gain in continuous time (Sec. III), need a little damping of the higher modes
-# once the chain's lag is in the loop ({glue:text}`thr_MFDRF_virtual_lab:.4f` for MFDRF,
-# {glue:text}`thr_LQDRF_virtual_lab:.4f` for LQDRF), far less than LQG. The virtual lab's
-# {glue:text}`zeta_hi:.3f` (a value chosen for joint and cable-clamp friction of an assembled
-# beam; the paper measured {glue:text}`zeta_ol_min:.1f`-{glue:text}`zeta_ol_max:.1f` % for modes
-# {glue:text}`lo_modes` and calls its 0.001 for the higher modes a low estimate) is
-# {glue:text}`thr_margin:.1f` times the largest of
-# these thresholds, and the lab behaves as the paper's did.
+# In continuous time the reduced LQG loop needs {glue:text}`thr_lqg_c:.4f`. That is
+# {glue:text}`lqg_c_vs_t3:.1f` times the paper's {glue:text}`zeta_t3`: on this book's model the
+# paper's value, which stabilized its own, is not enough (chapter 2 discusses it; the LQG design
+# has the Kalman filter of the paper's three-times rule, alpha shift
+# {glue:text}`kalman_alpha_per_s:.1f` 1/s). The digital loop needs more,
+# {glue:text}`thr_lqg_v:.4f`: the delay of {glue:text}`delay:.2f` sampling periods at
+# {glue:text}`fs_lqg:.0f` samples/s, the hold's half period and the sensor filter add phase lag
+# that the reduced-model observer does not know about, and it turns the weak spillover of the
+# unmodelled modes further towards instability. Without the delay the threshold would be
+# {glue:text}`thr_no_delay:.4f`, without the sensor filter {glue:text}`thr_no_filter:.4f`.
+# The DRF laws, stable for any positive definite gain in continuous time (their continuous
+# thresholds are {glue:text}`thr_drf_c_max:.0f`), need a little damping of the higher modes
+# once the chain's lag is in the loop ({glue:text}`thr_mfdrf_v:.5f` for MFDRF,
+# {glue:text}`thr_lqdrf_v:.5f` for LQDRF), {glue:text}`lqg_v_vs_drf:.0f` times less than LQG.
 #
-# The largest real part of the loop against the higher-mode damping, continuous (dashed) and
-# virtual lab (solid; where the two DRF laws coincide, LQDRF is the wide line); the markers are
-# the thresholds above, the dotted line the virtual lab's damping:
+# So the paper's stable LQG experiment says, on this model with this hardware chain, that modes
+# {glue:text}`hi_modes` had a damping ratio of at least {glue:text}`thr_lqg_v:.4f`,
+# {glue:text}`thr_mult_lo:.1f` to {glue:text}`thr_mult_hi:.1f` times the damping measured in
+# modes {glue:text}`lo_modes`. The virtual lab's {glue:text}`zeta_hi` is
+# {glue:text}`choice_vs_thr:.1f` times the largest threshold, and its LQG loop is stable because
+# the value was chosen above it, not as evidence that the real structure was that damped.
+# {numref}`fig-ch5-margin` shows how each loop's largest real part falls with the damping.
 
 # %%
-zetas = np.linspace(0.0, 0.03, 31)
+zetas = np.concatenate([np.linspace(0.0, 1e-3, 6),
+                        np.geomspace(1.25e-3, 0.03, 16)])
 sweep = study.vlab.stability_sweep(zetas)
-fig, ax = plt.subplots(figsize=(8, 4.5))
-for (d, loop), g in sweep.groupby(["design", "loop"]):
-    ax.plot(g["higher_modes"], g["max real"], ls="-" if loop == "virtual lab" else "--",
-            lw=2.5 if d == "LQDRF" else 1.2, color=colors[d], label=f"{d}, {loop}")
-for (d, loop), z in thr.items():
-    ax.plot(z, 0.0, "o" if loop == "virtual lab" else "s", mfc="none", color=colors[d])
-ax.axhline(0, color="k", lw=0.8)
-ax.axvline(study.scenario.vlab_higher_mode_damping, color="0.5", lw=0.8, ls=":")
-ax.set_xlabel(f"damping ratio of modes {facts['hi_modes']}")
-ax.set_ylabel("largest real part of the loop (1/s)")
-ax.set_title("Spillover margin against the inherent damping of the higher modes")
-ax.set_ylim(-6, 4)
-ax.legend(fontsize=8, ncol=2)
+
+# %% mystnb={"figure": {"caption": "Largest real part of each loop against the damping ratio of modes 7-19, continuous (left) and in the virtual lab (right); a loop is stable below the black zero line. Each law has its colour and line style; its marker on the zero line is its threshold (the continuous DRF loops are stable without damping and have none). Where MFDRF and LQDRF coincide, LQDRF is the wide pale line. The vertical lines are the candidates of the damping section.", "name": "fig-ch5-margin"}} tags=["hide-input"]
+marks = {f"{name} ({z:.3g})": z for name, z in candidates.items() if z > 0}
+plots.plot_stability_sweep(sweep, thr, marks=marks)
 plt.show()
-s0 = sweep.query("design == 'LQG' and loop == 'virtual lab' and higher_modes == 0")["max real"].iloc[0]
-glue("lqg_growth", s0)
-glue("lqg_tenfold", np.log(10) / s0)
 
 # %% [markdown]
 # Finally the LQG loop in the virtual lab itself, struck by a one-sample pulse at grid point
-# {glue:text}`exc_gp`: with undamped higher modes the spillover oscillation grows as
-# $e^{\sigma t}$ with $\sigma$ = {glue:text}`lqg_growth:.2f` 1/s, tenfold every
-# {glue:text}`lqg_tenfold:.2f` s (the real lab would soon have hit the limits of its
-# amplifiers); with the lab's damping it decays.
+# {glue:text}`exc_gp`, without damping of modes {glue:text}`hi_modes` and with the virtual lab's
+# ({numref}`fig-ch5-pulse`); the ratio of the largest displacement at grid point 6 in the last
+# second of the record to that in the first:
 
-# %%
-pulse_lb = 1.0
-fig, ax = plt.subplots(figsize=(9, 4))
-for z, c in ((0.0, "tab:red"), (study.scenario.vlab_higher_mode_damping, "tab:blue")):
-    t, dsp = study.vlab.free_response("LQG", higher_modes=z, seconds=10.0, pulse_lb=pulse_lb)
-    ax.semilogy(t, np.abs(dsp[:, 1]), lw=0.4, color=c, label=f"higher-mode damping {z:.3f}")
-ax.set_title(f"LQG in the virtual lab after a {pulse_lb:g}-lb pulse at grid point {facts['exc_gp']}")
+# %% tags=["nbval-check-output"]
+pulse = {z: study.vlab.free_response("LQG", higher_modes=z, seconds=10.0)
+         for z in (0.0, sc.vlab_higher_mode_damping)}
+for z, (t_s, dsp) in pulse.items():
+    n = t_s.size // 10  # one second
+    ratio = np.abs(dsp[-n:, 1]).max() / np.abs(dsp[:n, 1]).max()
+    print(f"damping {z:.3f}: last second / first second "
+          f"= 10^{np.log10(ratio):.0f}")
+
+# %% tags=["remove-input"]
+s0 = sweep.query("design == 'LQG' and loop == 'virtual lab' and higher_modes == 0")["max real"].iloc[0]
+glue_all({"lqg_growth": s0, "lqg_tenfold": np.log(10) / s0})
+
+# %% mystnb={"figure": {"caption": "The LQG loop of the virtual lab after a 1-lb pulse at grid point 9: the envelope of the displacement at grid point 6 (largest value in each 50 ms), with undamped modes 7-19 (dashed), where the spillover oscillation grows, and with the virtual lab's damping (solid), where it decays.", "name": "fig-ch5-pulse"}} tags=["hide-input"]
+fig, ax = plt.subplots(figsize=style.figsize(3.2))
+lqg = style.design_style("LQG", marker=None)
+for (z, (t_s, dsp)), ls in zip(pulse.items(), ("--", "-")):
+    w = int(round(0.05 / (t_s[1] - t_s[0])))
+    env = np.maximum.reduceat(np.abs(dsp[:, 1]), np.arange(0, t_s.size, w))
+    ax.semilogy(t_s[::w], env, color=lqg["color"], ls=ls, lw=1.4,
+                label=f"damping of modes 7-19: {z:.3f}")
 ax.set_xlabel("time (s)")
 ax.set_ylabel("|displacement| at grid point 6 (in.)")
-ax.set_ylim(1e-12, 1e6)
-ax.legend()
+ax.legend(fontsize=8)
 plt.show()
 
+# %% [markdown]
+# Without damping the spillover oscillation grows as $e^{\sigma t}$ with $\sigma$ =
+# {glue:text}`lqg_growth:.2f` 1/s, tenfold every {glue:text}`lqg_tenfold:.2f` s (the real lab
+# would soon have hit the limits of its amplifiers); with the virtual lab's damping it decays.
+#
+# ## Try it
+#
+# Every setting of the table at the top of the chapter is a field of `study.scenario`;
+# `study.with_changes(field=value)` is a new study with it changed, on which every method of
+# `study.vlab` recomputes (with the designs of chapters 2-4 it needs).
+# The ones to try:
+#
+# * `vlab_higher_mode_damping` ({glue:text}`tag_vlab_higher_mode_damping`): the damping ratio
+#   of modes 7-19, `study.with_changes(vlab_higher_mode_damping=0.01)`. Most methods also
+#   take `higher_modes=` for one call: `study.vlab.lab("LQG", higher_modes=0.01).is_stable()`.
+# * `vlab_drf_source` ({glue:text}`tag_vlab_drf_source`): `'paper'` runs the published Table 1
+#   gains in the lab; most methods take `drf_source=` too.
+# * The measurement: `vlab_probe_noise_rms` ({glue:text}`tag_vlab_probe_noise_rms`),
+#   `vlab_excitation_rms` ({glue:text}`tag_vlab_excitation_rms`), `vlab_seed`
+#   ({glue:text}`tag_vlab_seed`), `vlab_h1_averages` ({glue:text}`tag_vlab_h1_averages`);
+#   `study.vlab.measurement(design, method, probe_noise_rms=..., seed=..., settle_periods=...)`
+#   changes them for one measurement.
+# * The signal chain: `pc1000_delay_steps` ({glue:text}`tag_pc1000_delay_steps`),
+#   `sensor_filter_hz` ({glue:text}`tag_sensor_filter_hz`), `output_filter_hz`
+#   ({glue:text}`tag_output_filter_hz`); or, for one lab,
+#   `study.vlab.lab(design, chain=study.vlab.chain(delay_steps=0.0))`, and
+#   `study.vlab.lab(design, dt=...)` for another sampling period.
+#
+# ## Exercises
+#
+# ```{exercise} The resolution and the open-loop peak
+# :label: ex-ch5-resolution
+#
+# The half-power bandwidth of a lightly damped mode is about $2\zeta f_n$. From the open-loop
+# roots of Table 4 (`paper.open_loop_roots()`, 1/s), how many bins of the paper's
+# {glue:text}`df:.4f` Hz grid fall inside the half-power band of the first mode? What does this
+# mean for the height of the open-loop first peak in a single-period measurement, and for a
+# windowed estimate at the same resolution?
+# ```
+#
+# ```{solution-start} ex-ch5-resolution
+# :class: dropdown
+# ```
+#
+# The band is narrower than one bin: the measured peak is the value at the nearest bin, below the
+# true peak by an amount that depends on where the bin falls, and a window, which widens every
+# peak by a few bins, flattens it further. The closed loops, damped by the feedback, have peaks
+# many bins wide.
+
 # %%
-# NBVAL_CHECK_OUTPUT
-for z in (0.0, study.scenario.vlab_higher_mode_damping):
-    t, dsp = study.vlab.free_response("LQG", higher_modes=z, seconds=10.0, pulse_lb=pulse_lb)
-    n = t.size // 10
-    ratio = np.abs(dsp[-n:, 1]).max() / np.abs(dsp[:n, 1]).max()
-    print(f"zeta_hi = {z:.3f}: peak |w6| in the last second / in the first second = 10^{np.log10(ratio):.0f}")
+lam1_ol = paper.open_loop_roots()[0]
+zeta1, fn1_ol = -lam1_ol.real / abs(lam1_ol), abs(lam1_ol) / (2 * np.pi)
+band = 2 * zeta1 * fn1_ol  # Hz
+print(f"half-power band of mode 1: {band:.4f} Hz = "
+      f"{band / sc.vlab_resolution_hz:.2f} bins")
 
 # %% [markdown]
-# ## Summary
+# ```{solution-end}
+# ```
+#
+# ```{exercise} Between the thresholds
+# :label: ex-ch5-between
+#
+# Take a damping ratio of modes 7-19 of 0.008 and one of 0.015. From the threshold table, predict
+# for each which of the three laws is stable in the virtual lab. Then check with
+# `study.vlab.stability_by_damping([0.008, 0.015])`.
+# ```
+#
+# ```{solution-start} ex-ch5-between
+# :class: dropdown
+# ```
+#
+# Both values lie above the DRF thresholds of the virtual lab, so MFDRF and LQDRF are stable;
+# only 0.015 lies above its LQG threshold, so the LQG loop is unstable at 0.008.
+
+# %%
+show(study.vlab.stability_by_damping([0.008, 0.015]),
+     {"higher_modes": "damping ratio", "MFDRF": "MFDRF (1/s)",
+      "LQDRF": "LQDRF (1/s)", "LQG": "LQG (1/s)", "unstable": "unstable"},
+     digits=3)
+
+# %% [markdown]
+# ```{solution-end}
+# ```
+#
+# ```{exercise} A faster PC-1000 for LQG
+# :label: ex-ch5-rate
+#
+# The paper ran the LQG controller at {glue:text}`fs_lqg:.0f` samples/s; the PC-1000 could do
+# {glue:text}`fs_drf:.0f`. At the faster rate the delay of {glue:text}`delay:.2f` sampling
+# periods and the hold's lag are halved in time. With a damping ratio of modes 7-19 of 0.008
+# (unstable at {glue:text}`fs_lqg:.0f` samples/s, previous exercise), predict
+# whether the LQG loop of the virtual lab becomes stable, then check with
+# `study.vlab.lab("LQG", higher_modes=0.008, dt=0.0005)`.
+# ```
+#
+# ```{solution-start} ex-ch5-rate
+# :class: dropdown
+# ```
+#
+# Less lag at the unmodelled modes brings the threshold down towards the continuous one of the
+# threshold table, which lies below 0.008: the loop becomes stable.
+
+# %%
+for dt in (sc.lqg_dt, sc.lqg_dt / 2):
+    lab = study.vlab.lab("LQG", higher_modes=0.008, dt=dt)
+    rate = np.log(lab.spectral_radius()) / dt
+    print(f"{1 / dt:.0f} samples/s: largest real part {rate:+.2f} 1/s")
+
+# %% [markdown]
+# ```{solution-end}
+# ```
+#
+# ```{exercise} Noisier probes
+# :label: ex-ch5-noise
+#
+# Raise the probes' noise tenfold, to 1 mil rms. Which of the four Fig. 5 features will the
+# single-period measurement get most wrong, and why? Check with
+# `study.vlab.feature_comparison("MFDRF", "w6", probe_noise_rms=1e-3)`.
+# ```
+#
+# ```{solution-start} ex-ch5-noise
+# :class: dropdown
+# ```
+#
+# The antiresonance, where the response is smallest and the noise counts most; the peaks, with
+# responses many times larger, hardly change.
+
+# %%
+noisy = study.vlab.feature_comparison("MFDRF", "w6", probe_noise_rms=1e-3)
+show(noisy, {"feature": "feature",
+             "measured vs exact %": "measured vs exact (%)"}, digits=1)
+
+# %% [markdown]
+# ```{solution-end}
+# ```
+#
+# ```{exercise} Argue the other choice
+# :label: ex-ch5-argue
+#
+# A reader holds that modes 7-19 of this structure can be no better damped than its best-damped
+# measured mode. What does the virtual lab then predict for the paper's LQG experiment, and what
+# would the paper's observation imply? Name the settings of the book that could be wrong instead.
+# ```
+#
+# ```{solution} ex-ch5-argue
+# :class: dropdown
+#
+# The damping candidates table answers the first part: with the best-damped measured mode's
+# damping the virtual lab's LQG loop is unstable, and the lab would have shown the spillover
+# the paper did not see. If the reader is right, something else in the book makes the spillover
+# stronger than it was: the reconstructed structure (chapter 1; the unmodelled modes' shapes at
+# the sensors decide the spillover), the sensor filter corner `sensor_filter_hz` (a choice:
+# without the filter the threshold drops, see the spillover section), or the Kalman filter's
+# settings (chapter 2). The paper's own model, with 0.001, was stable in continuous time; the
+# book's needs more.
+# ```
+#
+# ## What you learned
 #
 # * The virtual lab, the full structure under the emulated PC-1000 with its delay, hold, filters
-#   and amplifiers, reproduces the character of Fig. 5 for all four loops. With this project's
+#   and amplifiers, reproduces the character of Fig. 5 for all four loops. With this book's
 #   DRF gains the MFDRF features the paper quotes agree in frequency within
 #   {glue:text}`max_f_err:.1f` % and in theory magnitude within {glue:text}`max_th_err:.1f` %,
-#   and the simulated measurement is within {glue:text}`max_meas_err:.1f` % of the theory.
+#   and the simulated measurement is within {glue:text}`max_meas_err:.1f` % of the theory; the
+#   damping of modes 7-19 changes these features by at most {glue:text}`fig5_spread:.2f` %.
 # * The paper's single-period estimate is exact for periodic excitation once the structure has
-#   settled; in the virtual lab its remaining errors are the probe noise (largest at the
-#   antiresonances) and the hardware's small departure from the continuous theory. The averaged,
-#   windowed H1 with random noise is the safer general method, but for this lightly damped
-#   structure the window costs resolution at the peaks.
-# * The spillover instability of the reduced LQG needs only
-#   {glue:text}`thrpct_LQG_continuous:.2f` % damping of the higher modes to disappear in
-#   continuous time, but {glue:text}`thrpct_LQG_virtual_lab:.2f` % once the digital controller's
-#   delay and filters are in the loop; with realistic damping of the assembled structure the LQG
-#   loop is stable, as the paper found, while the DRF laws need only
-#   {glue:text}`thrpct_drf_min:.2f`-{glue:text}`thrpct_drf_max:.2f` %.
+#   settled; its remaining errors are the probe noise (largest where the response is smallest)
+#   and the hardware's departure from the continuous theory. The averaged, windowed H1 with random
+#   noise is the safer general method, at {glue:text}`h1_length_ratio:.1f` times the record
+#   length, but for this lightly damped structure its window costs accuracy at the peaks.
+# * The damping of modes 7-19 is a choice ({glue:text}`zeta_hi`, {glue:text}`mult_lo:.1f` to
+#   {glue:text}`mult_hi:.0f` times the measured damping of modes 1-6), and it decides the
+#   spillover question: the reduced LQG loop needs {glue:text}`thr_lqg_c:.4f` in continuous time
+#   and {glue:text}`thr_lqg_v:.4f` with the digital controller's delay and filters, the DRF laws
+#   in the virtual lab at most {glue:text}`thr_drf_v_max:.5f`. The paper's stable LQG experiment
+#   implies at least that much damping in modes 7-19; the virtual lab agrees with it because its
+#   damping was chosen above the threshold.

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
+from scipy.optimize import brentq
 
 from ..control.ratefb import closed_loop_matrix
 from ..core._checks import check_positive, readonly
@@ -353,3 +354,151 @@ class VirtualLabStudy:
         e[0] = pulse_lb
         rec = lab.run(e, progress=progress)
         return rec.t, rec.probes
+
+    # -- chapter 5: the damping of modes 7-19 as a choice, and the estimators' errors
+    def damping_multiples(self, zeta: float) -> np.ndarray:
+        """``zeta`` as multiples of the measured damping of modes 1-6 (Table 4).
+
+        The measured damping ratios are ``-RP / |lambda|`` of the open-loop roots of Table 4
+        (:func:`ssclib.model.paper.open_loop_damping`), modes 1 to ``n_modelled``; the result has
+        one entry per mode.
+        """
+        z = float(zeta)
+        if not (np.isfinite(z) and z >= 0):
+            raise ValueError(f"zeta must be a finite damping ratio >= 0, got {zeta!r}.")
+        return z / paper.open_loop_damping()[: self.scenario.n_modelled]
+
+    def stability_by_damping(self, zetas, designs=DIGITAL_DESIGNS, drf_source: str | None = None) -> pd.DataFrame:
+        """Which loops of the virtual lab are stable for candidate dampings of modes 7-19.
+
+        One row per damping ratio: ``higher_modes``; ``least x measured`` and ``most x measured``
+        (the value as multiples of the largest and of the smallest measured damping ratio of
+        modes 1-6, :meth:`damping_multiples`); per design the largest real part (1/s) of the
+        virtual lab's sampled loop, ``ln(max |z|) / dt`` (negative: stable); and ``unstable``,
+        the designs whose loop is unstable (``''`` if none).
+        """
+        for d in designs:
+            _check_vlab_design(d)
+        rows = []
+        for z in np.atleast_1d(np.asarray(zetas, dtype=float)):
+            mult = self.damping_multiples(z)
+            row = {"higher_modes": float(z), "least x measured": float(mult.min()),
+                   "most x measured": float(mult.max())}
+            for d in designs:
+                lab = self.lab(d, float(z), drf_source=drf_source)
+                row[d] = float(np.log(lab.spectral_radius()) / lab.dt)
+            row["unstable"] = ", ".join(d for d in designs if row[d] >= 0)
+            rows.append(row)
+        return pd.DataFrame(rows)
+
+    def fig5_by_damping(self, zetas, drf_source: str | None = None) -> pd.DataFrame:
+        """The Fig. 5 features (MFDRF, grid point 6) for candidate dampings of modes 7-19.
+
+        Rows as :func:`ssclib.model.paper.fig5` (``feature``, ``quantity``, ``unit``, ``paper``),
+        then one column per damping ratio (named ``f"{zeta:g}"``): the frequency and the theory
+        magnitude from the continuous theory (Eq. 31) with that damping, and for the experiment
+        magnitude the virtual lab's exact DFRF (:meth:`ssclib.experiment.vlab.VirtualLab.frf`,
+        what a noise-free settled measurement gives), located on the same fine grid
+        (``vlab_feature_step_hz``); NaN where the virtual lab's loop is unstable (it has no
+        steady state to measure).
+        """
+        sc = self.scenario
+        j = sc.vlab_probes.index("w6")
+        fine = np.arange(*sc.vlab_band_hz, sc.vlab_feature_step_hz)
+        pub = paper.fig5()
+        out = pub[["feature", "quantity", "unit", "paper"]].copy()
+        for z in np.atleast_1d(np.asarray(zetas, dtype=float)):
+            th = self.dfrf_features(fine, self.dfrf_theory("MFDRF", fine, float(z), drf_source)[:, j])
+            th = th.set_index("feature")
+            lab = self.lab("MFDRF", float(z), drf_source=drf_source)
+            ex = (self.dfrf_features(fine, lab.frf(fine)[:, j]).set_index("feature")
+                  if lab.is_stable() else None)
+            col = []
+            for r in pub.itertuples():
+                if r.quantity == "frequency":
+                    col.append(float(th.loc[r.feature, "frequency"]))
+                elif r.quantity == "theory magnitude":
+                    col.append(float(th.loc[r.feature, "magnitude"]))
+                else:
+                    col.append(np.nan if ex is None else float(ex.loc[r.feature, "magnitude"]))
+            out[f"{float(z):g}"] = col
+        return out
+
+    def stability_thresholds(self, designs=DIGITAL_DESIGNS, drf_source: str | None = None,
+                             upper: float = 0.05, xtol: float = 1e-7) -> pd.DataFrame:
+        """Smallest uniform damping ratio of modes 7-19 that stabilizes each law.
+
+        Columns ``design``, ``continuous`` (the continuous full-order loop: Eq. 21 for LQG,
+        ``study.lq.stabilizing_higher_mode_damping``; Eq. 31 for the DRF laws, 0 when the loop is
+        stable without damping, as ``D > 0`` guarantees for colocated rate feedback, Sec. II) and
+        ``virtual lab`` (the sampled loop with the delay, the hold and the filters,
+        ``study.digital.stabilizing_higher_mode_damping``). A loop is stable for a damping above
+        its threshold (the largest real part falls with the damping, see :meth:`stability_sweep`).
+        """
+        _, drf_source = self._defaults(None, drf_source)
+        rows = []
+        for d in designs:
+            if d not in DIGITAL_DESIGNS:
+                raise ValueError(f"design must be one of {DIGITAL_DESIGNS}, got {d!r}.")
+            if d == "LQG":
+                cont = self.study.lq.stabilizing_higher_mode_damping("LQG", upper=upper, xtol=xtol)
+            else:
+                def worst(z, d=d):
+                    return float(np.linalg.eigvals(self.theory_loop(d, z, drf_source).A).real.max())
+
+                if worst(0.0) < 0:
+                    cont = 0.0
+                elif worst(upper) >= 0:
+                    raise ValueError(f"{d}: the continuous loop is still unstable with higher-mode damping "
+                                     f"{upper:g}; raise upper.")
+                else:
+                    cont = float(brentq(worst, 0.0, upper, xtol=xtol))
+            lab = self.study.digital.stabilizing_higher_mode_damping(d, drf_source=drf_source, upper=upper, xtol=xtol)
+            rows.append((d, float(cont), float(lab)))
+        return pd.DataFrame(rows, columns=["design", "continuous", "virtual lab"])
+
+    def estimator_errors(self, designs=VLAB_DESIGNS, methods=("single", "h1"), probe: str = "w6") -> pd.DataFrame:
+        """Errors per frequency bin of the simulated measurements, one row per law and estimator.
+
+        Columns ``law``, ``estimator`` (``'single'``: the paper's single period; ``'h1'``: averaged
+        ``H1``), ``record s`` (simulated time, s), ``median vs exact %`` and ``95th pct vs exact %``
+        (the relative complex error per bin against the lab's exact DFRF,
+        :meth:`VlabMeasurement.error`), ``median vs theory %`` (the same against the continuous
+        theory) and ``median |H| vs theory %`` (the magnitude alone against theory), at ``probe``.
+        """
+        probes = self.scenario.vlab_probes
+        if probe not in probes:
+            raise KeyError(f"probe must be one of {probes}, got {probe!r}.")
+        j = probes.index(probe)
+        rows = []
+        for d in designs:
+            for method in methods:
+                m = self.measurement(d, method)
+                e_ex, e_th = m.error("exact")[:, j], m.error("theory")[:, j]
+                e_mag = np.abs(np.abs(m.H[:, j]) / np.abs(m.theory[:, j]) - 1)
+                rows.append((d, method, m.seconds, 100 * np.median(e_ex), 100 * np.percentile(e_ex, 95),
+                             100 * np.median(e_th), 100 * np.median(e_mag)))
+        return pd.DataFrame(rows, columns=["law", "estimator", "record s", "median vs exact %",
+                                           "95th pct vs exact %", "median vs theory %", "median |H| vs theory %"])
+
+    def settling_errors(self, settle_periods=(0, 1, 4), design: str = "open loop", probe: str = "w6") -> pd.DataFrame:
+        """Median error (%) of the single-period estimate against the lab's exact DFRF when the
+        record starts ``k`` excitation periods after the excitation is switched on (the loop at
+        rest before), and in the periodic steady state (last row).
+
+        Columns ``settling periods`` (``k``, or ``'steady state'`` in the last row), ``settling
+        s`` (``k`` times the period, s; NaN for the steady state) and ``median vs exact %``.
+        """
+        probes = self.scenario.vlab_probes
+        if probe not in probes:
+            raise KeyError(f"probe must be one of {probes}, got {probe!r}.")
+        j = probes.index(probe)
+        rows = []
+        for k in settle_periods:
+            if isinstance(k, bool) or int(k) != k or k < 0:
+                raise ValueError(f"settle_periods must be whole numbers >= 0, got {k!r}.")
+            m = self.measurement(design, "single", settle_periods=int(k))
+            rows.append((int(k), int(k) * m.seconds, 100 * float(np.median(m.error("exact")[:, j]))))
+        m = self.measurement(design, "single")
+        rows.append(("steady state", np.nan, 100 * float(np.median(m.error("exact")[:, j]))))
+        return pd.DataFrame(rows, columns=["settling periods", "settling s", "median vs exact %"])
