@@ -28,11 +28,12 @@ returns no gain.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..core._checks import check_finite, check_positive, readonly
 from ..core.statespace import Plant
 from ..optim.multistart import MultistartResult, OptimizationError, multistart
 from ..optim.sumt import (
@@ -56,6 +57,7 @@ from .ratefb import (
     min_eigenvalue_and_gradient,
     smooth_abs,
 )
+from ._validate import check_count, check_finite, check_interval, check_positive, readonly
 from .sensitivity import damping_and_gradient
 
 __all__ = [
@@ -73,8 +75,8 @@ def _options(options) -> DRFOptions:
     return options
 
 
-def mfdrf(plant: Plant, Phi, zeta_floor: float, modes=range(6), *, M=None,
-          options: DRFOptions | None = None) -> DRFDesign:
+def mfdrf(plant: Plant, Phi: ArrayLike, zeta_floor: float, modes: Sequence[int] = range(6), *,
+          M: ArrayLike | None = None, options: DRFOptions | None = None) -> DRFDesign:
     """Minimised maximum force direct rate feedback, MFDRF (Eqs. 27-28).
 
     ``min gamma`` over ``(D, gamma)`` s.t. ``zeta_j >= zeta_L`` (constrained modes, tracked by
@@ -106,9 +108,12 @@ def mfdrf(plant: Plant, Phi, zeta_floor: float, modes=range(6), *, M=None,
     ------
     OptimizationError
         No start reached a feasible optimum (e.g. an unreachable ``zeta_floor``).
+    TypeError
+        ``plant`` is not an ssclib Plant, ``options`` not a :class:`DRFOptions`, ``modes`` not
+        a sequence of integers, ``zeta_floor`` not a number.
     ValueError
-        Bad input (non-colocated plant, wrong ``Phi``, modes out of range, a start that is not
-        positive definite).
+        Bad input (non-colocated plant, wrong ``Phi``, ``zeta_floor`` outside (0, 1), modes out
+        of range, a start that is not positive definite).
 
     Examples
     --------
@@ -164,21 +169,29 @@ def _initial_conditions(plant, Phi, x0):
     ``[0; phi_i]`` with a largest translation of 1 in. (Eq. 33b; translations are the DOF whose
     label does not start with ``'t'``)."""
     n2 = plant.n_states
-    if isinstance(x0, (int, np.integer)) and not isinstance(x0, bool):
+    if np.ndim(x0) == 0 and not isinstance(x0, str):
+        n_f = check_count(x0, "x0 (the number n_f of mode-shape initial conditions)", 1)
+        if n_f > Phi.shape[1]:
+            raise ValueError(f"x0 = {n_f} mode-shape initial conditions, but Phi has only {Phi.shape[1]} modes.")
         translation_idx = [i for i, lab in enumerate(plant.dof_labels) if not str(lab).startswith("t")]
-        n_f = int(x0)
         return mode_shape_initial_conditions(Phi, translation_idx, n_f), [f"mode {i + 1}" for i in range(n_f)]
     x0 = check_finite(x0, "initial conditions x0")
     if x0.ndim == 1:
         x0 = x0[:, None]
-    if x0.ndim != 2 or x0.shape[0] != n2:
+    if x0.ndim != 2 or x0.shape[0] != n2 or x0.shape[1] == 0:
         raise ValueError(f"x0 must be a number of mode-shape initial conditions or have {n2} rows "
-                         f"(the plant state), got shape {x0.shape}.")
+                         f"(the plant state) and at least one column, got shape {x0.shape}.")
+    zero = np.flatnonzero(~np.any(x0 != 0, axis=0))
+    if zero.size:
+        raise ValueError(f"initial condition x0 column {zero[0] + 1} is zero: its index is 0 whatever the gain, "
+                         "so it cannot scale beta; remove it.")
     return x0, [f"x0 {i + 1}" for i in range(x0.shape[1])]
 
 
-def lqdrf(plant: Plant, Phi, zeta_floor: float, Q, R, modes=range(6), *, x0=6, q_bounds=(1e-8, 1e2),
-          M=None, options: DRFOptions | None = None) -> DRFDesign:
+def lqdrf(plant: Plant, Phi: ArrayLike, zeta_floor: float, Q: ArrayLike, R: ArrayLike,
+          modes: Sequence[int] = range(6), *, x0: int | ArrayLike = 6,
+          q_bounds: tuple[float, float] = (1e-8, 1e2), M: ArrayLike | None = None,
+          options: DRFOptions | None = None) -> DRFDesign:
     """Linear quadratic direct rate feedback, LQDRF (Eqs. 33-35).
 
     ``min beta`` over ``(D, log10 q, beta)`` s.t. ``J_i(D, q) <= beta`` for the ``n_f``
@@ -204,8 +217,9 @@ def lqdrf(plant: Plant, Phi, zeta_floor: float, Q, R, modes=range(6), *, x0=6, q
         :func:`ssclib.control.performance.mode_shape_initial_conditions`), or explicit initial
         conditions as columns.
     q_bounds : (float, float)
-        Bounds of ``q`` (searched as ``log10 q``). ``J`` increases with ``q``, so the optimum
-        ``q`` is the lower bound (see the module docstring).
+        Bounds of ``q`` (searched as ``log10 q``), ``0 < lower < upper``; ``options.q_start``,
+        if given, must lie within them. ``J`` increases with ``q``, so the optimum ``q`` is the
+        lower bound (see the module docstring).
     M : array_like, optional
         Mass matrix, for exact modal coordinates in the mode tracking.
     options : DRFOptions, optional
@@ -227,8 +241,12 @@ def lqdrf(plant: Plant, Phi, zeta_floor: float, Q, R, modes=range(6), *, x0=6, q
     ------
     OptimizationError
         No start reached a feasible optimum.
+    TypeError
+        An argument of the wrong kind (as for :func:`mfdrf`; ``x0`` a float or a bool,
+        ``q_bounds`` not a pair of numbers).
     ValueError
-        Bad input.
+        Bad input (as for :func:`mfdrf`; weights of the wrong shape, ``x0`` with a zero or no
+        column, ``q_bounds`` not increasing and positive, ``options.q_start`` outside them).
     """
     opts = _options(options)
     Phi, modes, zeta_floor, par = _prepare(plant, Phi, modes, zeta_floor, opts.symmetric, M)
@@ -240,13 +258,10 @@ def lqdrf(plant: Plant, Phi, zeta_floor: float, Q, R, modes=range(6), *, x0=6, q
     if R.shape != (par.n_c, par.n_c):
         raise ValueError(f"R must be {par.n_c} x {par.n_c}, got {R.shape}.")
     x0, x0_names = _initial_conditions(plant, Phi, x0)
-    try:
-        q_lo_in, q_hi_in = q_bounds
-    except (TypeError, ValueError):
-        raise ValueError(f"q_bounds must be a pair (lower, upper), got {q_bounds!r}.") from None
+    q_lo_in, q_hi_in = check_interval(q_bounds, "q_bounds")
     qlo, qhi = check_positive(q_lo_in, "q lower bound"), check_positive(q_hi_in, "q upper bound")
-    if not qlo < qhi:
-        raise ValueError(f"q_bounds must be increasing, got {q_bounds}.")
+    if opts.q_start is not None and not qlo <= opts.q_start <= qhi:
+        raise ValueError(f"options.q_start = {opts.q_start!r} must lie within q_bounds = {q_bounds!r}.")
     lqb = (np.log10(qlo), np.log10(qhi))
     s0 = np.clip(np.log10(opts.q_start) if opts.q_start is not None else lqb[0], *lqb)
     if opts.method == "interior-penalty":

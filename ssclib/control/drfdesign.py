@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core._checks import check_finite, readonly
 from ..optim.sumt import SUMTOptions
+from ._validate import check_bool, check_choice, check_count, check_finite, check_positive, readonly
 
 __all__ = ["DRFOptions", "DRFDesign"]
 
@@ -25,30 +25,13 @@ METHODS = ("SLSQP", "trust-constr", "interior-penalty")
 GRADIENTS = ("analytic", "fd")
 
 
-def _check_count(value, name, minimum):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or int(value) < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}.")
-    return int(value)
-
-
-def _check_tolerance(value, name, allow_zero=False):
-    if isinstance(value, bool):
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}.")
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}.") from None
-    if not np.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        raise ValueError(f"{name} must be a finite number {'>= 0' if allow_zero else '> 0'}, got {value!r}.")
-    return v
-
-
 @dataclass(frozen=True)
 class DRFOptions:
     """How :func:`ssclib.control.drf.mfdrf` and :func:`ssclib.control.drf.lqdrf` solve their problem.
 
-    Every field is checked when the options are made: a bad value raises ``ValueError`` naming
-    it, before any computation.
+    Every field is checked when the options are made, before any computation: a value of the
+    wrong kind (``n_starts=2.5``, ``symmetric=1``, ``tol="1e-9"``) raises ``TypeError``, a value
+    out of range or an unknown method ``ValueError``, each naming the field.
 
     Attributes
     ----------
@@ -94,6 +77,19 @@ class DRFOptions:
         Number of neighbourhood samples of the evidence (0: none).
     sumt : SUMTOptions
         Settings of the interior-penalty method.
+
+    Examples
+    --------
+    >>> DRFOptions(n_starts=4, method="trust-constr").n_starts
+    4
+    >>> DRFOptions(n_starts=0)
+    Traceback (most recent call last):
+    ...
+    ValueError: n_starts must be an integer >= 1, got 0.
+    >>> DRFOptions(method="NEWSUMT")
+    Traceback (most recent call last):
+    ...
+    ValueError: method must be one of 'SLSQP', 'trust-constr', 'interior-penalty'; got 'NEWSUMT'.
     """
 
     symmetric: bool = True
@@ -101,7 +97,7 @@ class DRFOptions:
     gradient: str = "analytic"
     n_starts: int = 10
     seed: int = 0
-    start: object = None
+    start: np.ndarray | None = None
     abs_eps: float | None = None
     pd_floor: float | None = None
     q_start: float | None = None
@@ -114,25 +110,25 @@ class DRFOptions:
     sumt: SUMTOptions = field(default_factory=SUMTOptions)
 
     def __post_init__(self):
-        if not isinstance(self.symmetric, (bool, np.bool_)):
-            raise ValueError(f"symmetric must be True or False, got {self.symmetric!r}.")
-        if self.method not in METHODS:
-            raise ValueError(f"method must be one of {METHODS}, got {self.method!r}.")
-        if self.gradient not in GRADIENTS:
-            raise ValueError(f"gradient must be one of {GRADIENTS}, got {self.gradient!r}.")
-        _check_count(self.n_starts, "n_starts", 1)
-        _check_count(self.seed, "seed", 0)
-        _check_count(self.maxiter, "maxiter", 1)
-        _check_count(self.local_samples, "local_samples", 0)
+        check_bool(self.symmetric, "symmetric")
+        check_choice(self.method, "method", METHODS)
+        check_choice(self.gradient, "gradient", GRADIENTS)
+        check_count(self.n_starts, "n_starts", 1)
+        check_count(self.seed, "seed", 0)
+        check_count(self.maxiter, "maxiter", 1)
+        check_count(self.local_samples, "local_samples", 0)
         for name in ("tol", "screen_tol", "feas_tol", "active_tol"):
-            _check_tolerance(getattr(self, name), name)
+            check_positive(getattr(self, name), name)
         for name in ("abs_eps", "pd_floor", "q_start"):
             if getattr(self, name) is not None:
-                _check_tolerance(getattr(self, name), name)
+                check_positive(getattr(self, name), name)
         if self.start is not None:
-            object.__setattr__(self, "start", readonly(check_finite(self.start, "start (starting gain D0)")))
+            D0 = check_finite(self.start, "start (starting gain D0)")
+            if D0.ndim != 2:
+                raise ValueError(f"start (starting gain D0) must be a matrix, got shape {D0.shape}.")
+            object.__setattr__(self, "start", readonly(D0))
         if not isinstance(self.sumt, SUMTOptions):
-            raise ValueError(f"sumt must be an ssclib.optim.sumt.SUMTOptions, got {type(self.sumt).__name__}.")
+            raise TypeError(f"sumt must be an ssclib.optim.sumt.SUMTOptions, got {type(self.sumt).__name__}.")
 
 
 

@@ -13,11 +13,14 @@ result with the evidence that it is a local optimum; the options and the result 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import linprog
 
-from ..core._checks import check_positive
 from ..core.statespace import Plant
+from ._validate import check_in_range, check_plant
 from ..optim.multistart import MultistartResult, OptimizationError, optimum_evidence
 from .drfdesign import DRFDesign, DRFOptions
 from .performance import (
@@ -46,7 +49,8 @@ __all__ = [
     "diagonal_gain_estimate",
 ]
 
-def diagonal_gain_estimate(plant: Plant, Phi, modes, zeta_floor, *, M=None) -> np.ndarray:
+def diagonal_gain_estimate(plant: Plant, Phi: ArrayLike, modes: Sequence[int], zeta_floor: float, *,
+                           M: ArrayLike | None = None) -> np.ndarray:
     """Diagonal gains (lb-s/in.) that meet the damping floors to first order in ``D``.
 
     Linearises the tracked damping at ``D = 0`` (:func:`damping_and_gradient`) and solves the
@@ -65,10 +69,32 @@ def diagonal_gain_estimate(plant: Plant, Phi, modes, zeta_floor, *, M=None) -> n
 
     Raises
     ------
+    TypeError
+        ``plant`` is not an ssclib Plant, ``modes`` not a sequence of integers, ``zeta_floor``
+        not a number.
     ValueError
-        If a constrained mode is neither damped nor controllable by the pairs at first order.
+        ``Phi`` or ``modes`` do not fit the plant, ``zeta_floor`` is not in (0, 1), or a
+        constrained mode is neither damped nor controllable by the pairs at first order.
+
+    Examples
+    --------
+    One mass on a spring (``omega = 1``): ``zeta = d / 2`` is linear in ``d``, so the estimate
+    for a floor of 5 % is exact, ``d = 0.1``.
+
+    >>> import numpy as np
+    >>> from ssclib.core import Structure, plant
+    >>> s = Structure(np.eye(1), np.eye(1), ("a",))
+    >>> np.round(diagonal_gain_estimate(plant(s, ["a"], ["a"]), s.modes().Phi, [0], 0.05), 9)
+    array([[0.1]])
     """
+    Phi = _check_phi(plant, Phi)
+    modes = _check_modes(modes, Phi.shape[1])
+    zeta_floor = _check_floor(zeta_floor)
     return _diagonal_estimate(plant, Phi, modes, zeta_floor, M)[0]
+
+
+def _check_floor(zeta_floor):
+    return check_in_range(zeta_floor, "the damping floor zeta_L", 0.0, 1.0, low_open=True, high_open=True)
 
 
 def _diagonal_estimate(plant, Phi, modes, zeta_floor, M):
@@ -309,8 +335,7 @@ def _index_values(plant, D, Q, R, x0, q):
 
 
 def _prepare(plant, Phi, modes, zeta_floor, symmetric, M):
-    if not isinstance(plant, Plant):
-        raise ValueError("plant must be an ssclib.plant.Plant.")
+    check_plant(plant)
     if not is_colocated(plant):
         raise ValueError(
             f"direct rate feedback designs need colocated pairs (actuators {plant.actuators} == sensors "
@@ -318,9 +343,7 @@ def _prepare(plant, Phi, modes, zeta_floor, symmetric, M):
         )
     Phi = _check_phi(plant, Phi)
     modes = _check_modes(modes, Phi.shape[1])
-    zeta_floor = check_positive(zeta_floor, "damping floor zeta_L")
-    if zeta_floor >= 1:
-        raise ValueError(f"the damping floor zeta_L must be < 1, got {zeta_floor}.")
+    zeta_floor = _check_floor(zeta_floor)
     par = GainParameterisation(plant.B.shape[1], plant.C.shape[0], symmetric)
     return Phi, modes, zeta_floor, par
 

@@ -23,21 +23,30 @@ Units: every function is unit-agnostic; pass the plant and the weights in the de
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
-from ..core._checks import (
+from ..core.closedloop import Controller, feedback, system_matrices
+from ._validate import (
+    SystemLike,
     as_matrix,
     as_square,
+    check_callable,
+    check_count,
     check_finite,
+    check_in_range,
+    check_interval,
+    check_nonnegative,
+    check_positive,
     check_positive_definite,
     check_positive_semidefinite,
     readonly,
 )
-from ..core.closedloop import Controller, feedback, system_matrices
 
 __all__ = [
     "LQRResult",
@@ -172,12 +181,14 @@ def _plant(plant, need_C=True):
     A, B, C = system_matrices(plant)
     A = as_square(A, "plant A")
     N = A.shape[0]
+    if N == 0:
+        raise ValueError("plant A has no states (it is 0 x 0); the plant needs at least one state.")
     B = as_matrix(B, "plant B", N)
     C = as_matrix(C, "plant C", None, N) if need_C else None
     return A, B, C
 
 
-def lqr(plant, Q, R) -> LQRResult:
+def lqr(plant: SystemLike, Q: ArrayLike, R: ArrayLike) -> LQRResult:
     """Steady-state LQ regulator minimizing Eq. (9): ``F = R^-1 B^T S`` (Eq. 13).
 
     Parameters
@@ -207,7 +218,7 @@ def lqr(plant, Q, R) -> LQRResult:
     >>> import numpy as np
     >>> A = np.array([[0.0, -1.0], [1.0, 0.0]]); B = np.array([[1.0], [0.0]])
     >>> np.round(lqr((A, B), np.eye(2), np.eye(1)).F, 6)
-    array([[1.553774, 0.414214]])
+    array([[1.352193, 0.414214]])
     """
     A, B, _ = _plant(plant, need_C=False)
     N = A.shape[0]
@@ -223,7 +234,7 @@ def lqr(plant, Q, R) -> LQRResult:
     return LQRResult(F, S, poles)
 
 
-def kalman_alpha_shift(plant, W, V, alpha: float = 0.0) -> KalmanResult:
+def kalman_alpha_shift(plant: SystemLike, W: ArrayLike, V: ArrayLike, alpha: float = 0.0) -> KalmanResult:
     """Kalman filter gain of Eq. (11) with every filter pole left of ``-alpha``.
 
     The filter Riccati equation is solved for the shifted plant ``A + alpha I`` (the dual
@@ -253,9 +264,7 @@ def kalman_alpha_shift(plant, W, V, alpha: float = 0.0) -> KalmanResult:
         raise ValueError("Kalman filter: the plant has no sensors (C has zero rows); add sensors.")
     W = check_positive_semidefinite(as_square(W, "process noise W", N), "process noise W")
     V = check_positive_definite(as_square(V, "measurement noise V", C.shape[0]), "measurement noise V")
-    alpha = _real_scalar(alpha, "the stability margin alpha")
-    if alpha < 0:
-        raise ValueError(f"the stability margin alpha must be finite and >= 0, got {alpha!r}.")
+    alpha = check_nonnegative(alpha, "the stability margin alpha")
     As = A + alpha * np.eye(N)
     Pe = _solve_are(As.T, C.T, W, V, f"Kalman filter (alpha = {alpha:g})")
     K = Pe @ C.T @ np.linalg.inv(V)
@@ -268,20 +277,8 @@ def kalman_alpha_shift(plant, W, V, alpha: float = 0.0) -> KalmanResult:
     return KalmanResult(K, Pe, poles, alpha)
 
 
-def _real_scalar(value, name) -> float:
-    """``value`` as a finite float, or ``ValueError`` naming it (no bool, no NaN, no array)."""
-    if isinstance(value, (bool, np.bool_)) or np.ndim(value) != 0:
-        raise ValueError(f"{name} must be a finite real number, got {value!r}.")
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite real number, got {value!r}.") from None
-    if not np.isfinite(v):
-        raise ValueError(f"{name} must be a finite real number, got {value!r}.")
-    return v
-
-
-def lqg_full_matrices(plant, F, K, Q, R):
+def lqg_full_matrices(plant: SystemLike, F: ArrayLike, K: ArrayLike, Q: ArrayLike,
+                      R: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """``A_bar`` (Eq. 15) and ``Q_bar`` (Eq. 19) of the LQG loop in ``[x; e]``, ``e = x - xhat``.
 
     With ``u = -F xhat = -F (x - e)``: the state feedback ``[F, -F]`` of the plant augmented by
@@ -318,14 +315,34 @@ def lqg_full_matrices(plant, F, K, Q, R):
     return A_bar, 0.5 * (Q_bar + Q_bar.T)
 
 
-def lqg_full_x0(x0) -> np.ndarray:
-    """``[x0; x0]``: the augmented initial state of Eq. (17) (estimate ``xhat(0) = 0``, so
-    ``e(0) = x0``); columns of a matrix are handled one by one."""
+def _initial_states(x0) -> np.ndarray:
+    """``x0`` as a finite, non-empty vector or matrix of columns."""
     x0 = check_finite(x0, "initial conditions x0")
+    if x0.ndim not in (1, 2) or x0.shape[0] == 0:
+        raise ValueError(f"initial conditions x0 must be a non-empty vector or a matrix of columns, got shape "
+                         f"{x0.shape}.")
+    return x0
+
+
+def lqg_full_x0(x0: ArrayLike) -> np.ndarray:
+    """``[x0; x0]``: the augmented initial state of Eq. (17) (estimate ``xhat(0) = 0``, so
+    ``e(0) = x0``); columns of a matrix are handled one by one.
+
+    Raises
+    ------
+    ValueError
+        ``x0`` is empty, not a vector or a matrix, or not finite.
+
+    Examples
+    --------
+    >>> lqg_full_x0([1.0, 2.0])
+    array([1., 2., 1., 2.])
+    """
+    x0 = _initial_states(x0)
     return np.concatenate([x0, x0], axis=0)
 
 
-def observer_controller(reduced_plant, F_R, K_R) -> Controller:
+def observer_controller(reduced_plant: SystemLike, F_R: ArrayLike, K_R: ArrayLike) -> Controller:
     """The controller of Eqs. (11)-(12) as a system: ``xc' = A_c xc + K_R y``, ``u = -F_R xc``.
 
     ``A_c = A_R - K_R C_R - B_R F_R`` (Eq. 41's ``A~_R``); its state is the estimate
@@ -351,7 +368,8 @@ def observer_controller(reduced_plant, F_R, K_R) -> Controller:
     return Controller(A_R - K_R @ C_R - B_R @ F_R, K_R, F_R, np.zeros((B_R.shape[1], C_R.shape[0])))
 
 
-def reduced_lqg_matrices(plant, reduced_plant, F_R, K_R, Q, R):
+def reduced_lqg_matrices(plant: SystemLike, reduced_plant: SystemLike, F_R: ArrayLike, K_R: ArrayLike,
+                         Q: ArrayLike, R: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """``A_E`` (Eq. 21) and ``Q_E`` (Eq. 24): full plant with the reduced-model LQG controller.
 
     In ``[x; xhat_R]``::
@@ -393,19 +411,25 @@ def reduced_lqg_matrices(plant, reduced_plant, F_R, K_R, Q, R):
     return A_E, 0.5 * (Q_E + Q_E.T)
 
 
-def reduced_lqg_x0(x0, n_controller_states: int) -> np.ndarray:
+def reduced_lqg_x0(x0: ArrayLike, n_controller_states: int) -> np.ndarray:
     """``[x0; 0]``: the initial state of Eq. (22) (estimate ``xhat_R(0) = 0``).
 
     Raises
     ------
+    TypeError
+        ``n_controller_states`` is not an integer (``2.7`` is refused, not truncated).
     ValueError
-        ``n_controller_states`` is not a non-negative integer (``2.7`` is refused, not truncated).
+        ``n_controller_states`` is negative; ``x0`` is empty, not a vector or a matrix, or not
+        finite.
+
+    Examples
+    --------
+    >>> reduced_lqg_x0([1.0, 2.0], 2)
+    array([1., 2., 0., 0.])
     """
-    x0 = check_finite(x0, "initial conditions x0")
-    n = n_controller_states
-    if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 0:
-        raise ValueError(f"n_controller_states must be a non-negative integer, got {n_controller_states!r}.")
-    zeros = np.zeros((int(n),) + x0.shape[1:])
+    x0 = _initial_states(x0)
+    n = check_count(n_controller_states, "n_controller_states", 0)
+    zeros = np.zeros((n,) + x0.shape[1:])
     return np.concatenate([x0, zeros], axis=0)
 
 
@@ -434,7 +458,9 @@ class WeightSelection:
         return float(np.min(self.zeta))
 
 
-def select_control_weight(design_fn, target_zeta, r_bounds=(1e-4, 1e4), n_grid=17, xtol=1e-10) -> WeightSelection:
+def select_control_weight(design_fn: Callable[[float], ArrayLike], target_zeta: float,
+                          r_bounds: tuple[float, float] = (1e-4, 1e4), n_grid: int = 17,
+                          xtol: float = 1e-10) -> WeightSelection:
     """Largest ``r`` (``R = r I``) at which the least damped tracked mode just has ``target_zeta``.
 
     The paper's rule: "R selected to just achieve 3% damping in the first six modes". More
@@ -450,7 +476,7 @@ def select_control_weight(design_fn, target_zeta, r_bounds=(1e-4, 1e4), n_grid=1
         ``r -> damping ratios`` of the tracked modes (e.g. the first ``n_m`` entries of
         :func:`ssclib.modes.track_modes` ``.zeta`` of the designed loop). Structure independent.
     target_zeta : float
-        Required smallest damping ratio (e.g. 0.03).
+        Required smallest damping ratio (e.g. 0.03), in (0, 1).
     r_bounds : (float, float)
         Search interval ``0 < r_min < r_max``.
     n_grid : int
@@ -460,31 +486,47 @@ def select_control_weight(design_fn, target_zeta, r_bounds=(1e-4, 1e4), n_grid=1
 
     Raises
     ------
+    TypeError
+        ``design_fn`` is not callable or returns something that is not numbers; ``n_grid`` is
+        not an integer; a bound, ``target_zeta`` or ``xtol`` is not a real number.
     ValueError
-        Bad bounds, a design function that returns NaN, or no bracket: the message reports the
-        smallest damping reached at both ends of the interval and which way to widen it.
+        Bad bounds, a target outside (0, 1), ``n_grid < 2``, ``xtol <= 0``, a design function
+        that returns NaN, or no bracket: the message reports the smallest damping reached at
+        both ends of the interval and which way to widen it.
+
+    Examples
+    --------
+    A damping that falls with ``r`` as ``0.1 / sqrt(r)`` reaches 0.05 at ``r = 4``:
+
+    >>> sel = select_control_weight(lambda r: [0.1 / np.sqrt(r)], 0.05, r_bounds=(0.01, 100.0))
+    >>> round(sel.r, 6), round(sel.min_zeta, 6)
+    (4.0, 0.05)
     """
-    r_lo, r_hi = (float(v) for v in r_bounds)
-    if not (np.isfinite(r_lo) and np.isfinite(r_hi) and 0 < r_lo < r_hi):
+    check_callable(design_fn, "design_fn")
+    r_lo, r_hi = check_interval(r_bounds, "r_bounds")
+    if not r_lo > 0:
         raise ValueError(f"r_bounds must satisfy 0 < r_min < r_max, got {r_bounds!r}.")
-    target = float(target_zeta)
-    if not np.isfinite(target):
-        raise ValueError(f"target_zeta must be finite, got {target_zeta!r}.")
-    if int(n_grid) < 2:
-        raise ValueError("n_grid must be at least 2.")
+    target = check_in_range(target_zeta, "target_zeta", 0.0, 1.0, low_open=True, high_open=True)
+    n_grid = check_count(n_grid, "n_grid", 2)
+    xtol = check_positive(xtol, "xtol")
     count = [0]
     cache = {}
 
     def g(logr):
         if logr not in cache:
             count[0] += 1
-            z = np.asarray(design_fn(float(np.exp(logr))), dtype=float).ravel()
+            out = design_fn(float(np.exp(logr)))
+            try:
+                z = np.asarray(out, dtype=float).ravel()
+            except (TypeError, ValueError):
+                raise TypeError(f"design_fn must return damping ratios (numbers), got {type(out).__name__} "
+                                f"at r = {np.exp(logr):.4g}.") from None
             if z.size == 0 or not np.all(np.isfinite(z)):
                 raise ValueError(f"design_fn returned no or non-finite damping ratios at r = {np.exp(logr):.4g}.")
             cache[logr] = z
         return cache[logr].min() - target
 
-    grid = np.linspace(np.log(r_hi), np.log(r_lo), int(n_grid))
+    grid = np.linspace(np.log(r_hi), np.log(r_lo), n_grid)
     prev = None
     for lr in grid:
         if g(lr) >= 0:

@@ -36,10 +36,20 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+from numpy.typing import ArrayLike
 
-from ..core._checks import as_square, check_finite, check_positive_semidefinite
 from ..core.closedloop import feedback, system_matrices
 from ..core.statespace import Plant
+from ._validate import (
+    SystemLike,
+    as_square,
+    check_count,
+    check_finite,
+    check_indices,
+    check_nonnegative,
+    check_positive_semidefinite,
+    check_text,
+)
 
 __all__ = [
     "UnstableLoopError",
@@ -65,7 +75,7 @@ class UnstableLoopError(ValueError):
         The offending eigenvalues (real part >= -tol), largest real part first.
     """
 
-    def __init__(self, eigenvalues, tol, what="closed-loop matrix"):
+    def __init__(self, eigenvalues: ArrayLike, tol: float, what: str = "closed-loop matrix") -> None:
         self.eigenvalues = np.asarray(eigenvalues)
         shown = ", ".join(f"{complex(e):.4g}" for e in self.eigenvalues[:4])
         more = f" (and {self.eigenvalues.size - 4} more)" if self.eigenvalues.size > 4 else ""
@@ -76,17 +86,34 @@ class UnstableLoopError(ValueError):
         )
 
 
-def check_stable(A_cl, tol=None, what="closed-loop matrix") -> np.ndarray:
+def check_stable(A_cl: ArrayLike, tol: float | None = None, what: str = "closed-loop matrix") -> np.ndarray:
     """Eigenvalues of ``A_cl``, raising :class:`UnstableLoopError` unless ``max Re < -tol``.
 
     ``tol`` defaults to ``1e-12 * max(1, spectral radius)``: an undamped mode (real part zero up
-    to rounding) counts as unstable, since its index is infinite.
+    to rounding) counts as unstable, since its index is infinite. ``what`` names the matrix in
+    the messages.
+
+    Raises
+    ------
+    UnstableLoopError
+        An eigenvalue has real part ``>= -tol``.
+    TypeError, ValueError
+        ``A_cl`` is not a finite square matrix, ``tol`` is not ``None`` or a finite number
+        ``>= 0``, ``what`` is not a string.
+
+    Examples
+    --------
+    >>> check_stable([[-1.0, 0.0], [0.0, -2.0]])
+    array([-1., -2.])
+    >>> check_stable([[0.0, 1.0], [-1.0, 0.0]])
+    Traceback (most recent call last):
+    ...
+    ssclib.control.performance.UnstableLoopError: the closed-loop matrix is not asymptotically stable: ...
     """
+    what = check_text(what, "what")
     A_cl = as_square(A_cl, what)
     if tol is not None:
-        if isinstance(tol, (bool, np.bool_)) or np.ndim(tol) != 0 or not np.isfinite(float(tol)) or float(tol) < 0:
-            raise ValueError(f"the stability margin tol must be a finite number >= 0 (or None), got {tol!r}.")
-        tol = float(tol)
+        tol = check_nonnegative(tol, "the stability margin tol")
     lam = np.linalg.eigvals(A_cl)
     if tol is None:
         tol = 1e-12 * max(1.0, float(np.abs(lam).max(initial=0.0)))
@@ -96,7 +123,7 @@ def check_stable(A_cl, tol=None, what="closed-loop matrix") -> np.ndarray:
     return lam
 
 
-def lyapunov_cost_matrix(A_cl, Q_cl, tol=None) -> np.ndarray:
+def lyapunov_cost_matrix(A_cl: ArrayLike, Q_cl: ArrayLike, tol: float | None = None) -> np.ndarray:
     """``P`` solving ``A_cl^T P + P A_cl + Q_cl = 0`` (Eqs. 18, 23, 30) for a stable loop.
 
     Parameters
@@ -140,20 +167,36 @@ def _as_x0(x0, N):
     return X, vec
 
 
-def quadratic_form(P, x0):
+def quadratic_form(P: ArrayLike, x0: ArrayLike) -> float | np.ndarray:
     """``x0^T P x0`` for a vector ``x0`` (a float) or for each column of a matrix (an array),
-    e.g. Eq. (10) with ``P = S`` or Eqs. (17), (22), (29)."""
+    e.g. Eq. (10) with ``P = S`` or Eqs. (17), (22), (29).
+
+    Examples
+    --------
+    >>> quadratic_form([[2.0, 0.0], [0.0, 3.0]], [1.0, 1.0])
+    5.0
+    >>> quadratic_form([[2.0, 0.0], [0.0, 3.0]], [[1.0, 0.0], [0.0, 1.0]])
+    array([2., 3.])
+    """
     P = as_square(P, "matrix P")
     X, vec = _as_x0(x0, P.shape[0])
     J = np.einsum("ik,ij,jk->k", X, P, X)
     return float(J[0]) if vec else J
 
 
-def quadratic_index(A_cl, Q_cl, x0, tol=None):
+def quadratic_index(A_cl: ArrayLike, Q_cl: ArrayLike, x0: ArrayLike, tol: float | None = None) -> float | np.ndarray:
     """Index ``J = x0^T P x0`` of a stable loop for each column of ``x0`` (Eqs. 17, 22, 29).
 
     ``x0`` is a vector (returns a float) or an ``N x k`` matrix of initial conditions (returns
-    ``k`` values). Raises :class:`UnstableLoopError` for an unstable loop.
+    ``k`` values). Raises :class:`UnstableLoopError` for an unstable loop (also with ``tol``:
+    a NaN ``tol`` is refused, never read as "no margin").
+
+    Examples
+    --------
+    ``x' = -x`` with ``Q = 2``: ``J = int 2 x^2 dt = x0^2``.
+
+    >>> quadratic_index([[-1.0]], [[2.0]], [3.0])
+    9.0
     """
     P = lyapunov_cost_matrix(A_cl, Q_cl, tol)
     return quadratic_form(P, x0)
@@ -178,9 +221,9 @@ class RateFeedbackIndex:
         ``A - B D C`` (Eq. 31, ``F_D = D C``) and ``q Q + C^T D^T R D C`` (Eqs. 32, 35).
     """
 
-    J: object
+    J: float | np.ndarray
     dJ_dD: np.ndarray
-    dJ_dq: object
+    dJ_dq: float | np.ndarray
     P: np.ndarray
     A_cl: np.ndarray
     Q_cl: np.ndarray
@@ -204,11 +247,7 @@ def _rate_feedback_inputs(plant, D, Q, R, q):
     Dp = plant.rate_gain(D) if isinstance(plant, Plant) else D
     Q = check_positive_semidefinite(as_square(Q, "state weight Q", N), "state weight Q")
     R = check_positive_semidefinite(as_square(R, "control weight R", B.shape[1]), "control weight R")
-    if isinstance(q, (bool, np.bool_)) or np.ndim(q) != 0:
-        raise ValueError(f"the state-weight scale q must be a finite number >= 0, got {q!r}.")
-    q = float(q)
-    if not np.isfinite(q) or q < 0:
-        raise ValueError(f"the state-weight scale q must be finite and >= 0, got {q!r}.")
+    q = check_nonnegative(q, "the state-weight scale q")
     return A, B, C, Dp, Q, R, q, tu
 
 
@@ -218,7 +257,8 @@ def _rate_feedback_matrices(A, B, C, Dp, Q, R, q):
     return F, feedback((A, B, C), F, state=True).A, q * Q + F.T @ R @ F
 
 
-def rate_feedback_loop(plant, D, Q, R, q: float = 1.0):
+def rate_feedback_loop(plant: SystemLike, D: ArrayLike, Q: ArrayLike, R: ArrayLike,
+                       q: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """Closed loop and weight of direct rate feedback ``u = -D y``, ``y = C x`` (Eqs. 31-32, 35).
 
     Parameters
@@ -247,7 +287,8 @@ def rate_feedback_loop(plant, D, Q, R, q: float = 1.0):
     return A_cl, Q_cl
 
 
-def rate_feedback_index(plant, D, Q, R, x0, q: float = 1.0, tol: float | None = None):
+def rate_feedback_index(plant: SystemLike, D: ArrayLike, Q: ArrayLike, R: ArrayLike, x0: ArrayLike,
+                        q: float = 1.0, tol: float | None = None) -> float | np.ndarray:
     """Quadratic index ``J = x0^T P x0`` of ``u = -D y`` (Eqs. 29-32, 35), without gradients.
 
     One Lyapunov solve (Eq. 30) for the loop of :func:`rate_feedback_loop`; the arguments are
@@ -269,8 +310,8 @@ def rate_feedback_index(plant, D, Q, R, x0, q: float = 1.0, tol: float | None = 
     return quadratic_index(A_cl, Q_cl, x0, tol)
 
 
-def rate_feedback_index_and_gradient(plant, D, Q, R, x0, q: float = 1.0,
-                                     tol: float | None = None) -> RateFeedbackIndex:
+def rate_feedback_index_and_gradient(plant: SystemLike, D: ArrayLike, Q: ArrayLike, R: ArrayLike, x0: ArrayLike,
+                                     q: float = 1.0, tol: float | None = None) -> RateFeedbackIndex:
     """Quadratic index of ``u = -D y``, ``y = C x`` and its gradients by the adjoint equation.
 
     ``A_cl = A - B D C`` (Eq. 31 with ``F_D = D C``), ``Q_cl = q Q + C^T D^T R D C``
@@ -324,7 +365,7 @@ def rate_feedback_index_and_gradient(plant, D, Q, R, x0, q: float = 1.0,
     return RateFeedbackIndex(J, grads, dq, P, A_cl, Q_cl)
 
 
-def mode_shape_initial_conditions(Phi, translation_idx, n_modes) -> np.ndarray:
+def mode_shape_initial_conditions(Phi: ArrayLike, translation_idx: ArrayLike, n_modes: int) -> np.ndarray:
     """The paper's initial conditions ``x0_i = [0; phi_i]`` (text after Eq. 10), as columns.
 
     Each mode shape is scaled so that its largest translation has deflection +1 (in.): the
@@ -345,17 +386,32 @@ def mode_shape_initial_conditions(Phi, translation_idx, n_modes) -> np.ndarray:
     -------
     ndarray, shape (2n, n_modes)
         Velocities zero, displacements the scaled mode shapes (state ``[q'; q]``, Eq. 5).
+
+    Raises
+    ------
+    TypeError
+        ``n_modes`` or an entry of ``translation_idx`` is not an integer (``2.5`` and ``True``
+        are refused, not truncated).
+    ValueError
+        ``Phi`` is not a finite matrix, ``n_modes`` is not in ``1 .. k``, ``translation_idx``
+        is empty, out of range or repeated, or a mode has no translation there.
+
+    Examples
+    --------
+    >>> mode_shape_initial_conditions([[0.5, 1.0], [-2.0, 1.0]], [0, 1], 2)
+    array([[ 0.  ,  0.  ],
+           [ 0.  ,  0.  ],
+           [-0.25,  1.  ],
+           [ 1.  ,  1.  ]])
     """
     Phi = check_finite(Phi, "modal matrix Phi")
     if Phi.ndim != 2:
         raise ValueError(f"Phi must be an n x k matrix, got shape {Phi.shape}.")
     n, k = Phi.shape
-    n_modes = int(n_modes)
-    if not 1 <= n_modes <= k:
+    n_modes = check_count(n_modes, "n_modes", 1)
+    if n_modes > k:
         raise ValueError(f"n_modes must be between 1 and {k} (columns of Phi), got {n_modes}.")
-    idx = np.asarray(list(translation_idx), dtype=int)
-    if idx.size == 0 or idx.min() < 0 or idx.max() >= n:
-        raise ValueError(f"translation_idx must hold indices in [0, {n}), got {idx.tolist()}.")
+    idx = check_indices(translation_idx, "translation_idx", n)
     x0 = np.zeros((2 * n, n_modes))
     for i in range(n_modes):
         t = Phi[idx, i]
@@ -366,11 +422,17 @@ def mode_shape_initial_conditions(Phi, translation_idx, n_modes) -> np.ndarray:
     return x0
 
 
-def strain_energy_weight(K) -> np.ndarray:
+def strain_energy_weight(K: ArrayLike) -> np.ndarray:
     """Energy-based state weight ``Q = [[0, 0], [0, k]]`` of Eq. (36) for ``x = [q'; q]``.
 
     ``x^T Q x`` is twice the strain energy (the stiffness ``k`` in lb/in: the weight does not
     depend on the time unit). ``K`` must be symmetric positive semidefinite.
+
+    Examples
+    --------
+    >>> strain_energy_weight([[2.0]])
+    array([[0., 0.],
+           [0., 2.]])
     """
     K = check_positive_semidefinite(as_square(K, "stiffness matrix K"), "stiffness matrix K")
     n = K.shape[0]

@@ -22,12 +22,15 @@ This module gives both with exact gradients in the gain ``D``:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import scipy.linalg as sla
+from numpy.typing import ArrayLike
 
-from ..core._checks import as_square, check_finite
 from ..core.statespace import Plant
-from ..core.tracking import associate_roots
+from ..core.tracking import ModeTracking, associate_roots
+from ._validate import as_square, check_finite, check_indices, check_plant
 from .ratefb import _loop, check_gain_shape, closed_loop_matrix
 
 __all__ = [
@@ -37,17 +40,12 @@ __all__ = [
 
 
 def _check_modes(modes, k):
-    modes = np.atleast_1d(np.asarray(list(modes) if not isinstance(modes, np.ndarray) else modes, dtype=int))
-    if modes.size == 0:
-        raise ValueError("at least one mode must be constrained.")
-    if modes.min() < 0 or modes.max() >= k:
-        raise ValueError(f"mode indices must lie in 0..{k - 1} (columns of Phi), got {modes.tolist()}.")
-    if np.unique(modes).size != modes.size:
-        raise ValueError("mode indices must be distinct.")
-    return modes
+    """0-based mode indices: integers in ``0 .. k - 1`` (columns of Phi), distinct, at least one."""
+    return check_indices(modes, "modes (0-based columns of Phi)", k)
 
 
 def _check_phi(plant, Phi):
+    check_plant(plant)
     Phi = check_finite(Phi, "modal matrix Phi")
     if Phi.ndim != 2 or Phi.shape[0] != plant.n_dof:
         raise ValueError(
@@ -137,7 +135,7 @@ def _overdamped_gradient(plant, tr, VL, VR, mode):
     return z1 * ds[0] + z2 * ds[1]
 
 
-def tracked_roots(plant: Plant, D, Phi, *, M=None):
+def tracked_roots(plant: Plant, D: ArrayLike, Phi: ArrayLike, *, M: ArrayLike | None = None) -> ModeTracking:
     """Closed-loop roots of the open-loop modes under ``u = -D y`` (``ModeTracking``).
 
     Parameters
@@ -163,7 +161,8 @@ def tracked_roots(plant: Plant, D, Phi, *, M=None):
     return tr
 
 
-def damping_and_gradient(plant: Plant, D, Phi, modes=range(6), *, M=None):
+def damping_and_gradient(plant: Plant, D: ArrayLike, Phi: ArrayLike, modes: Sequence[int] = range(6), *,
+                         M: ArrayLike | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Closed-loop damping ratios of tracked modes and their exact gradients in ``D``.
 
     Parameters
@@ -188,6 +187,26 @@ def damping_and_gradient(plant: Plant, D, Phi, modes=range(6), *, M=None):
     dzeta_dD : ndarray, shape (n_m, n_c, n_s)
         ``d zeta_m / d D_ij`` per lb-s/in., from ``d lambda = v^H dA u / (v^H u)`` with
         ``dA = -B dD C / tu`` (see the module docstring). Exact for simple roots.
+
+    Raises
+    ------
+    TypeError
+        ``plant`` is not an ssclib Plant, or ``modes`` is not a sequence of integers.
+    ValueError
+        ``D`` or ``Phi`` of the wrong shape or not finite; ``modes`` empty, out of range or
+        repeated.
+
+    Examples
+    --------
+    One mass on a spring (``m = k = 1``, ``omega = 1``) with a rate gain ``d``: ``zeta = d / 2``
+    and ``d zeta / d d = 1 / 2``.
+
+    >>> import numpy as np
+    >>> from ssclib.core import Structure, plant
+    >>> s = Structure(np.eye(1), np.eye(1), ("a",))
+    >>> zeta, dz = damping_and_gradient(plant(s, ["a"], ["a"]), [[0.1]], s.modes().Phi, [0])
+    >>> np.round(zeta, 12), np.round(dz, 12)
+    (array([0.05]), array([[[0.5]]]))
     """
     Phi = _check_phi(plant, Phi)
     modes = _check_modes(modes, Phi.shape[1])

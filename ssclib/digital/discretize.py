@@ -19,13 +19,16 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import linear_sum_assignment
 
-from ..core._checks import check_finite
+from ..control._validate import check_bool, check_count, check_finite, check_nonnegative, check_real
 from .series import _check_AB, _check_dt, _zoh_blocks
 
 __all__ = [
     "AliasingWarning",
+    "MAX_DELAY_STEPS",
+    "MAX_DELAY_MATRIX_BYTES",
     "zoh",
     "DelayedZOH",
     "zoh_with_delay",
@@ -34,12 +37,18 @@ __all__ = [
     "pole_check",
 ]
 
+#: Longest input delay :func:`zoh_with_delay` accepts, in sampling periods: each period of delay
+#: adds one stored input per channel to the discrete state (the PC-1000's delay is 1.35).
+MAX_DELAY_STEPS = 10_000
+#: Largest augmented state matrix :func:`zoh_with_delay` builds, in bytes (1 GiB).
+MAX_DELAY_MATRIX_BYTES = 2**30
+
 
 class AliasingWarning(UserWarning):
     """A discrete pole lies close to the Nyquist boundary, where ``ln(z)/dt`` is ambiguous."""
 
 
-def zoh(A, B, dt):
+def zoh(A: ArrayLike, B: ArrayLike, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """Exact zero-order-hold discretization ``x_{k+1} = Ad x_k + Bd u_k``.
 
     ``expm([[A, B], [0, 0]] dt) = [[Ad, Bd], [0, I]]`` with ``Ad = e^{A dt}`` and
@@ -55,6 +64,19 @@ def zoh(A, B, dt):
     Returns
     -------
     Ad, Bd : ndarray
+
+    Raises
+    ------
+    ValueError
+        ``A``, ``B`` not finite matrices of matching rows, ``dt`` not positive, or ``dt`` so long
+        that ``e^{A dt}`` overflows.
+
+    Examples
+    --------
+    An integrator ``x' = u``: ``Ad = 1``, ``Bd = dt``.
+
+    >>> zoh([[0.0]], [[1.0]], 0.1)
+    (array([[1.]]), array([[0.1]]))
     """
     A, B = _check_AB(A, B)
     dt = _check_dt(dt)
@@ -113,6 +135,7 @@ class DelayedZOH:
 
     def shift_slice(self, j: int) -> slice:
         """Rows of ``w_k`` holding the past input ``u_{k-j}``, ``1 <= j <= n_shift``."""
+        j = check_count(j, "j (the lag of the stored input)")
         if not 1 <= j <= self.n_shift:
             raise ValueError(f"j must be in 1..{self.n_shift}, got {j}.")
         start = self.n_plant + (j - 1) * self.n_inputs
@@ -120,10 +143,14 @@ class DelayedZOH:
 
 
 def _split_delay(delay, dt):
-    tau = float(delay)
-    if not np.isfinite(tau) or tau < 0:
-        raise ValueError(f"delay must be a finite number of seconds >= 0, got {delay!r}.")
+    tau = check_nonnegative(delay, "delay (s)")
     ratio = tau / dt
+    if ratio > MAX_DELAY_STEPS:
+        raise ValueError(
+            f"delay = {tau:g} s is {ratio:.4g} sampling periods of dt = {dt:g} s; zoh_with_delay stores one "
+            f"input per channel and period, and accepts at most MAX_DELAY_STEPS = {MAX_DELAY_STEPS} periods. "
+            "Check the units of delay and dt (both in seconds)."
+        )
     m = int(math.floor(ratio + 1e-9))
     frac = tau - m * dt
     if abs(frac) <= 1e-9 * dt:
@@ -134,7 +161,7 @@ def _split_delay(delay, dt):
     return m, max(frac, 0.0)
 
 
-def zoh_with_delay(A, B, dt, delay) -> DelayedZOH:
+def zoh_with_delay(A: ArrayLike, B: ArrayLike, dt: float, delay: float) -> DelayedZOH:
     """Exact discretization under a zero-order hold with an input delay of any length >= 0.
 
     The integer part of ``delay / dt`` becomes a shift register of past inputs, the fractional
@@ -150,12 +177,38 @@ def zoh_with_delay(A, B, dt, delay) -> DelayedZOH:
     dt : float
         Sampling period, s (or the time unit of ``A``).
     delay : float
-        Input delay ``tau`` in the same unit, ``>= 0``.
+        Input delay ``tau`` in the same unit, ``>= 0``, at most :data:`MAX_DELAY_STEPS` sampling
+        periods.
+
+    Raises
+    ------
+    TypeError
+        ``delay`` or ``dt`` is not a real number.
+    ValueError
+        ``A``, ``B`` not finite matrices of matching rows, ``dt`` not positive, ``delay``
+        negative or longer than :data:`MAX_DELAY_STEPS` periods, or an augmented state matrix
+        larger than :data:`MAX_DELAY_MATRIX_BYTES`.
+
+    Examples
+    --------
+    The PC-1000's delay of 1.35 periods: one whole period and a fraction of 0.35 dt, two
+    stored inputs.
+
+    >>> d = zoh_with_delay([[-1.0]], [[1.0]], 0.01, 0.0135)
+    >>> d.m, round(d.frac / d.dt, 12), d.n_shift, d.Phi.shape
+    (1, 0.35, 2, (3, 3))
     """
     A, B = _check_AB(A, B)
     dt = _check_dt(dt)
     m, f = _split_delay(delay, dt)
     n, p = B.shape
+    n_aug = n + (m + (1 if f > 0 else 0)) * p
+    if 8 * n_aug**2 > MAX_DELAY_MATRIX_BYTES:
+        raise ValueError(
+            f"a delay of {m + f / dt:.4g} periods on {p} input(s) needs a {n_aug} x {n_aug} state matrix "
+            f"({8 * n_aug**2 / 2**30:.3g} GiB), more than MAX_DELAY_MATRIX_BYTES = "
+            f"{MAX_DELAY_MATRIX_BYTES / 2**30:g} GiB; shorten the delay or lengthen dt."
+        )
     Ad, Bfull = _zoh_blocks(A, B, dt)
     if f == 0.0:
         B1, B0 = Bfull, np.zeros_like(Bfull)
@@ -188,7 +241,7 @@ def zoh_with_delay(A, B, dt, delay) -> DelayedZOH:
     return DelayedZOH(Phi, Gamma, Ad, B1, B0, n, p, n_shift, m, f, dt, float(delay))
 
 
-def map_to_s(z, dt, near=None, warn: bool = True) -> np.ndarray:
+def map_to_s(z: ArrayLike, dt: float, near: ArrayLike | None = None, warn: bool = True) -> np.ndarray:
     """Map discrete poles to the s plane, ``s = ln(z) / dt`` (inverse of Eq. 42, ``z = e^{s dt}``).
 
     The logarithm is multivalued: ``s + 2 pi i k / dt`` maps to the same ``z``. Without ``near``
@@ -207,18 +260,22 @@ def map_to_s(z, dt, near=None, warn: bool = True) -> np.ndarray:
         Expected continuous poles, 1/s (for example those of the continuous closed loop).
     warn : bool
         Issue the aliasing warning.
+
+    Examples
+    --------
+    >>> dt = 0.01
+    >>> np.round(map_to_s(np.exp(np.array([-1.0 + 5.0j, -1.0 - 5.0j]) * dt), dt), 12)
+    array([-1.+5.j, -1.-5.j])
     """
     dt = _check_dt(dt)
-    z = np.asarray(z, dtype=complex).ravel()
-    if not np.all(np.isfinite(z)):
-        raise ValueError("discrete poles contain NaN or inf.")
+    warn = check_bool(warn, "warn")
+    z = np.asarray(check_finite(z, "discrete poles z", complex_ok=True), dtype=complex).ravel()
     if np.any(z == 0):
         raise ValueError("a discrete pole at z = 0 has no s-plane image (ln 0); it is a pure delay.")
     s = np.log(z) / dt
     w = 2 * np.pi / dt
     if near is not None:
-        near = check_finite(np.asarray(near, dtype=complex).real, "near") + 1j * check_finite(
-            np.asarray(near, dtype=complex).imag, "near")
+        near = np.asarray(check_finite(near, "near (expected continuous poles)", complex_ok=True), dtype=complex)
         near = near.ravel()
         if near.size == 0:
             raise ValueError("near must hold at least one expected pole.")
@@ -280,6 +337,8 @@ class PoleCheck:
 
     def agree(self, digits: float = 3.0, parts: bool = False) -> bool:
         """True if every pair agrees to ``digits`` significant digits (the paper's check: 3)."""
+        digits = check_real(digits, "digits")
+        parts = check_bool(parts, "parts")
         return (self.min_digits_parts if parts else self.min_digits) >= digits
 
 
@@ -293,7 +352,7 @@ def _digits(a, b):
     return d
 
 
-def pole_check(continuous_poles, discrete_poles, dt) -> PoleCheck:
+def pole_check(continuous_poles: ArrayLike, discrete_poles: ArrayLike, dt: float) -> PoleCheck:
     """Match continuous poles with discrete poles mapped by ``s = ln(z)/dt`` and count digits.
 
     The paper's check of its discretization: "the poles of the discrete system matched the poles
@@ -309,14 +368,23 @@ def pole_check(continuous_poles, discrete_poles, dt) -> PoleCheck:
         Eigenvalues ``z`` of the discrete system (same number).
     dt : float
         Sampling period, s.
+
+    Examples
+    --------
+    The exact discrete poles ``z = e^{s dt}`` agree to every digit; a 1 % error in ``z - 1``
+    leaves two:
+
+    >>> s = np.array([-1.0 + 20.0j, -1.0 - 20.0j]); dt = 0.001
+    >>> pole_check(s, np.exp(s * dt), dt).agree(12)
+    True
+    >>> round(pole_check(s, 1 + 1.01 * (np.exp(s * dt) - 1), dt).min_digits, 1)
+    2.0
     """
     dt = _check_dt(dt)
-    sc = np.asarray(continuous_poles, dtype=complex).ravel()
-    z = np.asarray(discrete_poles, dtype=complex).ravel()
+    sc = np.asarray(check_finite(continuous_poles, "continuous_poles", complex_ok=True), dtype=complex).ravel()
+    z = np.asarray(check_finite(discrete_poles, "discrete_poles", complex_ok=True), dtype=complex).ravel()
     if sc.size != z.size:
         raise ValueError(f"{sc.size} continuous poles but {z.size} discrete poles; they must pair up.")
-    if not (np.isfinite(sc).all() and np.isfinite(z).all()):
-        raise ValueError("poles contain NaN or inf.")
     s0 = map_to_s(z, dt, warn=False)
     w = 2 * np.pi / dt
     # cost: distance from continuous pole i to the nearest branch of discrete pole j

@@ -19,11 +19,24 @@ time unit (``TIME_UNIT_CS`` = 0.01 s) is converted in :meth:`PC1000.from_lqg`.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import scipy.linalg as sla
+from numpy.typing import ArrayLike
 
+from ..control._validate import (
+    SystemLike,
+    as_matrix,
+    as_square,
+    check_bool,
+    check_choice,
+    check_count,
+    check_finite,
+    check_positive,
+    check_real,
+)
 from ..control.lq import observer_controller
-from ..core._checks import as_matrix, as_square, check_finite, check_positive
 from ..core.closedloop import system_matrices
 from ..fileio import write_matrix_csv
 from .discretize import map_to_s
@@ -55,7 +68,8 @@ PC1000_STATES = 32
 PC1000_RATE_RANGE = (2.0, 2000.0)
 
 
-def first_order_lowpass(fc_hz, n_channels: int, gain=1.0):
+def first_order_lowpass(fc_hz: float, n_channels: int,
+                        gain: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Single-stage RC low-pass filters, one per channel: ``G(s) = gain wc / (s + wc)``.
 
     ``wc = 2 pi fc`` (rad/s); above the corner frequency the magnitude falls by 6 dB/octave.
@@ -76,19 +90,23 @@ def first_order_lowpass(fc_hz, n_channels: int, gain=1.0):
     A, B, C, D : ndarray
         Continuous state space in seconds: ``A = -wc I``, ``B = wc I``, ``C = gain I``, ``D = 0``.
         The filter state is the unity-gain filtered signal.
+
+    Examples
+    --------
+    >>> A, B, C, D = first_order_lowpass(100.0, 2)
+    >>> round(float(-A[0, 0] / (2 * np.pi)), 9), A.shape, float(C[1, 1])
+    (100.0, (2, 2), 1.0)
     """
     fc = check_positive(fc_hz, "corner frequency fc_hz")
-    if isinstance(n_channels, bool) or int(n_channels) != n_channels or n_channels < 1:
-        raise ValueError(f"n_channels must be a positive integer, got {n_channels!r}.")
-    n = int(n_channels)
-    g = float(check_finite(gain, "filter gain"))
+    n = check_count(n_channels, "n_channels", 1)
+    g = check_real(gain, "filter gain")
     wc = 2.0 * np.pi * fc
     I = np.eye(n)
     return -wc * I, wc * I, g * I, np.zeros((n, n))
 
 
 def _check_rate(rate_hz) -> float:
-    r = float(rate_hz)
+    r = check_real(rate_hz, "rate_hz (samples/s)")
     lo, hi = PC1000_RATE_RANGE
     if not np.isfinite(r) or r < lo * (1 - 1e-9) or r > hi * (1 + 1e-9):
         raise ValueError(
@@ -134,7 +152,8 @@ class PC1000:
         How the matrix was built (for example the continuous observer matrix).
     """
 
-    def __init__(self, F, rate_hz, n_inputs=None, n_outputs=None, n_states=None, info=None):
+    def __init__(self, F: ArrayLike, rate_hz: float, n_inputs: int | None = None, n_outputs: int | None = None,
+                 n_states: int | None = None, info: dict | None = None) -> None:
         F = check_finite(F, "coefficient matrix F")
         size = PC1000_INPUTS + PC1000_STATES
         if F.shape != (size, size):
@@ -145,9 +164,11 @@ class PC1000:
         xs = np.abs(F[PC1000_OUTPUTS:]).sum(axis=1) + np.abs(F[:, PC1000_INPUTS:]).sum(axis=0)
         nz_x = np.flatnonzero(xs)
         used = lambda idx: int(idx.max()) + 1 if idx.size else 0  # noqa: E731
-        self.n_inputs = used(nz_cols_y) if n_inputs is None else int(n_inputs)
-        self.n_outputs = used(nz_rows_u) if n_outputs is None else int(n_outputs)
-        self.n_states = used(nz_x) if n_states is None else int(n_states)
+        self.n_inputs = used(nz_cols_y) if n_inputs is None else check_count(n_inputs, "n_inputs")
+        self.n_outputs = used(nz_rows_u) if n_outputs is None else check_count(n_outputs, "n_outputs")
+        self.n_states = used(nz_x) if n_states is None else check_count(n_states, "n_states")
+        if info is not None and not isinstance(info, dict):
+            raise TypeError(f"info must be a dict (or None), got {type(info).__name__}.")
         _check_sizes(self.n_inputs, self.n_outputs, self.n_states)
         for name, k, need in (("input", self.n_inputs, used(nz_cols_y)),
                               ("output", self.n_outputs, used(nz_rows_u)),
@@ -162,17 +183,19 @@ class PC1000:
 
     # ----- constructors -----
     @classmethod
-    def from_matrix(cls, F, rate_hz, **kw) -> "PC1000":
+    def from_matrix(cls, F: ArrayLike, rate_hz: float, n_inputs: int | None = None, n_outputs: int | None = None,
+                    n_states: int | None = None, info: dict | None = None) -> "PC1000":
         """From a full 48 x 48 matrix (for example one read back from :meth:`to_csv`)."""
-        return cls(F, rate_hz, **kw)
+        return cls(F, rate_hz, n_inputs, n_outputs, n_states, info)
 
     @classmethod
-    def from_csv(cls, path, rate_hz) -> "PC1000":
+    def from_csv(cls, path: str | os.PathLike, rate_hz: float) -> "PC1000":
         """Read a matrix written by :meth:`to_csv`; used channels are inferred from its zeros."""
         return cls(np.loadtxt(path, delimiter=","), rate_hz)
 
     @classmethod
-    def from_blocks(cls, F11, F12, F21, F22, rate_hz, info=None) -> "PC1000":
+    def from_blocks(cls, F11: ArrayLike, F12: ArrayLike, F21: ArrayLike, F22: ArrayLike, rate_hz: float,
+                    info: dict | None = None) -> "PC1000":
         """Place the used blocks (``n_out x n_in``, ``n_out x n_x``, ``n_x x n_in``, ``n_x x n_x``)
         in the top-left corners of the four partitions of Eq. (37)."""
         F11, F12, F21, F22 = _check_blocks(F11, F12, F21, F22)
@@ -188,7 +211,7 @@ class PC1000:
         return cls(F, rate_hz, n_in, n_out, nx, info=info)
 
     @classmethod
-    def from_rate_gain(cls, D, rate_hz: float = 2000.0) -> "PC1000":
+    def from_rate_gain(cls, D: ArrayLike, rate_hz: float = 2000.0) -> "PC1000":
         """Direct rate feedback ``u = -D y`` (Eq. 25): ``-D`` in the top-left block of ``F11``.
 
         All other entries of ``F`` are zero; the paper ran the DRF laws at 2000 samples/s.
@@ -199,6 +222,14 @@ class PC1000:
             Rate-feedback gain in lb-s/in. (``y`` in in./s, ``u`` in lb).
         rate_hz : float
             Sampling rate, 2..2000 samples/s.
+
+        Examples
+        --------
+        >>> pc = PC1000.from_rate_gain([[0.5, 0.1], [0.1, 0.4]])
+        >>> pc
+        PC1000(rate feedback, 2000 samples/s, 2 inputs, 2 outputs, 0 states)
+        >>> pc.step([1.0, 0.0])
+        array([-0.5, -0.1])
         """
         D = check_finite(D, "rate gain D")
         if D.ndim != 2:
@@ -208,7 +239,7 @@ class PC1000:
                                rate_hz, info={"law": "rate feedback", "D": D.copy()})
 
     @classmethod
-    def from_lqg(cls, reduced_plant, F_R, K_R, dt: float, *, n_terms: int = 15,
+    def from_lqg(cls, reduced_plant: SystemLike, F_R: ArrayLike, K_R: ArrayLike, dt: float, *, n_terms: int = 15,
                  method: str = "series") -> "PC1000":
         """The reduced LQG controller discretized over one step (Eqs. 38-41).
 
@@ -247,6 +278,8 @@ class PC1000:
         """
         dt = _check_dt(dt)
         rate = _check_rate(1.0 / dt)
+        n_terms = check_count(n_terms, "n_terms (number of series terms)", 1)
+        check_choice(method, "method", ("series", "expm"))
         A_R, B_R, C_R = system_matrices(reduced_plant)
         tu = check_positive(getattr(reduced_plant, "time_unit", 1.0), "time unit of the reduced plant")
         A_R = as_square(A_R, "A_R")
@@ -260,8 +293,6 @@ class PC1000:
         if K_R.shape[1] != C_R.shape[0]:
             raise ValueError(f"K_R has {K_R.shape[1]} columns but C_R has {C_R.shape[0]} outputs.")
         _check_sizes(C_R.shape[0], B_R.shape[1], n)
-        if method not in ("series", "expm"):
-            raise ValueError(f"method must be 'series' or 'expm', got {method!r}.")
         At = observer_controller((A_R, B_R, C_R), F_R, K_R).A
         h = dt / tu
         if method == "series":
@@ -306,7 +337,7 @@ class PC1000:
     def F22(self) -> np.ndarray:
         return self._F[PC1000_OUTPUTS:, PC1000_INPUTS:]
 
-    def used_blocks(self):
+    def used_blocks(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``(F11, F12, F21, F22)`` restricted to the used channels and state slots."""
         i, o, x = self.n_inputs, self.n_outputs, self.n_states
         return (self.F11[:o, :i].copy(), self.F12[:o, :x].copy(),
@@ -317,7 +348,7 @@ class PC1000:
         """Set the internal state ``xhat`` to zero."""
         self.state = np.zeros(PC1000_STATES)
 
-    def step(self, y_k, full: bool = False) -> np.ndarray:
+    def step(self, y_k: ArrayLike, full: bool = False) -> np.ndarray:
         """One sampling period: return ``u_k`` and advance the internal state to ``xhat_{k+1}``.
 
         Parameters
@@ -327,6 +358,7 @@ class PC1000:
         full : bool
             Return all 16 output channels instead of the ``n_outputs`` used ones.
         """
+        full = check_bool(full, "full")
         y = check_finite(y_k, "sensor sample y_k").ravel()
         if y.size == self.n_inputs:
             y = np.concatenate([y, np.zeros(PC1000_INPUTS - y.size)])
@@ -339,12 +371,14 @@ class PC1000:
         u = out[:PC1000_OUTPUTS]
         return u if full else u[: self.n_outputs].copy()
 
-    def run(self, Y, reset: bool = True, full: bool = False) -> np.ndarray:
+    def run(self, Y: ArrayLike, reset: bool = True, full: bool = False) -> np.ndarray:
         """Process a whole record ``Y`` (n_steps x channels); return ``U`` (n_steps x outputs).
 
         Starts from ``xhat = 0`` unless ``reset=False`` (then it continues from the current
         state); the internal state after the last sample is kept.
         """
+        reset = check_bool(reset, "reset")
+        full = check_bool(full, "full")
         Y = check_finite(Y, "sensor record Y")
         if Y.ndim == 1:
             Y = Y[:, None]
@@ -359,7 +393,7 @@ class PC1000:
         return out
 
     # ----- output and analysis -----
-    def to_csv(self, path) -> None:
+    def to_csv(self, path: str | os.PathLike) -> None:
         """Write the 48 x 48 matrix as CSV without header (rows ``[u_k; xhat_{k+1}]``), with
         :func:`ssclib.fileio.write_matrix_csv` (atomically)."""
         write_matrix_csv(path, self._F)
@@ -369,7 +403,7 @@ class PC1000:
         F22 = self.used_blocks()[3]
         return np.linalg.eigvals(F22) if F22.size else np.zeros(0, complex)
 
-    def continuous_poles(self, near=None) -> np.ndarray:
+    def continuous_poles(self, near: ArrayLike | None = None) -> np.ndarray:
         """Controller poles in the s plane, 1/s: ``s = ln(z) / dt`` (Eq. 42).
 
         The principal branch gives ``|Im s| <= pi / dt``: a continuous pole above the Nyquist
@@ -385,13 +419,18 @@ class PC1000:
 
 
 def _check_blocks(F11, F12, F21, F22):
+    """The four used blocks as float matrices of matching sizes (an empty block may be given as
+    any empty array)."""
     F11 = as_matrix(F11, "F11")
     n_out, n_in = F11.shape
-    F22 = np.asarray(F22, float).reshape(np.shape(F22) if np.size(F22) else (0, 0))
+    F22 = check_finite(F22, "F22")
     F22 = as_square(F22, "F22") if F22.size else np.zeros((0, 0))
     nx = F22.shape[0]
-    F12 = np.asarray(F12, float).reshape(n_out, nx)
-    F21 = np.asarray(F21, float).reshape(nx, n_in)
-    F12 = as_matrix(F12, "F12", rows=n_out, cols=nx)
-    F21 = as_matrix(F21, "F21", rows=nx, cols=n_in)
-    return F11, F12, F21, F22
+
+    def block(X, name, rows, cols):
+        X = check_finite(X, name)
+        if X.size == 0 and rows * cols == 0:
+            return X.reshape(rows, cols)
+        return as_matrix(X, name, rows=rows, cols=cols)
+
+    return F11, block(F12, "F12", n_out, nx), block(F21, "F21", nx, n_in), F22

@@ -13,8 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..core._checks import as_matrix, as_square, check_finite
+from ..control._validate import SystemLike, as_matrix, as_square, check_finite
 from ..core.closedloop import Controller, feedback, system_matrices
 from .discretize import DelayedZOH, map_to_s, zoh_with_delay
 from .pc1000 import PC1000, _check_blocks
@@ -60,12 +61,21 @@ class SampledClosedLoop:
     slices: dict
     hold: DelayedZOH = field(repr=False)
 
-    def split(self, w) -> dict:
-        """The parts of a closed-loop state vector ``w`` (or of the rows of a matrix), by name."""
+    def split(self, w: ArrayLike) -> dict[str, np.ndarray]:
+        """The parts of a closed-loop state vector ``w`` (or of the rows of a matrix), by name.
+
+        Raises
+        ------
+        ValueError
+            ``w`` does not have one row per state of the loop.
+        """
         w = np.asarray(w)
+        n = self.Phi_cl.shape[0]
+        if w.ndim not in (1, 2) or w.shape[0] != n:
+            raise ValueError(f"w must have {n} rows (the states of the loop), got shape {w.shape}.")
         return {name: w[sl] for name, sl in self.slices.items()}
 
-    def roots_s(self, near=None) -> np.ndarray:
+    def roots_s(self, near: ArrayLike | None = None) -> np.ndarray:
         """Closed-loop roots in the s plane, 1/s (see :func:`closed_loop_roots_s`)."""
         return closed_loop_roots_s(self.Phi_cl, self.dt, near=near)
 
@@ -87,8 +97,12 @@ def _filter(filt, n, name):
     """(A, B, C, D) of an n-channel filter, checked; ``None`` stays ``None``."""
     if filt is None:
         return None
+    if not isinstance(filt, (tuple, list)):
+        raise TypeError(f"{name} must be None or a tuple (A, B, C, D) as returned by first_order_lowpass, "
+                        f"got {type(filt).__name__}.")
     if len(filt) != 4:
-        raise ValueError(f"{name} must be a tuple (A, B, C, D) as returned by first_order_lowpass.")
+        raise ValueError(f"{name} must be a tuple (A, B, C, D) as returned by first_order_lowpass, "
+                         f"got {len(filt)} entries.")
     Af = as_square(filt[0], f"{name} A")
     nf = Af.shape[0]
     Bf = as_matrix(filt[1], f"{name} B", rows=nf, cols=n)
@@ -100,15 +114,25 @@ def _filter(filt, n, name):
 def _controller_blocks(controller):
     if isinstance(controller, PC1000):
         return controller.used_blocks()
+    if not isinstance(controller, (tuple, list)):
+        raise TypeError(f"controller must be a PC1000 or a tuple (F11, F12, F21, F22) of used blocks, "
+                        f"got {type(controller).__name__}.")
     try:
         F11, F12, F21, F22 = controller
-    except (TypeError, ValueError):
-        raise ValueError("controller must be a PC1000 or a tuple (F11, F12, F21, F22) of used blocks.") from None
+    except ValueError:
+        raise ValueError("controller must be a PC1000 or a tuple (F11, F12, F21, F22) of used blocks, got "
+                         f"{len(controller)} entries.") from None
     return _check_blocks(F11, F12, F21, F22)
 
 
-def sampled_closed_loop(plant, controller, dt: float, *, delay: float = 0.0, sensor_filter=None,
-                        output_filter=None, sensor_gain=1.0, actuator_gain=1.0) -> SampledClosedLoop:
+#: A continuous filter ``(A, B, C, D)`` as :func:`ssclib.digital.pc1000.first_order_lowpass` returns it.
+FilterMatrices = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def sampled_closed_loop(plant: SystemLike, controller: PC1000 | tuple, dt: float, *, delay: float = 0.0,
+                        sensor_filter: FilterMatrices | None = None, output_filter: FilterMatrices | None = None,
+                        sensor_gain: float | ArrayLike = 1.0,
+                        actuator_gain: float | ArrayLike = 1.0) -> SampledClosedLoop:
     """Exact sampled-data closed loop of a continuous plant and a PC-1000 controller.
 
     The signal chain, in seconds, inches and pounds::
@@ -149,6 +173,25 @@ def sampled_closed_loop(plant, controller, dt: float, *, delay: float = 0.0, sen
     Returns
     -------
     SampledClosedLoop
+
+    Raises
+    ------
+    TypeError
+        ``plant``, ``controller`` or a filter of the wrong kind; ``delay`` not a number.
+    ValueError
+        A plant not in seconds, sizes that do not match, a controller sampling at another
+        ``dt``, a negative delay or one longer than
+        :data:`ssclib.digital.discretize.MAX_DELAY_STEPS` periods, gains or filters that are not
+        finite.
+
+    Examples
+    --------
+    An integrator ``x' = u`` under ``u = -d x`` sampled with a zero-order hold: one discrete
+    pole at ``z = 1 - d dt``.
+
+    >>> loop = sampled_closed_loop(([[0.0]], [[1.0]], [[1.0]]), PC1000.from_rate_gain([[2.0]], 100.0), 0.01)
+    >>> loop.Phi_cl
+    array([[0.98]])
     """
     if float(getattr(plant, "time_unit", 1.0)) != 1.0:
         raise ValueError(f"the plant must be in seconds for the sampled loop; it is in units of "
@@ -216,7 +259,7 @@ def sampled_closed_loop(plant, controller, dt: float, *, delay: float = 0.0, sen
     return SampledClosedLoop(Phi_cl, Gamma_cl, C_y, dt, float(delay), slices, hold)
 
 
-def closed_loop_roots_s(Phi_cl, dt, near=None) -> np.ndarray:
+def closed_loop_roots_s(Phi_cl: ArrayLike, dt: float, near: ArrayLike | None = None) -> np.ndarray:
     """Closed-loop roots in the s plane, ``ln(eig(Phi_cl)) / dt`` (1/s), Eq. (42).
 
     Eigenvalues at ``z = 0`` (a delay line that holds an input whose effect has not yet reached

@@ -17,8 +17,17 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+from numpy.typing import ArrayLike
 
-from ..core._checks import as_square, check_finite, check_positive
+from ..control._validate import (
+    as_square,
+    as_vector,
+    check_bool,
+    check_choice,
+    check_count,
+    check_finite,
+    check_positive,
+)
 
 __all__ = [
     "SeriesAccuracyWarning",
@@ -52,9 +61,7 @@ def _series_sum(A: np.ndarray, n_terms: int):
 
 
 def _check_n_terms(n_terms) -> int:
-    if isinstance(n_terms, bool) or int(n_terms) != n_terms or n_terms < 1:
-        raise ValueError(f"n_terms must be a positive integer (number of series terms), got {n_terms!r}.")
-    return int(n_terms)
+    return check_count(n_terms, "n_terms (number of series terms)", 1)
 
 
 def _series_error_estimate(term_norms: np.ndarray, result_norm: float) -> float:
@@ -74,7 +81,7 @@ def _series_error_estimate(term_norms: np.ndarray, result_norm: float) -> float:
     return (tail + rounding) / max(result_norm, np.finfo(float).tiny)
 
 
-def expm_series(A, n_terms: int = 15, warn_tol: float | None = 1e-8) -> np.ndarray:
+def expm_series(A: ArrayLike, n_terms: int = 15, warn_tol: float | None = 1e-8) -> np.ndarray:
     """Truncated Taylor series for ``e^A``, as the paper evaluated Eqs. (39)-(40).
 
     ``e^A ~ sum_{k=0}^{n_terms-1} A^k / k!``; ``A`` is the matrix already multiplied by the step
@@ -102,9 +109,31 @@ def expm_series(A, n_terms: int = 15, warn_tol: float | None = 1e-8) -> np.ndarr
     Returns
     -------
     ndarray, shape (n, n)
+
+    Raises
+    ------
+    TypeError
+        ``n_terms`` is not an integer or ``warn_tol`` not a number (or None).
+    ValueError
+        ``A`` is not a finite square matrix, ``n_terms < 1``, ``warn_tol <= 0``.
+
+    Examples
+    --------
+    A small step is exact to rounding; a long one is refused by the warning:
+
+    >>> round(float(expm_series([[-0.1]])[0, 0]), 12), round(float(np.exp(-0.1)), 12)
+    (0.904837418036, 0.904837418036)
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     _ = expm_series([[0.0, 1.0], [-100.0, -2.0]])
+    >>> caught[0].category.__name__
+    'SeriesAccuracyWarning'
     """
     A = as_square(A, "matrix A (times the time step)")
     n_terms = _check_n_terms(n_terms)
+    if warn_tol is not None:
+        warn_tol = check_positive(warn_tol, "warn_tol")
     with np.errstate(over="ignore", invalid="ignore"):
         E, term_norms = _series_sum(A, n_terms)
     if warn_tol is not None and A.size:
@@ -129,7 +158,7 @@ def _scaling_exponent(A: np.ndarray, theta: float) -> int:
     return int(math.ceil(math.log2(norm / theta)))
 
 
-def expm_series_scaled(A, n_terms: int = 15, theta: float = 0.5, balance: bool = True) -> np.ndarray:
+def expm_series_scaled(A: ArrayLike, n_terms: int = 15, theta: float = 0.5, balance: bool = True) -> np.ndarray:
     """Taylor series for ``e^A`` with scaling and squaring: ``e^A = (e^{A / 2^s})^{2^s}``.
 
     ``s`` is the smallest non-negative integer with ``||A / 2^s||_1 <= theta`` (0.5 by default).
@@ -156,10 +185,24 @@ def expm_series_scaled(A, n_terms: int = 15, theta: float = 0.5, balance: bool =
         Target norm of the scaled matrix.
     balance : bool
         Balance ``A`` before choosing the scaling.
+
+    Examples
+    --------
+    At ``||A||_1 = 102`` the plain 15-term series is far off; the scaled one agrees with
+    :func:`scipy.linalg.expm`:
+
+    >>> import scipy.linalg as sla
+    >>> A = np.array([[0.0, 1.0], [-100.0, -2.0]])
+    >>> ref = sla.expm(A)
+    >>> bool(np.abs(expm_series_scaled(A) - ref).max() < 1e-12 * np.abs(ref).max())
+    True
+    >>> bool(np.abs(expm_series(A, warn_tol=None) - ref).max() > 1e-3 * np.abs(ref).max())
+    True
     """
     A = as_square(A, "matrix A (times the time step)")
     n_terms = _check_n_terms(n_terms)
     theta = check_positive(theta, "theta")
+    balance = check_bool(balance, "balance")
     if balance and A.size:
         Ab, (scale, _) = sla.matrix_balance(A, permute=False, separate=True)
     else:
@@ -208,6 +251,7 @@ class SeriesError:
 
         ``nan`` if the plain series stayed within ``tol`` over the whole sweep.
         """
+        tol = check_positive(tol, "tol")
         bad = self.plain > tol
         return float(self.norm[bad].min()) if bad.any() else float("nan")
 
@@ -218,7 +262,7 @@ def _rel_err(E, ref):
     return float(np.linalg.norm(E - ref, 1) / np.linalg.norm(ref, 1))
 
 
-def series_error(A, dt_values, n_terms: int = 15) -> SeriesError:
+def series_error(A: ArrayLike, dt_values: ArrayLike, n_terms: int = 15) -> SeriesError:
     """Relative error of the truncated series (plain and scaled) for ``e^{A dt}`` versus step.
 
     For the chapter's figure: the plain series (Eqs. 39-40 as the paper evaluated them) agrees
@@ -235,7 +279,7 @@ def series_error(A, dt_values, n_terms: int = 15) -> SeriesError:
         Number of series terms.
     """
     A = as_square(A, "state matrix A")
-    dts = check_finite(dt_values, "dt_values").ravel()
+    dts = as_vector(dt_values, "dt_values")
     if dts.size == 0 or (dts <= 0).any():
         raise ValueError("dt_values must be a non-empty list of positive time steps.")
     n_terms = _check_n_terms(n_terms)
@@ -256,7 +300,7 @@ def _check_dt(dt, name="time step dt") -> float:
     return check_positive(dt, name)
 
 
-def integral_of_expm(A, dt) -> np.ndarray:
+def integral_of_expm(A: ArrayLike, dt: float) -> np.ndarray:
     """``Gamma(dt) = int_0^dt e^{A s} ds``, from the exponential of an augmented matrix.
 
     ``expm([[A, I], [0, 0]] dt) = [[e^{A dt}, Gamma(dt)], [0, I]]``; this needs no inverse of
@@ -269,13 +313,28 @@ def integral_of_expm(A, dt) -> np.ndarray:
         State matrix (1/time unit).
     dt : float
         Time step (same time unit).
+
+    Raises
+    ------
+    ValueError
+        ``A`` not a finite square matrix, ``dt`` not positive, or ``e^{A dt}`` overflows (a step
+        far too long for an unstable ``A``).
+
+    Examples
+    --------
+    For ``A = 0`` the integral is ``dt I``; for ``A = -1`` it is ``1 - e^{-dt}``:
+
+    >>> integral_of_expm([[0.0]], 0.5)
+    array([[0.5]])
+    >>> round(float(integral_of_expm([[-1.0]], 1.0)[0, 0]), 12), round(1 - float(np.exp(-1.0)), 12)
+    (0.632120558829, 0.632120558829)
     """
     A = as_square(A, "state matrix A")
     dt = _check_dt(dt)
     return _zoh_blocks(A, np.eye(A.shape[0]), dt)[1]
 
 
-def integral_of_expm_eq39(A, dt, method: str = "expm", n_terms: int = 15) -> np.ndarray:
+def integral_of_expm_eq39(A: ArrayLike, dt: float, method: str = "expm", n_terms: int = 15) -> np.ndarray:
     """``(e^{A dt} - I) A^-1`` -- the paper's form of ``int_0^dt e^{A s} ds`` in Eq. (39).
 
     Equal to :func:`integral_of_expm` when ``A`` is invertible (``A`` commutes with ``e^{A dt}``).
@@ -296,6 +355,8 @@ def integral_of_expm_eq39(A, dt, method: str = "expm", n_terms: int = 15) -> np.
     """
     A = as_square(A, "state matrix A")
     dt = _check_dt(dt)
+    check_choice(method, "method", ("expm", "series"))
+    n_terms = _check_n_terms(n_terms)
     n = A.shape[0]
     cond = np.linalg.cond(A) if n else 1.0
     if not np.isfinite(cond) or cond > 1e12:
@@ -327,10 +388,21 @@ def _check_AB(A, B):
 
 
 def _zoh_blocks(A, B, tau):
-    """``(e^{A tau}, Gamma(tau) B)`` from one exponential of ``[[A, B], [0, 0]] tau``."""
+    """``(e^{A tau}, Gamma(tau) B)`` from one exponential of ``[[A, B], [0, 0]] tau``.
+
+    Raises ``ValueError`` naming the time step when the exponential overflows (an unstable ``A``
+    over a step far too long), instead of returning inf with a warning.
+    """
     n, m = B.shape
     M = np.zeros((n + m, n + m))
     M[:n, :n] = A
     M[:n, n:] = B
-    E = sla.expm(M * tau)
+    with np.errstate(over="ignore", invalid="ignore"):
+        E = sla.expm(M * tau)
+    if not np.all(np.isfinite(E)):
+        growth = float(np.linalg.eigvals(A).real.max(initial=0.0)) if n else 0.0
+        raise ValueError(
+            f"the time step dt = {tau:.4g} is too long for this A: e^(A dt) overflows (the fastest "
+            f"growing mode grows by e^{growth * tau:.3g} over one step); use a shorter step."
+        )
     return E[:n, :n], E[:n, n:]

@@ -21,10 +21,23 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+from collections.abc import Callable, Mapping, Sequence
+
 import numpy as np
 import scipy.signal as ss
+from numpy.typing import ArrayLike
 
-from ..core._checks import as_square, check_finite, check_positive
+from ..control._validate import (
+    SystemLike,
+    _describe,
+    as_square,
+    check_choice,
+    check_count,
+    check_finite,
+    check_in_range,
+    check_positive,
+    check_real,
+)
 from ..core.closedloop import system_matrices
 
 __all__ = [
@@ -65,25 +78,43 @@ def _check_abcd(A, B, C, D):
 
 #: Largest condition number of the eigenvector matrix for which eigen-decomposition is used.
 _EIG_COND_MAX = 1e6
+#: A frequency point ``s`` closer than this (relative to ``max(|s|, |lambda|)``) to an eigenvalue
+#: ``lambda`` of ``A`` counts as on the pole: the FRF is infinite there, whichever method is used.
+_POLE_RTOL = 1e-12
+
+
+def _check_off_poles(s, lam):
+    """Raise ``ValueError`` if a frequency point coincides with an eigenvalue (an undamped pole)."""
+    if s.size == 0 or lam.size == 0:
+        return
+    gap = np.abs(s[:, None] - lam[None, :])
+    hit = gap <= _POLE_RTOL * np.maximum(np.abs(s)[:, None], np.abs(lam)[None, :])
+    if hit.any():
+        i, k = np.argwhere(hit)[0]
+        raise ValueError(
+            f"a frequency coincides with an eigenvalue of A (an undamped pole at {complex(lam[k]):.6g} per "
+            "time unit of the model): the FRF is infinite there; leave that frequency out or add damping."
+        )
 
 
 def _resolvent_frf(A, B, C, D, s, method="auto", chunk=256):
-    """``C (s I - A)^-1 B + D`` for every complex ``s``: array (n_s, n_out, n_in)."""
+    """``C (s I - A)^-1 B + D`` for every complex ``s``: array (n_s, n_out, n_in).
+
+    A frequency on an eigenvalue of ``A`` raises the same ``ValueError`` with every method.
+    """
     n = A.shape[0]
     s = np.asarray(s, dtype=complex).ravel()
-    if method not in ("auto", "eig", "solve"):
-        raise ValueError(f"method must be 'auto', 'eig' or 'solve', got {method!r}.")
+    check_choice(method, "method", ("auto", "eig", "solve"))
     if n == 0:
         return np.broadcast_to(D.astype(complex), (s.size,) + D.shape).copy()
     if method in ("auto", "eig"):
         lam, V = np.linalg.eig(A)
         cond = np.linalg.cond(V)
         if cond <= _EIG_COND_MAX:
+            _check_off_poles(s, lam)
             CV = C @ V
             WB = np.linalg.solve(V, B)
             gap = s[:, None] - lam[None, :]
-            if np.any(gap == 0):
-                raise ValueError("a frequency coincides with an eigenvalue of A: the FRF is infinite.")
             H = np.einsum("pk,fk,km->fpm", CV, 1.0 / gap, WB, optimize=True)
             return H + D[None, :, :]
         if method == "eig":
@@ -92,6 +123,7 @@ def _resolvent_frf(A, B, C, D, s, method="auto", chunk=256):
                 f"{_EIG_COND_MAX:.0e}); use method='solve'."
             )
     # Direct solve of (s I - A) X = B, vectorised over chunks of frequencies.
+    _check_off_poles(s, np.linalg.eigvals(A))
     out = np.empty((s.size, C.shape[0], B.shape[1]), dtype=complex)
     eye = np.eye(n)
     for i0 in range(0, s.size, chunk):
@@ -100,7 +132,8 @@ def _resolvent_frf(A, B, C, D, s, method="auto", chunk=256):
         try:
             X = np.linalg.solve(M, np.broadcast_to(B, (sc.size,) + B.shape))
         except np.linalg.LinAlgError:
-            raise ValueError("a frequency coincides with an eigenvalue of A: the FRF is infinite.") from None
+            raise ValueError("a frequency coincides with an eigenvalue of A (an undamped pole): the FRF is "
+                             "infinite there; leave that frequency out or add damping.") from None
         out[i0 : i0 + chunk] = C @ X + D
     return out
 
@@ -112,7 +145,8 @@ def _check_freqs(freqs_hz):
     return f
 
 
-def frf_theory(sys, freqs_hz, *, time_unit: float | None = None, method: str = "auto") -> np.ndarray:
+def frf_theory(sys: SystemLike, freqs_hz: ArrayLike, *, time_unit: float | None = None,
+               method: str = "auto") -> np.ndarray:
     """FRF ``H(j w) = C (j w I - A)^-1 B + D`` of a continuous state-space model.
 
     Parameters
@@ -137,6 +171,27 @@ def frf_theory(sys, freqs_hz, *, time_unit: float | None = None, method: str = "
     Returns
     -------
     ndarray, complex, shape (n_freq, n_out, n_in)
+
+    Raises
+    ------
+    ValueError
+        Matrices of the wrong shape or not finite, frequencies not a finite 1-D array,
+        ``time_unit <= 0``, an unknown ``method``, or a frequency on an undamped pole (with
+        every method: the FRF is infinite there).
+
+    Examples
+    --------
+    A unit mass on a spring ``k = 4`` (``omega = 2`` rad/s), displacement per force: ``H(0) =
+    1/4``, and ``H = -1/4`` at ``omega = 2 sqrt(2)``.
+
+    >>> A = [[0.0, 1.0], [-4.0, 0.0]]; B = [[0.0], [1.0]]; C = [[1.0, 0.0]]
+    >>> H = frf_theory((A, B, C), [0.0, np.sqrt(2) / np.pi])
+    >>> np.round(H[:, 0, 0].real, 12)
+    array([ 0.25, -0.25])
+    >>> frf_theory((A, B, C), [1 / np.pi], method="eig")
+    Traceback (most recent call last):
+    ...
+    ValueError: a frequency coincides with an eigenvalue of A (an undamped pole at ...
     """
     A, B, C, D = _check_abcd(*system_matrices(sys, feedthrough=True))
     f = _check_freqs(freqs_hz)
@@ -146,7 +201,7 @@ def frf_theory(sys, freqs_hz, *, time_unit: float | None = None, method: str = "
     return _resolvent_frf(A, B, C, D, 2j * np.pi * f * tu, method=method)
 
 
-def frf_discrete(sys, freqs_hz, fs: float, *, method: str = "auto") -> np.ndarray:
+def frf_discrete(sys: SystemLike, freqs_hz: ArrayLike, fs: float, *, method: str = "auto") -> np.ndarray:
     """FRF ``H(z) = Cd (z I - Ad)^-1 Bd + Dd`` at ``z = exp(j 2 pi f / fs)`` of a discrete model.
 
     This is the exact steady-state response of
@@ -179,7 +234,7 @@ def _check_records(x, y):
     return x, y
 
 
-def frf_single_record(x, y, fs, rtol=1e-8):
+def frf_single_record(x: ArrayLike, y: ArrayLike, fs: float, rtol: float = 1e-8) -> tuple[np.ndarray, np.ndarray]:
     """DFRF from a single record, the paper's way (Section IV): ``H = FFT(y) / FFT(x)``.
 
     No window, no averaging, no detrending. The resolution is ``fs / N`` (0.0840 Hz in the
@@ -196,16 +251,27 @@ def frf_single_record(x, y, fs, rtol=1e-8):
         Sampling rate, samples/s.
     rtol : float
         Bins where ``|X| <= rtol * max|X|`` (no excitation, e.g. outside the band of a
-        multisine) are returned as NaN rather than as a meaningless ratio.
+        multisine) are returned as NaN rather than as a meaningless ratio; ``0 <= rtol < 1``.
 
     Returns
     -------
     f : ndarray, shape (N//2 + 1,)
         Frequencies, Hz (``numpy.fft.rfftfreq``).
     H : ndarray, complex, shape (N//2 + 1,) or (N//2 + 1, n_out)
+
+    Examples
+    --------
+    A response of twice the excitation, delayed by one sample, at 8 samples/s: ``H = 2
+    e^{-j 2 pi f / 8}``.
+
+    >>> x = np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    >>> f, H = frf_single_record(x, 2 * np.roll(x, 1), 8.0)
+    >>> f[:3], np.round(H[:3], 6)
+    (array([0., 1., 2.]), array([2.      +0.j      , 1.414214-1.414214j, 0.      -2.j      ]))
     """
     x, y = _check_records(x, y)
     fs = check_positive(fs, "sampling rate fs (Hz)")
+    rtol = check_in_range(rtol, "rtol", 0.0, 1.0, high_open=True)
     n = x.shape[0]
     X = np.fft.rfft(x)
     Y = np.fft.rfft(y, axis=0)
@@ -218,7 +284,9 @@ def frf_single_record(x, y, fs, rtol=1e-8):
     return np.fft.rfftfreq(n, 1.0 / fs), H
 
 
-def frf_h1(x, y, fs, nperseg, window="hann", noverlap=None, detrend="constant"):
+def frf_h1(x: ArrayLike, y: ArrayLike, fs: float, nperseg: int, window: str | tuple | ArrayLike = "hann",
+           noverlap: int | None = None,
+           detrend: str | Callable | bool = "constant") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Averaged ``H1 = S_xy / S_xx`` FRF estimate and ordinary coherence (Welch's method).
 
     ``scipy.signal.csd(x, y)`` is ``E[conj(X) Y]``, so ``S_xy / S_xx`` with ``S_xy =
@@ -245,11 +313,15 @@ def frf_h1(x, y, fs, nperseg, window="hann", noverlap=None, detrend="constant"):
     """
     x, y = _check_records(x, y)
     fs = check_positive(fs, "sampling rate fs (Hz)")
-    nps = int(nperseg)
-    if nps != nperseg or not 4 <= nps <= x.shape[0]:
+    nps = check_count(nperseg, "nperseg")
+    if not 4 <= nps <= x.shape[0]:
         raise ValueError(
             f"nperseg must be an integer in [4, {x.shape[0]}] (the record length), got {nperseg!r}."
         )
+    if noverlap is not None:
+        noverlap = check_count(noverlap, "noverlap", 0, nps - 1)
+    if not callable(detrend):
+        check_choice(detrend, "detrend", ("constant", "linear", False))
     kw = dict(fs=fs, window=window, nperseg=nps, noverlap=noverlap, detrend=detrend)
     yy = y if y.ndim == 2 else y[:, None]
     f, Sxx = ss.welch(x, **kw)
@@ -289,7 +361,12 @@ def _parabola_vertex(f3, y3):
     return xv, c - b**2 / (4 * a)
 
 
-def peak_features(f, H, bands, scale="db"):
+#: Frequency bands of :func:`peak_features`: ``{name: (f_low, f_high, kind)}`` or a sequence of
+#: ``(name, f_low, f_high, kind)``.
+Bands = Mapping[str, tuple[float, float, str]] | Sequence[tuple[str, float, float, str]]
+
+
+def peak_features(f: ArrayLike, H: ArrayLike, bands: Bands, scale: str = "db") -> list[Feature]:
     """Largest local maximum / smallest local minimum of ``|H|`` in each frequency band.
 
     Parameters
@@ -311,9 +388,32 @@ def peak_features(f, H, bands, scale="db"):
     -------
     list of Feature
         In the order of ``bands``; ``pandas.DataFrame(result)`` gives a table.
+
+    Raises
+    ------
+    TypeError
+        ``H`` is not numeric, ``bands`` neither a dict nor a sequence of bands, a band edge not
+        a number.
+    ValueError
+        ``f`` not finite and strictly increasing, shapes that differ, a band that is not
+        ``(f_low, f_high, 'max' or 'min')`` with ``f_low < f_high``, or a band without an
+        interior extremum.
+
+    Examples
+    --------
+    The resonance of ``1 / (1 - (f/5)^2 + 0.1 j f/5)``: a peak of about 10 at 5 Hz.
+
+    >>> f = np.linspace(0.0, 10.0, 201)
+    >>> H = 1 / (1 - (f / 5) ** 2 + 0.1j * f / 5)
+    >>> (p,) = peak_features(f, H, {"peak": (3.0, 7.0, "max")})
+    >>> p.name, p.kind, round(p.frequency, 2), round(p.magnitude, 1)
+    ('peak', 'max', 4.99, 10.0)
     """
     f = check_finite(f, "f")
-    mag = np.abs(np.asarray(H))
+    Harr = np.asarray(H)
+    if Harr.dtype.kind not in "iufc":
+        raise TypeError(f"H must be a numeric (complex or magnitude) FRF, got {_describe(H)}.")
+    mag = np.abs(Harr)
     if f.ndim != 1 or mag.shape != f.shape:
         raise ValueError(
             f"f and H must be 1-D of the same length (one FRF), got {f.shape} and {mag.shape}."
@@ -322,12 +422,25 @@ def peak_features(f, H, bands, scale="db"):
         raise ValueError("f must be strictly increasing.")
     if scale not in ("db", "linear"):
         raise ValueError(f"scale must be 'db' or 'linear', got {scale!r}.")
-    items = bands.items() if isinstance(bands, dict) else ((b[0], tuple(b[1:])) for b in bands)
+    if isinstance(bands, Mapping):
+        items = list(bands.items())
+    elif isinstance(bands, (str, bytes)) or not isinstance(bands, Sequence):
+        raise TypeError(f"bands must be a dict {{name: (f_low, f_high, kind)}} or a sequence of "
+                        f"(name, f_low, f_high, kind), got {_describe(bands)}.")
+    else:
+        items = []
+        for b in bands:
+            if isinstance(b, (str, bytes)) or not isinstance(b, Sequence) or len(b) < 1:
+                raise TypeError(f"each band must be a sequence (name, f_low, f_high, kind), got {_describe(b)}.")
+            items.append((b[0], tuple(b[1:])))
     out = []
     for name, spec in items:
-        if len(spec) != 3 or spec[2] not in ("max", "min"):
+        if isinstance(spec, (str, bytes)) or not isinstance(spec, Sequence) or len(spec) != 3 \
+                or not isinstance(spec[2], str) or spec[2] not in ("max", "min"):
             raise ValueError(f"band {name!r} must be (f_low, f_high, 'max' or 'min'), got {spec!r}.")
-        lo, hi, kind = float(spec[0]), float(spec[1]), spec[2]
+        lo = check_real(spec[0], f"band {name!r} f_low (Hz)")
+        hi = check_real(spec[1], f"band {name!r} f_high (Hz)")
+        kind = spec[2]
         if not lo < hi:
             raise ValueError(f"band {name!r}: need f_low < f_high, got {lo}, {hi}.")
         sgn = 1.0 if kind == "max" else -1.0
@@ -355,10 +468,30 @@ def peak_features(f, H, bands, scale="db"):
     return out
 
 
-def frf_error(H_est, H_ref):
-    """Relative error ``|H_est - H_ref| / |H_ref|`` per bin (complex, so phase errors count)."""
+def frf_error(H_est: ArrayLike, H_ref: ArrayLike) -> np.ndarray:
+    """Relative error ``|H_est - H_ref| / |H_ref|`` per bin (complex, so phase errors count).
+
+    NaN bins (no excitation) stay NaN.
+
+    Raises
+    ------
+    TypeError
+        An FRF is not numeric.
+    ValueError
+        The shapes differ, or ``H_ref`` is zero at a bin (the relative error is undefined).
+
+    Examples
+    --------
+    >>> frf_error([1.1, 2.0j], [1.0, 2.0])
+    array([0.1       , 1.41421356])
+    """
     H_est = np.asarray(H_est)
     H_ref = np.asarray(H_ref)
+    for name, arr, given in (("H_est", H_est, H_est), ("H_ref", H_ref, H_ref)):
+        if arr.dtype.kind not in "iufc":
+            raise TypeError(f"{name} must be a numeric FRF, got {_describe(given)}.")
     if H_est.shape != H_ref.shape:
         raise ValueError(f"H_est and H_ref must have the same shape, got {H_est.shape} and {H_ref.shape}.")
+    if np.any(H_ref == 0):
+        raise ValueError(f"H_ref is zero at {int(np.sum(H_ref == 0))} bin(s): the relative error is undefined there.")
     return np.abs(H_est - H_ref) / np.abs(H_ref)

@@ -12,37 +12,67 @@ Units: seconds and Hz.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 import scipy.signal as ss
+from numpy.typing import ArrayLike
 
-from ..core._checks import check_finite, check_positive
+from ..control._validate import (
+    SystemLike,
+    check_bool,
+    check_choice,
+    check_count,
+    check_finite,
+    check_positive,
+    check_real,
+    check_seed,
+)
 from ..core.closedloop import system_matrices
 from .frf import _EIG_COND_MAX, _check_abcd
 
 __all__ = [
+    "MAX_RECORD_SAMPLES",
     "samples_for_resolution",
     "band_limited_noise",
     "simulate_discrete",
 ]
 
+#: Longest record (samples) :func:`samples_for_resolution` and :func:`band_limited_noise` accept:
+#: 10^8 samples, 14 hours at 2000 samples/s and 0.8 GB per channel.
+MAX_RECORD_SAMPLES = 100_000_000
 
-def samples_for_resolution(fs, df) -> int:
+
+def samples_for_resolution(fs: float, df: float) -> int:
     """Record length ``N = round(fs / df)`` giving the FFT resolution ``df`` (Hz) at ``fs``.
 
     The actual resolution is ``fs / N``; for the paper's 0.0840 Hz at 2000 samples/s this is
     ``N = 23810`` (resolution 0.083998 Hz).
+
+    Raises
+    ------
+    ValueError
+        ``fs`` or ``df`` not positive, fewer than 2 samples, or more than
+        :data:`MAX_RECORD_SAMPLES`.
+
+    Examples
+    --------
+    >>> samples_for_resolution(2000.0, 0.0840)
+    23810
     """
     fs = check_positive(fs, "sampling rate fs (Hz)")
     df = check_positive(df, "frequency resolution df (Hz)")
+    if fs / df > MAX_RECORD_SAMPLES:
+        raise ValueError(f"fs / df = {fs / df:.3g} samples is more than MAX_RECORD_SAMPLES = {MAX_RECORD_SAMPLES:.0e}; "
+                         "raise df (both in Hz).")
     n = int(round(fs / df))
     if n < 2:
         raise ValueError(f"fs / df = {fs / df:.3g} gives fewer than 2 samples; lower df.")
     return n
 
 
-def band_limited_noise(n_samples, fs, f_low, f_high, rms, seed, kind="periodic"):
+def band_limited_noise(n_samples: int, fs: float, f_low: float, f_high: float, rms: float,
+                       seed: int | np.random.SeedSequence, kind: str = "periodic") -> np.ndarray:
     """Reproducible band-limited random excitation record.
 
     Parameters
@@ -72,13 +102,32 @@ def band_limited_noise(n_samples, fs, f_low, f_high, rms, seed, kind="periodic")
     Returns
     -------
     ndarray, shape (n_samples,)
+
+    Raises
+    ------
+    TypeError
+        ``n_samples`` not an integer, ``seed`` not an integer or a SeedSequence (``None`` is
+        refused: the record must be repeatable), a band edge not a number.
+    ValueError
+        ``n_samples`` below 4 or above :data:`MAX_RECORD_SAMPLES`, ``fs`` or ``rms`` not
+        positive, a band that is not ``0 <= f_low < f_high <= fs/2`` or holds no FFT bin, an
+        unknown ``kind``.
+
+    Examples
+    --------
+    >>> x = band_limited_noise(64, 64.0, 2.0, 5.0, 0.5, seed=1)
+    >>> x.shape, round(float(np.sqrt(np.mean(x**2))), 12)
+    ((64,), 0.5)
+    >>> X = np.abs(np.fft.rfft(x))
+    >>> np.flatnonzero(X > 1e-9 * X.max()).tolist()
+    [2, 3, 4, 5]
     """
-    n = int(n_samples)
-    if n != n_samples or n < 4:
-        raise ValueError(f"n_samples must be an integer >= 4, got {n_samples!r}.")
+    n = check_count(n_samples, "n_samples", 4, MAX_RECORD_SAMPLES)
     fs = check_positive(fs, "sampling rate fs (Hz)")
     rms = check_positive(rms, "rms")
-    f_low, f_high = float(f_low), float(f_high)
+    f_low, f_high = check_real(f_low, "f_low (Hz)"), check_real(f_high, "f_high (Hz)")
+    check_seed(seed)
+    check_choice(kind, "kind", ("periodic", "random"))
     nyq = fs / 2.0
     if not (np.isfinite(f_low) and np.isfinite(f_high)) or not 0.0 <= f_low < f_high:
         raise ValueError(f"need 0 <= f_low < f_high, got f_low={f_low}, f_high={f_high} Hz.")
@@ -258,15 +307,15 @@ def _progress_reporter(progress, label="simulate_discrete"):
 
 
 def simulate_discrete(
-    sys,
-    u,
-    x0=None,
+    sys: SystemLike,
+    u: ArrayLike,
+    x0: ArrayLike | None = None,
     progress: bool | Callable[[float], None] | None = None,
-    return_states=False,
-    method="auto",
-    block=64,
-    segment=65536,
-):
+    return_states: bool = False,
+    method: str = "auto",
+    block: int = 64,
+    segment: int = 65536,
+) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """Response of ``x[k+1] = Ad x[k] + Bd u[k]``, ``y[k] = Cd x[k] + Dd u[k]`` to a record ``u``.
 
     Same convention as ``scipy.signal.dlsim``: ``x[0] = x0`` and ``y[k]`` for ``k = 0..N-1``.
@@ -312,6 +361,13 @@ def simulate_discrete(
     An unstable ``Ad`` is simulated as it is; if the response overflows to inf/NaN a
     ``ValueError`` says so. Both fast methods agree with ``scipy.signal.dlsim`` to rounding
     (relative differences of order 1e-12 on lightly damped 60-state loops).
+
+    Examples
+    --------
+    ``x[k+1] = 0.5 x[k] + u[k]``, ``y = x``, from rest under a unit step:
+
+    >>> simulate_discrete(([[0.5]], [[1.0]], [[1.0]]), np.ones(4))[:, 0]
+    array([0.  , 1.  , 1.5 , 1.75])
     """
     Ad, Bd, Cd, Dd = _check_abcd(*system_matrices(sys, feedthrough=True))
     n, m = Bd.shape
@@ -328,13 +384,12 @@ def simulate_discrete(
     x0 = np.zeros(n) if x0 is None else check_finite(x0, "x0").ravel()
     if x0.shape != (n,):
         raise ValueError(f"x0 must have {n} entries (the order of Ad), got {x0.size}.")
-    block = int(block)
-    if block < 1:
-        raise ValueError(f"block must be a positive integer, got {block}.")
+    block = check_count(block, "block", 1)
+    segment = check_count(segment, "segment", 1)
+    return_states = check_bool(return_states, "return_states")
     report = _progress_reporter(progress)
 
-    if method not in ("auto", "modal", "block", "loop"):
-        raise ValueError(f"method must be 'auto', 'modal', 'block' or 'loop', got {method!r}.")
+    check_choice(method, "method", ("auto", "modal", "block", "loop"))
     stepper = None
     if method == "modal" and n > 0:
         lam, V = np.linalg.eig(Ad)
@@ -355,7 +410,7 @@ def simulate_discrete(
 
     # Segment boundaries: at most `segment` samples, about ten segments when reporting
     # progress; multiples of the block length so that only the final block is padded.
-    seg = max(1, int(segment))
+    seg = segment
     if report is not None:
         seg = min(seg, max(1, -(-N // 10)))
     seg = -(-seg // block) * block

@@ -10,14 +10,29 @@ averaged ``H1`` estimator. Units: inches, pounds, seconds; DFRFs in in./lb.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..core._checks import as_square, check_finite, check_positive
+from ..control._validate import (
+    SystemLike,
+    as_square,
+    check_choice,
+    check_count,
+    check_finite,
+    check_in_range,
+    check_interval,
+    check_labels,
+    check_nonnegative,
+    check_positive,
+    check_seed,
+)
 from ..core.closedloop import system_matrices
-from ..digital.pc1000 import first_order_lowpass
-from ..digital.sampled import sampled_closed_loop
+from ..digital.discretize import MAX_DELAY_STEPS
+from ..digital.pc1000 import PC1000, first_order_lowpass
+from ..digital.sampled import SampledClosedLoop, sampled_closed_loop
 from .frf import frf_discrete, frf_h1, frf_single_record
 from .simulate import band_limited_noise, samples_for_resolution, simulate_discrete
 
@@ -80,6 +95,39 @@ class SignalChain(NamedTuple):
         """No filters and no delay (only the zero-order hold remains), unit gains: the defaults."""
         return cls()
 
+    def checked(self) -> "SignalChain":
+        """The chain with every field checked (and numbers as floats), as :func:`virtual_lab`
+        uses it.
+
+        Raises
+        ------
+        TypeError
+            A field of the wrong kind (a string or a bool where a number is needed).
+        ValueError
+            A gain or a filter corner that is not a positive finite number, a negative delay, an
+            unknown ``excitation_entry``.
+
+        Examples
+        --------
+        >>> SignalChain(sensor_amplifier=6, sensor_calibration=1 / 6).checked().sensor_amplifier
+        6.0
+        >>> SignalChain(delay_steps=-1).checked()
+        Traceback (most recent call last):
+        ...
+        ValueError: delay_steps must lie in [0, 10000], got -1.
+        """
+        return SignalChain(
+            sensor_amplifier=check_positive(self.sensor_amplifier, "sensor_amplifier"),
+            sensor_calibration=check_positive(self.sensor_calibration, "sensor_calibration"),
+            current_amplifier=check_positive(self.current_amplifier, "current_amplifier"),
+            sensor_filter_hz=None if self.sensor_filter_hz is None else check_positive(
+                self.sensor_filter_hz, "sensor_filter_hz"),
+            output_filter_hz=None if self.output_filter_hz is None else check_positive(
+                self.output_filter_hz, "output_filter_hz"),
+            delay_steps=check_in_range(self.delay_steps, "delay_steps", 0.0, MAX_DELAY_STEPS),
+            excitation_entry=check_choice(self.excitation_entry, "excitation_entry", ("analog", "digital")),
+        )
+
 
 class LabRecord(NamedTuple):
     """One simulated measurement: time, excitation and probe records at the sampling rate."""
@@ -115,7 +163,13 @@ class VirtualLab:
         Index of the actuator whose command carries the excitation.
     """
 
-    def __init__(self, loop, G, C_probe, chain, probe_labels, excitation_input):
+    def __init__(self, loop: SampledClosedLoop, G: np.ndarray, C_probe: np.ndarray, chain: SignalChain,
+                 probe_labels: Sequence[str], excitation_input: int) -> None:
+        if not isinstance(loop, SampledClosedLoop):
+            raise TypeError(f"loop must be an ssclib.digital.SampledClosedLoop (build the lab with virtual_lab), "
+                            f"got {type(loop).__name__}.")
+        if not isinstance(chain, SignalChain):
+            raise TypeError(f"chain must be an ssclib.experiment.SignalChain, got {type(chain).__name__}.")
         self.loop = loop
         self.G = G
         self.C_probe = C_probe
@@ -142,9 +196,10 @@ class VirtualLab:
         return float(np.abs(np.linalg.eigvals(self.Phi)).max())
 
     def is_stable(self) -> bool:
+        """Whether every eigenvalue of the closed loop lies inside the unit circle."""
         return self.spectral_radius() < 1.0
 
-    def frf(self, freqs_hz) -> np.ndarray:
+    def frf(self, freqs_hz: ArrayLike) -> np.ndarray:
         """Exact DFRF of the virtual lab, excitation (lb) to probes (in.): ``(n_freq, n_probes)``.
 
         The steady-state ratio a noise-free periodic measurement converges to
@@ -153,14 +208,14 @@ class VirtualLab:
         """
         return frf_discrete((self.Phi, self.G, self.C_probe), freqs_hz, self.fs)[:, :, 0]
 
-    def periodic_state(self, excitation) -> np.ndarray:
+    def periodic_state(self, excitation: ArrayLike) -> np.ndarray:
         """Initial state from which a periodic excitation gives the periodic steady state at once.
 
         With ``x_N = Phi^N x_0 + r`` (``r``: the response from rest after one period), the
         periodic state solves ``(I - Phi^N) x_0 = r``; it is what a long settling run converges
         to. Needs an asymptotically stable loop.
         """
-        e = check_finite(excitation, "excitation record").ravel()
+        e = _record(excitation)
         if not self.is_stable():
             raise ValueError(
                 f"the loop is unstable (spectral radius {self.spectral_radius():.6f} >= 1): it has no "
@@ -171,7 +226,9 @@ class VirtualLab:
         PhiN = np.linalg.matrix_power(self.Phi, e.size)
         return np.linalg.solve(np.eye(self.Phi.shape[0]) - PhiN, r)
 
-    def run(self, excitation, probe_noise_rms=0.0, seed=None, x0=None, settle=0, progress=None):
+    def run(self, excitation: ArrayLike, probe_noise_rms: float = 0.0, seed: int | np.random.SeedSequence | None = None,
+            x0: ArrayLike | str | None = None, settle: int = 0,
+            progress: bool | Callable[[float], None] | None = None) -> LabRecord:
         """Simulate a measurement: drive the loop with ``excitation`` and read the probes.
 
         Parameters
@@ -194,16 +251,23 @@ class VirtualLab:
         Returns
         -------
         LabRecord
+
+        Raises
+        ------
+        TypeError
+            ``settle`` not an integer, ``probe_noise_rms`` not a number, ``seed`` not an integer
+            or a SeedSequence.
+        ValueError
+            An excitation that is empty, not finite or not one record; ``settle < 0``; probe
+            noise without a seed; an unknown ``x0`` string.
         """
-        e = check_finite(excitation, "excitation record").ravel()
-        settle = int(settle)
-        if settle < 0:
-            raise ValueError(f"settle must be a number of samples >= 0, got {settle}.")
-        noise = float(probe_noise_rms)
-        if not np.isfinite(noise) or noise < 0:
-            raise ValueError(f"probe_noise_rms must be >= 0 (in.), got {probe_noise_rms!r}.")
+        e = _record(excitation)
+        settle = check_count(settle, "settle (samples)")
+        noise = check_nonnegative(probe_noise_rms, "probe_noise_rms (in.)")
         if noise > 0 and seed is None:
             raise ValueError("give a seed for the probe noise so that the record is reproducible.")
+        if seed is not None:
+            check_seed(seed)
         if isinstance(x0, str):
             if x0 != "periodic":
                 raise ValueError(f"x0 must be an array, None or 'periodic', got {x0!r}.")
@@ -216,8 +280,18 @@ class VirtualLab:
         return LabRecord(np.arange(e.size) * self.dt, e, d, self.fs)
 
 
-def virtual_lab(plant, C_probe, controller, dt: float, excitation_input: int, chain=None,
-                probe_labels=None) -> VirtualLab:
+def _record(excitation) -> np.ndarray:
+    """One excitation record: a finite, non-empty 1-D array (a single column is accepted)."""
+    e = check_finite(excitation, "excitation record")
+    if e.ndim == 2 and e.shape[1] == 1:
+        e = e[:, 0]
+    if e.ndim != 1 or e.size == 0:
+        raise ValueError(f"the excitation must be one non-empty record (shape (N,)), got shape {e.shape}.")
+    return e
+
+
+def virtual_lab(plant: SystemLike, C_probe: ArrayLike, controller: PC1000 | tuple, dt: float, excitation_input: int,
+                chain: SignalChain | None = None, probe_labels: Sequence[str] | None = None) -> VirtualLab:
     """Assemble the virtual laboratory: structure, signal chain, digital controller, probes.
 
     Parameters
@@ -243,11 +317,32 @@ def virtual_lab(plant, C_probe, controller, dt: float, excitation_input: int, ch
     Returns
     -------
     VirtualLab
-    """
 
+    Raises
+    ------
+    TypeError
+        ``chain`` not a :class:`SignalChain` (or a field of it of the wrong kind),
+        ``excitation_input`` not an integer, ``probe_labels`` not strings.
+    ValueError
+        A plant not in seconds, matrices of the wrong shape, ``dt`` not positive, an actuator
+        index out of range, a chain field out of range (:meth:`SignalChain.checked`), probe
+        labels that do not match the probes.
+
+    Examples
+    --------
+    A unit mass on a spring (``omega = 2`` rad/s) in open loop, sampled at 100 samples/s: at
+    low frequency the DFRF is the static compliance ``1/4`` in./lb.
+
+    >>> lab = virtual_lab(([[0.0, 1.0], [-4.0, -0.1]], [[0.0], [1.0]], [[0.0, 1.0]]), [[1.0, 0.0]],
+    ...                   (np.zeros((1, 1)), np.zeros((1, 0)), np.zeros((0, 1)), np.zeros((0, 0))), 0.01, 0)
+    >>> lab.is_stable(), lab.probe_labels, round(abs(complex(lab.frf([0.001])[0, 0])), 4)
+    (True, ('probe 1',), 0.25)
+    """
     chain = SignalChain() if chain is None else chain
-    if chain.excitation_entry not in ("analog", "digital"):
-        raise ValueError(f"excitation_entry must be 'analog' or 'digital', got {chain.excitation_entry!r}.")
+    if not isinstance(chain, SignalChain):
+        raise TypeError(f"chain must be an ssclib.experiment.SignalChain (or None), got {type(chain).__name__}.")
+    given_chain = chain
+    chain = chain.checked()
     if float(getattr(plant, "time_unit", 1.0)) != 1.0:
         raise ValueError(f"the structure must be in seconds; it is in units of {plant.time_unit:g} s "
                          "(use plant.in_time_unit(1.0)).")
@@ -264,15 +359,11 @@ def virtual_lab(plant, C_probe, controller, dt: float, excitation_input: int, ch
     if C_probe.ndim != 2 or C_probe.shape[1] != n:
         raise ValueError(f"C_probe must be n_probes x {n}, got shape {C_probe.shape}.")
     nu, ny = B.shape[1], C.shape[0]
-    k = excitation_input
-    if isinstance(k, (bool, np.bool_)) or not isinstance(k, (int, np.integer)) or not 0 <= k < nu:
+    k = check_count(excitation_input, "excitation_input")
+    if not 0 <= k < nu:
         raise ValueError(f"excitation_input must be an actuator index in 0..{nu - 1}, got {excitation_input!r}.")
     dt = check_positive(dt, "sampling period dt (s)")
-    delay = float(chain.delay_steps)
-    if not np.isfinite(delay) or delay < 0:
-        raise ValueError(f"delay_steps must be >= 0, got {chain.delay_steps!r}.")
-    for name in ("sensor_amplifier", "sensor_calibration", "current_amplifier"):
-        check_finite(getattr(chain, name), name)
+    delay = chain.delay_steps
     sf = None if chain.sensor_filter_hz is None else first_order_lowpass(chain.sensor_filter_hz, ny)
     of = None if chain.output_filter_hz is None else first_order_lowpass(chain.output_filter_hz, nu)
     loop = sampled_closed_loop(
@@ -291,14 +382,26 @@ def virtual_lab(plant, C_probe, controller, dt: float, excitation_input: int, ch
         G[: h.n_plant, 0] = (h.B1 + h.B0)[:, k]
     Cp = np.zeros((C_probe.shape[0], nw))
     Cp[:, loop.slices["plant"]] = C_probe
-    labels = probe_labels if probe_labels is not None else [f"probe {i + 1}" for i in range(Cp.shape[0])]
+    if probe_labels is not None and isinstance(probe_labels, str):
+        raise TypeError(f"probe_labels must be a sequence of strings, got the string {probe_labels!r}.")
+    labels = (check_labels(probe_labels, "probe_labels") if probe_labels is not None
+              else [f"probe {i + 1}" for i in range(Cp.shape[0])])
     if len(labels) != Cp.shape[0]:
         raise ValueError(f"{len(labels)} probe labels for {Cp.shape[0]} probes.")
-    return VirtualLab(loop, G, Cp, chain, labels, int(k))
+    return VirtualLab(loop, G, Cp, given_chain, labels, int(k))
 
 
-def dfrf_single_period(lab: VirtualLab, df, f_band, rms, seed, probe_noise_rms=0.0,
-                       settle_periods=None, progress=None):
+def _check_lab(lab):
+    if not isinstance(lab, VirtualLab):
+        raise TypeError(f"lab must be an ssclib.experiment.VirtualLab (from virtual_lab), got {type(lab).__name__}.")
+    return lab
+
+
+def dfrf_single_period(lab: VirtualLab, df: float, f_band: tuple[float, float], rms: float,
+                       seed: int | np.random.SeedSequence, probe_noise_rms: float = 0.0,
+                       settle_periods: int | None = None,
+                       progress: bool | Callable[[float], None] | None = None
+                       ) -> tuple[np.ndarray, np.ndarray, LabRecord]:
     """The paper's measurement: one period of periodic random excitation, ``H = Y / X``.
 
     A random-phase multisine (:func:`band_limited_noise`, ``kind='periodic'``) of
@@ -331,21 +434,44 @@ def dfrf_single_period(lab: VirtualLab, df, f_band, rms, seed, probe_noise_rms=0
         Frequencies of the excited bins, Hz.
     H : ndarray, complex, shape (n_freq, n_probes)
     record : LabRecord
+
+    Raises
+    ------
+    TypeError
+        ``lab`` not a :class:`VirtualLab`, ``seed`` not an integer or a SeedSequence,
+        ``settle_periods`` not an integer, ``f_band`` not a pair.
+    ValueError
+        ``df``, ``rms`` not positive, a band outside ``[0, fs/2]`` or not increasing, a
+        negative ``settle_periods``.
     """
+    _check_lab(lab)
     n = samples_for_resolution(lab.fs, df)
-    s_exc, s_noise = np.random.SeedSequence(seed).spawn(2)
+    f_band = check_interval(f_band, "f_band (Hz)", 0.0, lab.fs / 2)
+    seed = _seed_sequence(seed)
+    if settle_periods is not None:
+        settle_periods = check_count(settle_periods, "settle_periods")
+    s_exc, s_noise = seed.spawn(2)
     e = band_limited_noise(n, lab.fs, f_band[0], f_band[1], rms, s_exc, kind="periodic")
     if settle_periods is None:
         rec = lab.run(e, probe_noise_rms, s_noise, x0="periodic", progress=progress)
     else:
-        rec = lab.run(e, probe_noise_rms, s_noise, settle=int(settle_periods) * n, progress=progress)
+        rec = lab.run(e, probe_noise_rms, s_noise, settle=settle_periods * n, progress=progress)
     f, H = frf_single_record(rec.excitation, rec.probes, lab.fs)
     keep = np.isfinite(H[:, 0])
     return f[keep], H[keep], rec
 
 
-def dfrf_h1_averaged(lab: VirtualLab, df, f_band, rms, seed, n_averages=16, probe_noise_rms=0.0,
-                     overlap=0.5, window="hann", progress=None):
+def _seed_sequence(seed):
+    """``seed`` as a SeedSequence (checked: an integer >= 0 or a SeedSequence)."""
+    seed = check_seed(seed)
+    return seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
+
+
+def dfrf_h1_averaged(lab: VirtualLab, df: float, f_band: tuple[float, float], rms: float,
+                     seed: int | np.random.SeedSequence, n_averages: int = 16, probe_noise_rms: float = 0.0,
+                     overlap: float = 0.5, window: str | tuple | ArrayLike = "hann",
+                     progress: bool | Callable[[float], None] | None = None
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, LabRecord]:
     """The better practice: random excitation, Hann window, averaged ``H1`` with coherence.
 
     Band-limited Gaussian noise (:func:`band_limited_noise`, ``kind='random'``) runs through the
@@ -360,18 +486,22 @@ def dfrf_h1_averaged(lab: VirtualLab, df, f_band, rms, seed, n_averages=16, prob
     H : ndarray, complex, shape (n_freq, n_probes)
     coherence : ndarray, shape (n_freq, n_probes)
     record : LabRecord
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`dfrf_single_period`; also ``n_averages`` not an integer >= 1, ``overlap``
+        not in ``[0, 1)``.
     """
+    _check_lab(lab)
     nper = samples_for_resolution(lab.fs, df)
-    n_avg = int(n_averages)
-    if n_avg < 1:
-        raise ValueError(f"n_averages must be >= 1, got {n_averages!r}.")
-    if not 0 <= overlap < 1:
-        raise ValueError(f"overlap must be in [0, 1), got {overlap!r}.")
+    n_avg = check_count(n_averages, "n_averages", 1)
+    overlap = check_in_range(overlap, "overlap", 0.0, 1.0, high_open=True)
+    f_band = check_interval(f_band, "f_band (Hz)", 0.0, lab.fs / 2)
     nover = int(round(overlap * nper))
     n = nper + (n_avg - 1) * (nper - nover)
-    s_exc, s_noise = np.random.SeedSequence(seed).spawn(2)
-    nyq = lab.fs / 2
-    e = band_limited_noise(n + nper, lab.fs, f_band[0], min(f_band[1], nyq), rms, s_exc, kind="random")
+    s_exc, s_noise = _seed_sequence(seed).spawn(2)
+    e = band_limited_noise(n + nper, lab.fs, f_band[0], f_band[1], rms, s_exc, kind="random")
     rec_full = lab.run(e, probe_noise_rms, s_noise, progress=progress)  # first nper: settling
     rec = LabRecord(rec_full.t[nper:] - rec_full.t[nper], e[nper:], rec_full.probes[nper:], lab.fs)
     f, H, coh = frf_h1(rec.excitation, rec.probes, lab.fs, nper, window=window, noverlap=nover)

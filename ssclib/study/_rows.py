@@ -3,8 +3,11 @@ relative error. Shared by the chapters' namespaces of :mod:`ssclib.study`."""
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
+
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 
 
 def with_error(df: pd.DataFrame) -> pd.DataFrame:
@@ -14,7 +17,7 @@ def with_error(df: pd.DataFrame) -> pd.DataFrame:
     return df
 
 
-def paper_rows(published: pd.DataFrame, key: str, labels, values: dict) -> pd.DataFrame:
+def paper_rows(published: pd.DataFrame, key: str, labels: Iterable[str], values: dict) -> pd.DataFrame:
     """Rows of ``published`` (tidy) whose ``key`` is in ``labels``, with ``model`` from ``values``
     (``values[label][mode - 1]``)."""
     df = published[published[key].isin(labels)].copy()
@@ -22,11 +25,11 @@ def paper_rows(published: pd.DataFrame, key: str, labels, values: dict) -> pd.Da
     return df.reset_index(drop=True)
 
 
-def extra_rows(rows, key: str) -> pd.DataFrame:
+def extra_rows(rows: Sequence[tuple], key: str) -> pd.DataFrame:
     """Rows ``(mode, label, paper, model)`` of designs the paper does not have (paper blank)."""
     return pd.DataFrame(rows, columns=["mode", key, "paper", "model"])
 
 
-def per_mode(label: str, values, paper=np.nan):
+def per_mode(label: str, values: ArrayLike, paper: float = np.nan) -> list[tuple[int, str, float, float]]:
     """``(mode, label, paper, model)`` for each entry of ``values`` (mode 1 first)."""
     return [(i + 1, label, paper, float(v)) for i, v in enumerate(values)]

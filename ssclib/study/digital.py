@@ -9,24 +9,41 @@ ones, and the phase-lag rule for rate feedback through the digital chain. Reache
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
+
+from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
 import scipy.linalg as sla
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
+from ..control._validate import (
+    as_vector,
+    check_choice,
+    check_count,
+    check_finite,
+    check_in_range,
+    check_positive,
+    readonly,
+)
 from ..control.lq import observer_controller
-from ..core._checks import check_positive, readonly
 from ..core.closedloop import Controller
 from ..core.statespace import TIME_UNIT_CS, Plant, plant
 from ..core.tracking import associate_roots, damping_ratio
-from ..digital.discretize import PoleCheck, pole_check
+from ..digital.discretize import MAX_DELAY_STEPS, PoleCheck, pole_check
 from ..digital.pc1000 import PC1000, first_order_lowpass
 from ..digital.sampled import SampledClosedLoop, sampled_closed_loop
 from ..model import paper
 from ..model.lab import PAIRS
+from .scenario import Scenario
 from .study import memo
+
+if TYPE_CHECKING:
+    from .study import Study
 
 __all__ = ["DIGITAL_DESIGNS", "HOLD_LAG_STEPS", "LQGControllerDesign", "DigitalRoots", "DigitalDesigns"]
 
@@ -38,8 +55,25 @@ HOLD_LAG_STEPS = 0.5
 
 
 def _check_digital_design(design):
-    if design not in DIGITAL_DESIGNS:
-        raise ValueError(f"design must be one of {DIGITAL_DESIGNS}, got {design!r}.")
+    check_choice(design, "design", DIGITAL_DESIGNS)
+
+
+def _check_designs(designs, allowed=DIGITAL_DESIGNS) -> tuple:
+    """A sequence of design names (a single name is refused: it would be read letter by letter)."""
+    if isinstance(designs, str) or not isinstance(designs, Sequence):
+        raise TypeError(f"designs must be a sequence of design names from {allowed}, got {designs!r}.")
+    for d in designs:
+        check_choice(d, "designs entries", allowed)
+    return tuple(designs)
+
+
+def _corner(value, default, name) -> float | None:
+    """A filter corner (Hz): a positive number, None (no filter) or ``'default'`` (``default``)."""
+    if isinstance(value, str):
+        if value == "default":
+            return default
+        raise ValueError(f"{name} must be a corner frequency in Hz, None (no filter) or 'default', got {value!r}.")
+    return None if value is None else check_positive(value, name)
 
 
 @dataclass(frozen=True)
@@ -147,12 +181,7 @@ def _unfold(s_apparent, dt, reference):
 
 
 def _steps(delay_steps) -> float:
-    if isinstance(delay_steps, (bool, np.bool_)) or np.ndim(delay_steps) != 0:
-        raise ValueError(f"delay_steps must be a finite number of sampling periods >= 0, got {delay_steps!r}.")
-    steps = float(delay_steps)
-    if not np.isfinite(steps) or steps < 0:
-        raise ValueError(f"delay_steps must be a finite number of sampling periods >= 0, got {delay_steps!r}.")
-    return steps
+    return check_in_range(delay_steps, "delay_steps (sampling periods)", 0.0, MAX_DELAY_STEPS)
 
 
 class DigitalDesigns:
@@ -163,15 +192,16 @@ class DigitalDesigns:
     ``output_filter_hz``, ``sensor_filter_hz``, ``series_terms``.
     """
 
-    def __init__(self, study):
+    def __init__(self, study: Study) -> None:
         self.study = study
 
     @property
-    def scenario(self):
+    def scenario(self) -> Scenario:
+        """The settings of the study."""
         return self.study.scenario
 
     @property
-    def cases(self) -> dict:
+    def cases(self) -> dict[str, tuple[float, float | None, float | None]]:
         """Configurations of :meth:`roots_table`: label -> (delay in steps, sensor fc, output fc)."""
         sc = self.scenario
         d = sc.pc1000_delay_steps
@@ -184,7 +214,14 @@ class DigitalDesigns:
         }
 
     def dt(self, design: str) -> float:
-        """Sampling period the paper used for ``design``, s: 1/2000 for the DRF laws, 0.001 for LQG."""
+        """Sampling period the paper used for ``design``, s: 1/2000 for the DRF laws, 0.001 for LQG.
+
+        Examples
+        --------
+        >>> from ssclib.study import Study
+        >>> Study().digital.dt("MFDRF"), Study().digital.dt("LQG")
+        (0.0005, 0.001)
+        """
         _check_digital_design(design)
         return self.scenario.lqg_dt if design == "LQG" else 1.0 / self.scenario.drf_rate_hz
 
@@ -220,8 +257,9 @@ class DigitalDesigns:
             Terms of the series (default the paper's 15).
         """
         _check_digital_design(design)
+        check_choice(method, "method", ("series", "expm"))
         dt = self.dt(design) if dt is None else check_positive(dt, "sampling period dt (s)")
-        n_terms = self.scenario.series_terms if n_terms is None else n_terms
+        n_terms = self.scenario.series_terms if n_terms is None else check_count(n_terms, "n_terms", 1)
         if design == "LQG":
             c = self.lqg_controller()
             return PC1000.from_lqg(c.reduced_plant, c.F, c.K, dt, n_terms=n_terms, method=method)
@@ -262,8 +300,8 @@ class DigitalDesigns:
 
     @memo
     def loop(self, design: str, dt: float | None = None, delay_steps: float | None = None,
-             sensor_fc_hz="default", output_fc_hz="default", drf_source: str = "model",
-             higher_modes: float = 0.0, method: str = "series") -> DigitalRoots:
+             sensor_fc_hz: float | str | None = "default", output_fc_hz: float | str | None = "default",
+             drf_source: str = "model", higher_modes: float = 0.0, method: str = "series") -> DigitalRoots:
         """Sampled-data loop of the full 19-DOF structure with the emulated PC-1000, per mode.
 
         The structure (in seconds) with the sensor RC filters and the output smoothing filters is
@@ -294,8 +332,8 @@ class DigitalDesigns:
         """
         _check_digital_design(design)
         sc = self.scenario
-        sensor_fc_hz = sc.sensor_filter_hz if isinstance(sensor_fc_hz, str) and sensor_fc_hz == "default" else sensor_fc_hz
-        output_fc_hz = sc.output_filter_hz if isinstance(output_fc_hz, str) and output_fc_hz == "default" else output_fc_hz
+        sensor_fc_hz = _corner(sensor_fc_hz, sc.sensor_filter_hz, "sensor_fc_hz")
+        output_fc_hz = _corner(output_fc_hz, sc.output_filter_hz, "output_fc_hz")
         dt = self.dt(design) if dt is None else check_positive(dt, "sampling period dt (s)")
         steps = _steps(sc.pc1000_delay_steps if delay_steps is None else delay_steps)
         m = self.study.models(higher_modes)
@@ -349,16 +387,18 @@ class DigitalDesigns:
         return pd.DataFrame(rows, columns=["mode", "design", "case", "paper", "model", "imag", "aliased",
                                            "stable loop"])
 
-    def sensor_filter_sensitivity(self, fc_values, designs=DIGITAL_DESIGNS, drf_source: str = "model",
-                                  higher_modes: float = 0.0) -> pd.DataFrame:
+    def sensor_filter_sensitivity(self, fc_values: ArrayLike, designs: Sequence[str] = DIGITAL_DESIGNS,
+                                  drf_source: str = "model", higher_modes: float = 0.0) -> pd.DataFrame:
         """Real part of each mode's root (1/s) against the sensor RC corner frequency.
 
         Long table ``fc`` (Hz), ``design``, ``mode``, ``real`` (1/s), ``zeta`` and ``stable
         loop``; the loop has the 1.35 dt delay and the 200 Hz output filters at the paper's
         sampling rates.
         """
+        designs = _check_designs(designs)
+        fc_values = as_vector(fc_values, "fc_values (Hz)", allow_empty=False)
         rows = []
-        for fc in np.atleast_1d(fc_values):
+        for fc in fc_values:
             for design in designs:
                 res = self.loop(design, sensor_fc_hz=float(fc), drf_source=drf_source, higher_modes=higher_modes)
                 z = damping_ratio(res.roots)
@@ -366,16 +406,18 @@ class DigitalDesigns:
                     rows.append((float(fc), design, i + 1, r.real, float(z[i]), res.is_stable))
         return pd.DataFrame(rows, columns=["fc", "design", "mode", "real", "zeta", "stable loop"])
 
-    def sampling_rate_sweep(self, rates_hz, designs=DIGITAL_DESIGNS, drf_source: str = "model",
-                            higher_modes: float = 0.0) -> pd.DataFrame:
+    def sampling_rate_sweep(self, rates_hz: ArrayLike, designs: Sequence[str] = DIGITAL_DESIGNS,
+                            drf_source: str = "model", higher_modes: float = 0.0) -> pd.DataFrame:
         """Real part of each mode's root (1/s) against the sampling rate (samples/s).
 
         Long table ``rate`` (samples/s), ``design``, ``mode``, ``real`` (1/s), ``aliased``,
         ``stable loop``. The delay scales with the period (``delay_steps * dt``); the LQG
         controller is discretized at each rate; filters as in the scenario.
         """
+        designs = _check_designs(designs)
+        rates_hz = as_vector(rates_hz, "rates_hz (samples/s)", allow_empty=False)
         rows = []
-        for rate in np.atleast_1d(rates_hz):
+        for rate in rates_hz:
             rate = check_positive(rate, "sampling rate (samples/s)")
             for design in designs:
                 res = self.loop(design, dt=1.0 / rate, drf_source=drf_source, higher_modes=higher_modes)
@@ -385,7 +427,8 @@ class DigitalDesigns:
 
     @memo
     def stabilizing_higher_mode_damping(self, design: str, delay_steps: float | None = None,
-                                        sensor_fc_hz="default", output_fc_hz="default",
+                                        sensor_fc_hz: float | str | None = "default",
+                                        output_fc_hz: float | str | None = "default",
                                         drf_source: str = "model", upper: float = 0.05,
                                         xtol: float = 1e-7) -> float:
         """Smallest uniform damping ratio of modes 7-19 that makes the digital loop stable.
@@ -402,9 +445,11 @@ class DigitalDesigns:
         """
         _check_digital_design(design)
         sc = self.scenario
-        sensor_fc_hz = sc.sensor_filter_hz if isinstance(sensor_fc_hz, str) and sensor_fc_hz == "default" else sensor_fc_hz
-        output_fc_hz = sc.output_filter_hz if isinstance(output_fc_hz, str) and output_fc_hz == "default" else output_fc_hz
+        sensor_fc_hz = _corner(sensor_fc_hz, sc.sensor_filter_hz, "sensor_fc_hz")
+        output_fc_hz = _corner(output_fc_hz, sc.output_filter_hz, "output_fc_hz")
         steps = _steps(sc.pc1000_delay_steps if delay_steps is None else delay_steps)
+        upper = check_in_range(upper, "upper (damping ratio)", 0.0, 1.0, low_open=True, high_open=True)
+        xtol = check_positive(xtol, "xtol")
         dt = self.dt(design)
         ctrl = self.pc1000(design, drf_source=drf_source)
         ny = nu = len(PAIRS)
@@ -423,7 +468,8 @@ class DigitalDesigns:
                              "raise upper.")
         return float(brentq(worst, 0.0, upper, xtol=xtol))
 
-    def phase_lag_deg(self, omega, dt: float, delay_steps: float | None = None, corners_hz=()) -> np.ndarray:
+    def phase_lag_deg(self, omega: ArrayLike, dt: float, delay_steps: float | None = None,
+                      corners_hz: ArrayLike = ()) -> np.ndarray:
         """Phase lag (degrees) of the digital signal chain at ``omega`` (rad/s).
 
         The transport delay ``delay_steps * dt`` (default the scenario's 1.35 dt), the
@@ -432,18 +478,29 @@ class DigitalDesigns:
         arctan(omega / (2 pi f))``. For a colocated rate feedback a lag ``phi`` at a mode's
         frequency scales the damping the feedback adds by about ``cos(phi)``
         (:meth:`rate_feedback_destabilized`).
+
+        Examples
+        --------
+        At 2000 samples/s, without filters, the 1.35-step delay and the hold lag 1.85 dt: 16.65
+        degrees at 50 Hz.
+
+        >>> import numpy as np
+        >>> from ssclib.study import Study
+        >>> round(float(Study().digital.phase_lag_deg(2 * np.pi * 50.0, 0.0005)), 6)
+        16.65
         """
-        w = np.asarray(omega, dtype=float)
-        if not np.all(np.isfinite(w)) or np.any(w < 0):
+        w = check_finite(omega, "omega (rad/s)")
+        if np.any(w < 0):
             raise ValueError(f"omega must be finite frequencies >= 0 in rad/s, got {omega!r}.")
         dt = check_positive(dt, "sampling period dt (s)")
         steps = _steps(self.scenario.pc1000_delay_steps if delay_steps is None else delay_steps)
-        corners = [check_positive(f, "filter corner frequency (Hz)") for f in np.atleast_1d(corners_hz)]
+        corners = [check_positive(f, "filter corner frequency (Hz)")
+                   for f in as_vector(corners_hz, "corners_hz (Hz)")]
         lag = w * (steps + HOLD_LAG_STEPS) * dt + sum(np.arctan(w / (2 * np.pi * f)) for f in corners)
         return np.degrees(lag)
 
     def lag_crossing_hz(self, dt: float, lag_deg: float = 90.0, delay_steps: float | None = None,
-                        corners_hz=()) -> float:
+                        corners_hz: ArrayLike = ()) -> float:
         """Frequency (Hz) at which :meth:`phase_lag_deg` reaches ``lag_deg`` degrees.
 
         Between the 90- and 270-degree crossings a colocated rate feedback through the digital
@@ -461,8 +518,8 @@ class DigitalDesigns:
             hi *= 2.0
         return float(brentq(excess, 0.0, hi, xtol=1e-9)) / (2 * np.pi)
 
-    def rate_feedback_destabilized(self, omega, dt: float, delay_steps: float | None = None,
-                                   corners_hz=()) -> np.ndarray:
+    def rate_feedback_destabilized(self, omega: ArrayLike, dt: float, delay_steps: float | None = None,
+                                   corners_hz: ArrayLike = ()) -> np.ndarray:
         """Which frequencies ``omega`` (rad/s) a colocated rate feedback destabilizes, by the lag rule.
 
         A lag ``phi`` of the chain (:meth:`phase_lag_deg`) turns the damping force ``-D v`` into

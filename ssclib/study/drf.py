@@ -10,11 +10,24 @@ unit.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import replace
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 
+from ..control._validate import (
+    _describe,
+    as_vector,
+    check_bool,
+    check_choice,
+    check_finite,
+    check_nonnegative,
+    check_positive,
+    check_real,
+)
 from ..control.drf import BarrierCycle, lqdrf, mfdrf
 from ..control.drfdesign import DRFDesign, DRFOptions
 from ..control.performance import rate_feedback_index_and_gradient
@@ -25,7 +38,12 @@ from ..model import paper
 from ..model.lab import PAIRS
 from ..optim.sumt import SUMTOptions
 from ._rows import extra_rows, paper_rows, per_mode, with_error
+from .lq import ControlWeight
+from .scenario import Scenario
 from .study import memo
+
+if TYPE_CHECKING:
+    from .study import Study
 
 __all__ = ["DRF_DESIGNS", "DRFDesigns"]
 
@@ -37,6 +55,16 @@ DRF_DESIGNS = ("MFDRF", "LQDRF")
 LQDRF_PENALTY_PATHS = {"log": (-1.5, -6.0), "extended": (-1.5, -9.0)}
 
 
+def _check_decades(decades) -> tuple[float, float]:
+    """``(first, last)`` exponents of ``r``, ``first > last`` (the path runs down in ``r``)."""
+    if isinstance(decades, (str, bytes)) or not isinstance(decades, (tuple, list)) or len(decades) != 2:
+        raise TypeError(f"decades must be a pair (first, last) of exponents of r, got {_describe(decades)}.")
+    first, last = (check_real(v, "decades entries") for v in decades)
+    if not first > last:
+        raise ValueError(f"decades must run down (first > last, r decreasing), got {decades!r}.")
+    return first, last
+
+
 class DRFDesigns:
     """The DRF designs of chapter 3 for one :class:`~ssclib.study.Study` (``study.drf``).
 
@@ -45,11 +73,12 @@ class DRFDesigns:
     ``lqdrf_q_upper`` (the search range of ``q``), ``mfdrf_starts``, ``lqdrf_sumt``.
     """
 
-    def __init__(self, study):
+    def __init__(self, study: Study) -> None:
         self.study = study
 
     @property
-    def scenario(self):
+    def scenario(self) -> Scenario:
+        """The settings of the study."""
         return self.study.scenario
 
     @property
@@ -72,11 +101,10 @@ class DRFDesigns:
         """
         if design not in DRF_DESIGNS:
             raise KeyError(f"DRF designs are {DRF_DESIGNS}; got {design!r}.")
+        check_choice(source, "source", ("model", "paper"))
         if source == "paper":
             return paper.table1(design)
-        if source == "model":
-            return self.design(design).D
-        raise ValueError(f"source must be 'model' or 'paper', got {source!r}.")
+        return self.design(design).D
 
     def _lqdrf(self, n_f: int, method: str, sumt: SUMTOptions | None = None, local_samples: int = 200):
         sc = self.scenario
@@ -124,9 +152,10 @@ class DRFDesigns:
         method = "SLSQP" if "exact optimum" in name else "interior-penalty"
         return self._lqdrf(n_f, method)
 
-    def gains(self, published: bool = True) -> dict:
+    def gains(self, published: bool = True) -> dict[str, np.ndarray]:
         """Gains (lb-s/in.) of the DRF rows of the tables: the designs, the exact LQDRF optimum
         and, with ``published``, the Table 1 gains as ``'<design> (published D)'``."""
+        published = check_bool(published, "published")
         out = {d: self.design(d).D for d in DRF_DESIGNS}
         out["LQDRF (exact optimum)"] = self.variant("LQDRF (exact optimum)").D
         if published:
@@ -134,19 +163,29 @@ class DRFDesigns:
                 out[f"{d} (published D)"] = paper.table1(d)
         return out
 
-    def tracking(self, D, higher_modes: float = 0.0) -> ModeTracking:
-        """Roots of the 19 modes under ``u = -D y`` (Eq. 31), tracked, in cs (``D`` in lb-s/in.)."""
+    def tracking(self, D: ArrayLike, higher_modes: float = 0.0) -> ModeTracking:
+        """Roots of the 19 modes under ``u = -D y`` (Eq. 31), tracked, in cs (``D`` in lb-s/in.).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from ssclib.study import Study
+        >>> tr = Study().drf.tracking(0.1 * np.eye(3))
+        >>> tr.zeta.shape, bool(np.all(tr.roots.real < 0))
+        ((19,), True)
+        """
         m = self.study.models(higher_modes)
         return m.track(closed_loop_matrix(m.full, D))
 
-    def index(self, D, higher_modes: float | None = None, weight: str = "identity", r=None,
-              q: float = 1.0) -> np.ndarray:
+    def index(self, D: ArrayLike, higher_modes: float | None = None, weight: str = "identity",
+              r: ControlWeight = None, q: float = 1.0) -> np.ndarray:
         """Index of modes 1-6 initial conditions under ``u = -D y`` (Eqs. 29-32, 35), cs units.
 
         ``Q_cl = q Q + F_D^T R F_D`` with ``Q`` = ``study.lq.state_weight(weight)`` and
         ``R = r I`` (None is the paper's 0.22, ``'rule'`` the 3 % rule); ``higher_modes``
         defaults to the scenario's Table 3 damping.
         """
+        q = check_nonnegative(q, "the state-weight scale q")
         if higher_modes is None:
             higher_modes = self.scenario.higher_mode_damping_table3
         m = self.study.models(higher_modes)
@@ -176,14 +215,24 @@ class DRFDesigns:
 
     # -- the interior-penalty paths
     @memo
-    def barrier_path(self, step: float = 0.25, decades: tuple = (-1.5, -6.0), penalty: str = "log") -> DRFDesign:
+    def barrier_path(self, step: float = 0.25, decades: tuple[float, float] = (-1.5, -6.0),
+                     penalty: str = "log") -> DRFDesign:
         """The LQDRF interior-penalty path on a fine grid of ``r`` (for chapter 3).
 
         ``r = 10^k`` for ``k`` from ``decades[0]`` down to ``decades[1]`` in steps of ``step``;
         no stopping rule (:class:`ssclib.optim.sumt.SUMTOptions` ``r_values``); ``penalty``
         ``'log'`` (the design's) or ``'extended'`` (NEWSUMT-A's). Returns the design at the last
         ``r`` with its ``path``.
+
+        Raises
+        ------
+        TypeError, ValueError
+            ``step`` not a positive number, ``decades`` not a pair ``(first, last)`` of numbers
+            with ``first > last``, an unknown ``penalty``.
         """
+        step = check_positive(step, "step (decades of r)")
+        decades = _check_decades(decades)
+        check_choice(penalty, "penalty", tuple(LQDRF_PENALTY_PATHS))
         ks = np.arange(decades[0], decades[1] - 1e-9, -abs(step))
         opts = SUMTOptions(r_values=tuple(float(10.0**k) for k in ks), penalty=penalty)
         return self._lqdrf(self.scenario.lqdrf_n_f, "interior-penalty", sumt=opts, local_samples=0)
@@ -196,9 +245,20 @@ class DRFDesigns:
                            sumt=replace(self.scenario.lqdrf_sumt, penalty="extended"))
 
     @staticmethod
-    def gain_distance(D) -> float:
-        """Largest entry difference (lb-s/in.) of ``D`` from the published LQDRF gain of Table 1."""
-        return float(np.abs(np.asarray(D) - paper.table1("LQDRF")).max())
+    def gain_distance(D: ArrayLike) -> float:
+        """Largest entry difference (lb-s/in.) of ``D`` from the published LQDRF gain of Table 1.
+
+        Examples
+        --------
+        >>> from ssclib.model import paper
+        >>> DRFDesigns.gain_distance(paper.table1("LQDRF"))
+        0.0
+        """
+        ref = paper.table1("LQDRF")
+        D = check_finite(D, "rate gain D")
+        if D.shape != ref.shape:
+            raise ValueError(f"rate gain D must be {ref.shape[0]} x {ref.shape[1]} (lb-s/in.), got shape {D.shape}.")
+        return float(np.abs(D - ref).max())
 
     @memo
     def path_closest_to_table1(self, penalty: str = "log", step: float = 0.02) -> BarrierCycle:
@@ -208,6 +268,8 @@ class DRFDesigns:
         again from the start with steps of ``step`` decades of ``r`` between the two grid
         neighbours of its nearest cycle; the distance is :meth:`gain_distance`.
         """
+        check_choice(penalty, "penalty", tuple(LQDRF_PENALTY_PATHS))
+        step = check_positive(step, "step (decades of r)")
         dec = LQDRF_PENALTY_PATHS[penalty]
         path = self.barrier_path(decades=dec, penalty=penalty).path
         k = min(range(len(path)), key=lambda i: self.gain_distance(path[i].D))
@@ -251,13 +313,16 @@ class DRFDesigns:
         design = self._lqdrf(sc.lqdrf_n_f, "interior-penalty", sumt=SUMTOptions(r_values=rv), local_samples=0)
         return tuple(design.path)
 
-    def stopping_sensitivity(self, tols=(1e-1, 3e-2, 1e-2, 1e-3, 1e-4)) -> pd.DataFrame:
+    def stopping_sensitivity(self, tols: ArrayLike = (1e-1, 3e-2, 1e-2, 1e-3, 1e-4)) -> pd.DataFrame:
         """Where the SUMT stopping rule ends the LQDRF path of ``lqdrf_sumt``, per tolerance.
 
         For each relative tolerance: the cycle at which ``|beta_k - beta_{k-1}| <= tol beta_k``
         first holds, its ``r``, ``beta``, damping of modes 1-6 and the largest distance of its
         gains from Table 1 (lb-s/in.).
         """
+        tols = as_vector(tols, "tols", allow_empty=False)
+        if not np.all(tols > 0):
+            raise ValueError(f"tols must be positive relative tolerances, got {tols.tolist()}.")
         n_r = self.scenario.n_modelled
         path = self._standard_schedule_path()
         rows = []

@@ -9,12 +9,15 @@ the LQ columns of Tables 2-5 and of the parameters table. Reached as ``study.lq`
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
+from ..control._validate import check_bool, check_choice, check_in_range, check_positive, readonly
 from ..control.lq import (
     KalmanResult,
     LQRResult,
@@ -32,14 +35,17 @@ from ..control.performance import (
     quadratic_index,
     strain_energy_weight,
 )
-from ..core._checks import readonly
 from ..core.closedloop import feedback
 from ..core.reduction import reduced_stiffness
 from ..core.tracking import ModeTracking
 from ..model import paper
 from ._rows import extra_rows, paper_rows, per_mode, with_error
 from .lq_table5 import LQTable5
+from .scenario import Scenario
 from .study import LabModels, memo
+
+if TYPE_CHECKING:
+    from .study import Study
 
 __all__ = ["LQ_WEIGHTS", "LQ_DESIGNS", "LQLoop", "LQDesigns"]
 
@@ -49,9 +55,23 @@ LQ_WEIGHTS = ("identity", "energy")
 LQ_DESIGNS = ("LQR", "LQG full", "LQG", "LQG 5-sensor")
 
 
+#: The control weight ``r`` of ``R = r I`` as the methods take it: a positive number, ``'rule'``
+#: (the paper's 3 % rule, :meth:`LQDesigns.control_weight_rule`) or None (the scenario's ``lq_r``).
+ControlWeight = float | str | None
+
+
 def _check_weight(weight):
-    if weight not in LQ_WEIGHTS:
-        raise ValueError(f"weight must be one of {LQ_WEIGHTS}, got {weight!r}.")
+    check_choice(weight, "weight", LQ_WEIGHTS)
+
+
+def _check_design(design):
+    check_choice(design, "design", LQ_DESIGNS)
+
+
+def _check_models(m):
+    if not isinstance(m, LabModels):
+        raise TypeError(f"models must be an ssclib.study.LabModels (from study.models), got {type(m).__name__}.")
+    return m
 
 
 @dataclass(frozen=True)
@@ -126,17 +146,29 @@ class LQDesigns(LQTable5):
     ``higher_mode_damping_table3``, ``table5_higher_modes`` and ``table5_r``.
     """
 
-    def __init__(self, study):
+    def __init__(self, study: Study) -> None:
         self.study = study
 
     @property
-    def scenario(self):
+    def scenario(self) -> Scenario:
+        """The settings of the study."""
         return self.study.scenario
 
     # -- weights
     def state_weight(self, weight: str, models: LabModels, reduced: bool = False) -> np.ndarray:
-        """State weight ``Q``: ``I`` or ``[[0, 0], [0, k]]`` of Eq. (36) (full ``k`` or ``k_R``)."""
+        """State weight ``Q``: ``I`` or ``[[0, 0], [0, k]]`` of Eq. (36) (full ``k`` or ``k_R``).
+
+        Examples
+        --------
+        >>> from ssclib.study import Study
+        >>> study = Study()
+        >>> m = study.models()
+        >>> study.lq.state_weight("identity", m).shape, study.lq.state_weight("energy", m, reduced=True).shape
+        ((38, 38), (12, 12))
+        """
         _check_weight(weight)
+        _check_models(models)
+        reduced = check_bool(reduced, "reduced")
         n = len(models.reduced.dof_labels) if reduced else models.structure.n
         if weight == "identity":
             return np.eye(2 * n)
@@ -164,8 +196,16 @@ class LQDesigns(LQTable5):
 
         return select_control_weight(zeta, self.scenario.lq_target_zeta, r_bounds=(1e-3, 1e3))
 
-    def r_value(self, r, weight: str) -> float:
-        """The control weight ``r``: None is the scenario's ``lq_r``, ``'rule'`` the 3 % rule."""
+    def r_value(self, r: ControlWeight, weight: str) -> float:
+        """The control weight ``r``: None is the scenario's ``lq_r``, ``'rule'`` the 3 % rule.
+
+        Examples
+        --------
+        >>> from ssclib.study import Study
+        >>> Study().lq.r_value(None, "identity"), Study().lq.r_value(0.5, "energy")
+        (0.22, 0.5)
+        """
+        _check_weight(weight)
         if r is None:
             return self.scenario.lq_r
         if isinstance(r, str):
@@ -181,7 +221,7 @@ class LQDesigns(LQTable5):
 
     # -- regulator and filter
     @memo
-    def regulator(self, model: str = "full", weight: str = "identity", r=None,
+    def regulator(self, model: str = "full", weight: str = "identity", r: ControlWeight = None,
                   higher_modes: float = 0.0) -> LQRResult:
         """Regulator of Eqs. (9)-(13) designed on the full plant or on the reduced model (cs units).
 
@@ -197,6 +237,7 @@ class LQDesigns(LQTable5):
             Damping ratio of modes 7-19 of the full plant.
         """
         _check_weight(weight)
+        check_choice(model, "model", ("full", "reduced"))
         rv = self.r_value(r, weight)
         if model == "full":
             m = self.study.models(higher_modes)
@@ -251,6 +292,7 @@ class LQDesigns(LQTable5):
         ``model``: ``'full'`` (unreduced model, 3 sensors), ``'reduced'`` (3 sensors at 5, 7, 9)
         or ``'reduced5'`` (5 sensors: 5, 7, 9, 1, 3), the same alpha and noise for all.
         """
+        check_choice(model, "model", ("full", "reduced", "reduced5"))
         if model == "full":
             p = self.study.models(higher_modes).full
         elif model == "reduced":
@@ -262,7 +304,8 @@ class LQDesigns(LQTable5):
         return self._filter(p)
 
     # -- loops
-    def loop_matrices(self, design: str, m: LabModels, weight: str = "identity", r=None, cached: bool = True):
+    def loop_matrices(self, design: str, m: LabModels, weight: str = "identity", r: ControlWeight = None,
+                      cached: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``A_cl, Q_cl, x0`` of an LQ loop on the plant of ``m``.
 
         ``cached``: ``m`` is ``study.models(m.higher_modes)``, so the full-order regulator and
@@ -270,6 +313,9 @@ class LQDesigns(LQTable5):
         (:meth:`stabilizing_higher_mode_damping`) passes False and they are designed anew. The
         reduced-model controller never depends on ``m``.
         """
+        _check_design(design)
+        _check_models(m)
+        cached = check_bool(cached, "cached")
         rv = self.r_value(r, weight)
         Q = self.state_weight(weight, m)
         if design in ("LQR", "LQG full"):
@@ -297,7 +343,7 @@ class LQDesigns(LQTable5):
         raise ValueError(f"design must be one of {LQ_DESIGNS}, got {design!r}.")
 
     @memo
-    def loop(self, design: str, higher_modes: float = 0.0, weight: str = "identity", r=None) -> LQLoop:
+    def loop(self, design: str, higher_modes: float = 0.0, weight: str = "identity", r: ControlWeight = None) -> LQLoop:
         """The closed loop of an LQ design on the full structure (cached).
 
         Parameters
@@ -313,13 +359,22 @@ class LQDesigns(LQTable5):
             ``Q = I`` or the energy weight of Eq. (36).
         r : None, float or 'rule'
             Control weight (see :meth:`r_value`).
+
+        Examples
+        --------
+        >>> from ssclib.study import Study
+        >>> loop = Study().lq.loop("LQR")
+        >>> loop.design, loop.A_cl.shape, loop.unstable_modes
+        ('LQR', (38, 38), ())
         """
+        _check_design(design)
         _check_weight(weight)
         m = self.study.models(higher_modes)
         A_cl, Q_cl, x0 = self.loop_matrices(design, m, weight, r)
         return LQLoop(design, A_cl, Q_cl, x0, m.track(A_cl), float(higher_modes))
 
-    def index(self, design: str, higher_modes: float = 0.0, weight: str = "identity", r=None) -> np.ndarray:
+    def index(self, design: str, higher_modes: float = 0.0, weight: str = "identity",
+              r: ControlWeight = None) -> np.ndarray:
         """Quadratic index of modes 1-6 initial conditions; raises ``UnstableLoopError`` for an
         unstable loop (never NaN)."""
         return self.loop(design, higher_modes, weight, r).index()
@@ -329,7 +384,8 @@ class LQDesigns(LQTable5):
         m = self.study.models(higher_modes)
         return m.track(m.full.A)
 
-    def regulator_tracking(self, higher_modes: float = 0.0, weight: str = "identity", r=None) -> ModeTracking:
+    def regulator_tracking(self, higher_modes: float = 0.0, weight: str = "identity",
+                           r: ControlWeight = None) -> ModeTracking:
         """Roots of ``A - B F`` of the full-order design, per mode (cs units)."""
         return self.loop("LQR", higher_modes, weight, r).tracking
 
@@ -345,7 +401,7 @@ class LQDesigns(LQTable5):
         return float(f.max() / g.min())
 
     @memo
-    def stabilizing_higher_mode_damping(self, design: str = "LQG", weight: str = "identity", r=None,
+    def stabilizing_higher_mode_damping(self, design: str = "LQG", weight: str = "identity", r: ControlWeight = None,
                                         upper: float = 0.05, xtol: float = 1e-7) -> float:
         """Smallest uniform damping ratio of modes 7-19 that makes the loop asymptotically stable.
 
@@ -358,8 +414,13 @@ class LQDesigns(LQTable5):
         Raises
         ------
         ValueError
-            If the loop is still unstable at ``upper``.
+            If the loop is still unstable at ``upper`` (a damping ratio in (0, 1)), or a bad
+            ``design``, ``weight``, ``r``, ``xtol``.
         """
+        _check_design(design)
+        _check_weight(weight)
+        upper = check_in_range(upper, "upper (damping ratio)", 0.0, 1.0, low_open=True, high_open=True)
+        xtol = check_positive(xtol, "xtol")
 
         def worst(z):
             A_cl = self.loop_matrices(design, self.study.build_models(z), weight, r, cached=False)[0]

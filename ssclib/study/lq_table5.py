@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
+from ..control._validate import as_vector
 from ..control.lq import lqr, reduced_lqg_matrices, reduced_lqg_x0
 from ..control.performance import UnstableLoopError, strain_energy_weight
 from ..core.reduction import retained_stiffness
@@ -153,7 +155,7 @@ class LQTable5:
         out.attrs["r_boundary"] = float(r_b)
         return out
 
-    def table5_margin_sweep(self, margins=(1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6)) -> pd.DataFrame:
+    def table5_margin_sweep(self, margins: ArrayLike = (1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6)) -> pd.DataFrame:
         """Table 5 near the stability boundary of the reduced energy LQG (how the mode-6 loss can arise).
 
         The reduced LQG with the energy weight (modal ``k_R``, Eq. 36) and ``R = r I`` is
@@ -165,7 +167,7 @@ class LQTable5:
         largest, %) and the ratio of the reduced LQG index to the LQR index per mode-shape
         initial condition. Cached.
         """
-        m = tuple(float(x) for x in np.atleast_1d(margins))
-        if not m or any(not (np.isfinite(x) and x > 0) for x in m):
+        m = tuple(float(x) for x in as_vector(margins, "margins (1/s)"))
+        if not m or any(not x > 0 for x in m):
             raise ValueError(f"margins must be positive (1/s), got {margins!r}.")
         return self._table5_margin_sweep(m)

@@ -24,8 +24,22 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 import pandas as pd
 
+from ..control._validate import (
+    _describe,
+    check_choice,
+    check_count,
+    check_damping_ratio,
+    check_in_range,
+    check_interval,
+    check_labels,
+    check_nonnegative,
+    check_positive,
+    check_real,
+)
+from ..digital.discretize import MAX_DELAY_STEPS
+from ..digital.pc1000 import PC1000_RATE_RANGE
 from ..model import paper
-from ..model.lab import LabParameters, lab_parameters
+from ..model.lab import GRID_LABELS, PAIRS, REDUCED_DOF, LabParameters, lab_parameters
 from ..optim.sumt import SUMTOptions
 
 __all__ = ["SOURCES", "Scenario"]
@@ -58,6 +72,27 @@ class Scenario:
 
     Every field can be changed with :meth:`replace`; the defaults are the book's. Units are
     those of each field's ``unit`` (:meth:`table`).
+
+    Every field is checked when the scenario is made (:meth:`__post_init__`): a value of the
+    wrong kind (a string or a bool where a number is needed, a float where a count is needed,
+    a list where a tuple is needed) raises ``TypeError``, a value out of its range or an unknown
+    option ``ValueError``, an unknown grid point ``KeyError``; each message names the field.
+
+    Examples
+    --------
+    >>> sc = Scenario()
+    >>> sc.source("zeta_l"), sc.zeta_l, sc.n_m
+    ('paper', 0.03, 6)
+    >>> sc.replace(mfdrf_starts=4).changed()
+    {'mfdrf_starts': 4}
+    >>> sc.replace(n_m=2.5)
+    Traceback (most recent call last):
+    ...
+    TypeError: scenario field n_m must be an integer, got 2.5 (float).
+    >>> sc.replace(vlab_excitation="w4")
+    Traceback (most recent call last):
+    ...
+    KeyError: "scenario field vlab_excitation: unknown label(s) 'w4'; known: w5, w7, w9"
     """
 
     # -- the model
@@ -144,31 +179,97 @@ class Scenario:
                                           "of the theory at each feature")
 
     def __post_init__(self):
+        """Check every field (see the class docstring); nothing is changed."""
+        def name(field_name):
+            return f"scenario field {field_name}"
+
         if not isinstance(self.lab, LabParameters):
-            raise TypeError(f"lab must be an ssclib.model.lab.LabParameters, got {type(self.lab).__name__}.")
-        for f in fields(self):
-            v = getattr(self, f.name)
-            if isinstance(v, (float, np.floating)) and not np.isfinite(v):
-                raise ValueError(f"scenario field {f.name} must be finite, got {v!r}.")
-        if self.kalman_alpha is not None and not (np.isfinite(self.kalman_alpha) and self.kalman_alpha > 0):
-            raise ValueError(f"scenario field kalman_alpha must be None (the paper's rule) or > 0, got "
-                             f"{self.kalman_alpha!r}.")
-        positive = ("lq_r", "lq_target_zeta", "kalman_ratio", "kalman_v", "zeta_l", "lqdrf_q_lower",
-                    "drf_rate_hz", "lqg_dt", "output_filter_hz", "sensor_filter_hz", "vlab_resolution_hz",
-                    "vlab_excitation_rms", "vlab_feature_step_hz", "sensor_amplifier")
-        for name in positive:
-            if not getattr(self, name) > 0:
-                raise ValueError(f"scenario field {name} must be > 0, got {getattr(self, name)!r}.")
-        for name in ("kalman_w", "higher_mode_damping_table3", "table5_higher_modes", "vlab_higher_mode_damping",
-                     "pc1000_delay_steps", "vlab_probe_noise_rms"):
-            if not getattr(self, name) >= 0:
-                raise ValueError(f"scenario field {name} must be >= 0, got {getattr(self, name)!r}.")
-        if not self.lqdrf_q_lower < self.lqdrf_q_upper:
-            raise ValueError("lqdrf_q_lower must be below lqdrf_q_upper.")
-        if self.table5_r not in ("rule", "0.22"):
-            raise ValueError(f"table5_r must be 'rule' or '0.22', got {self.table5_r!r}.")
-        if self.vlab_drf_source not in ("model", "paper"):
-            raise ValueError(f"vlab_drf_source must be 'model' or 'paper', got {self.vlab_drf_source!r}.")
+            raise TypeError(f"{name('lab')} must be an ssclib.model.lab.LabParameters, got {type(self.lab).__name__}.")
+        if not isinstance(self.lqdrf_sumt, SUMTOptions):
+            raise TypeError(f"{name('lqdrf_sumt')} must be an ssclib.optim.sumt.SUMTOptions, got "
+                            f"{type(self.lqdrf_sumt).__name__}.")
+        for f in fields(self):  # settings are immutable: tuples, never lists or dicts
+            if isinstance(getattr(self, f.name), (list, dict, set, np.ndarray)):
+                raise TypeError(f"{name(f.name)} must be immutable (a tuple), got {_describe(getattr(self, f.name))}.")
+        n_modes = len(GRID_LABELS) * 2 + 1  # the DOF (and modes) of the laboratory structure
+        if check_count(self.n_modelled, name("n_modelled"), 1) != len(REDUCED_DOF):
+            raise ValueError(f"{name('n_modelled')} must be {len(REDUCED_DOF)}, the number of DOF of the reduced "
+                             f"model ({', '.join(REDUCED_DOF)}), got {self.n_modelled}.")
+        for field_name in ("n_m", "lqdrf_n_f"):
+            check_count(getattr(self, field_name), name(field_name), 1, n_modes)
+        for field_name in ("mfdrf_starts", "series_terms", "vlab_h1_averages"):
+            check_count(getattr(self, field_name), name(field_name), 1)
+        check_count(self.vlab_seed, name("vlab_seed"), 0)
+        for field_name in ("lq_r", "kalman_ratio", "kalman_v", "lqdrf_q_lower", "output_filter_hz",
+                           "sensor_filter_hz", "sensor_amplifier", "vlab_resolution_hz", "vlab_excitation_rms",
+                           "vlab_feature_step_hz", "fig5_frequency_tol", "fig5_measurement_tol"):
+            check_positive(getattr(self, field_name), name(field_name))
+        for field_name in ("kalman_w", "vlab_probe_noise_rms"):
+            check_nonnegative(getattr(self, field_name), name(field_name))
+        for field_name in ("lq_target_zeta", "zeta_l"):
+            check_in_range(getattr(self, field_name), name(field_name), 0.0, 1.0, low_open=True, high_open=True)
+        for field_name in ("higher_mode_damping_table3", "table5_higher_modes", "vlab_higher_mode_damping"):
+            check_damping_ratio(getattr(self, field_name), name(field_name))
+        if self.kalman_alpha is not None:
+            check_positive(self.kalman_alpha, f"{name('kalman_alpha')} (None: the paper's rule)")
+        check_interval((self.lqdrf_q_lower, self.lqdrf_q_upper), "scenario fields (lqdrf_q_lower, lqdrf_q_upper)")
+        checks = self.lqdrf_n_f_checks
+        if not isinstance(checks, tuple):
+            raise TypeError(f"{name('lqdrf_n_f_checks')} must be a tuple of integers, got {_describe(checks)}.")
+        for k in checks:
+            check_count(k, f"{name('lqdrf_n_f_checks')} entries", 1, n_modes)
+        if len(set(checks)) != len(checks) or self.lqdrf_n_f in checks:
+            raise ValueError(f"{name('lqdrf_n_f_checks')} must be distinct numbers other than lqdrf_n_f = "
+                             f"{self.lqdrf_n_f}, got {checks!r}.")
+        lo, hi = PC1000_RATE_RANGE
+        check_in_range(self.drf_rate_hz, f"{name('drf_rate_hz')} (samples/s of the PC-1000)", lo, hi)
+        check_in_range(self.lqg_dt, f"{name('lqg_dt')} (s, a PC-1000 period)", 1.0 / hi, 1.0 / lo)
+        check_in_range(self.pc1000_delay_steps, f"{name('pc1000_delay_steps')} (sampling periods)", 0.0,
+                       MAX_DELAY_STEPS)
+        check_choice(self.table5_r, name("table5_r"), ("rule", "0.22"))
+        check_choice(self.vlab_drf_source, name("vlab_drf_source"), ("model", "paper"))
+        check_labels(self.vlab_probes, name("vlab_probes"), GRID_LABELS + ("crosspiece",))
+        if not isinstance(self.vlab_probes, tuple):
+            raise TypeError(f"{name('vlab_probes')} must be a tuple of grid points, got {_describe(self.vlab_probes)}.")
+        if not isinstance(self.vlab_excitation, str):
+            raise TypeError(f"{name('vlab_excitation')} must be a grid point label, got {_describe(self.vlab_excitation)}.")
+        check_labels(self.vlab_excitation, name("vlab_excitation"), PAIRS)
+        if not isinstance(self.vlab_band_hz, tuple):
+            raise TypeError(f"{name('vlab_band_hz')} must be a tuple (f_low, f_high), got {_describe(self.vlab_band_hz)}.")
+        check_interval(self.vlab_band_hz, f"{name('vlab_band_hz')} (Hz)", 0.0)
+        check_in_range(self.vlab_h1_overlap, name("vlab_h1_overlap"), 0.0, 1.0, high_open=True)
+        band_names = self._check_fig5_bands()
+        self._check_fig5_theory_tol(band_names)
+
+    def _check_fig5_bands(self) -> tuple:
+        """``fig5_bands``: a tuple of ``(name, f_low, f_high, 'max' or 'min')`` with distinct
+        names and ``f_low < f_high``; returns the names."""
+        what = "scenario field fig5_bands"
+        bands = self.fig5_bands
+        if not isinstance(bands, tuple) or not bands:
+            raise TypeError(f"{what} must be a non-empty tuple of (name, f_low, f_high, kind), got {_describe(bands)}.")
+        for b in bands:
+            if not isinstance(b, tuple) or len(b) != 4 or not isinstance(b[0], str):
+                raise TypeError(f"{what} entries must be tuples (name, f_low, f_high, kind), got {_describe(b)}.")
+            check_interval(b[1:3], f"{what} band {b[0]!r} (f_low, f_high) in Hz", 0.0)
+            check_choice(b[3], f"{what} band {b[0]!r} kind", ("max", "min"))
+        names = tuple(b[0] for b in bands)
+        check_labels(names, f"{what} names")
+        return names
+
+    def _check_fig5_theory_tol(self, band_names: tuple) -> None:
+        """``fig5_theory_tol``: a tuple of ``(band name, ratio >= 1)``, one for every Fig. 5 band."""
+        what = "scenario field fig5_theory_tol"
+        tol = self.fig5_theory_tol
+        if not isinstance(tol, tuple) or not all(isinstance(t, tuple) and len(t) == 2 for t in tol):
+            raise TypeError(f"{what} must be a tuple of (band name, ratio) pairs, got {_describe(tol)}.")
+        names = check_labels(tuple(t[0] for t in tol), f"{what} names", band_names)
+        missing = [b for b in band_names if b not in names]
+        if missing:
+            raise ValueError(f"{what} must give a ratio for every band of fig5_bands; missing: {', '.join(missing)}.")
+        for band, ratio in tol:
+            if check_real(ratio, f"{what} ratio of {band!r}") < 1:
+                raise ValueError(f"{what} ratio of {band!r} must be >= 1 (a largest model/paper ratio), got {ratio!r}.")
 
     # -- provenance
     @classmethod
@@ -199,11 +300,11 @@ class Scenario:
             rows.append((f.name, shown, f.metadata["unit"], f.metadata["source"], f.metadata["note"]))
         return pd.DataFrame(rows, columns=["name", "value", "unit", "source", "note"])
 
-    def replace(self, **changes) -> "Scenario":
+    def replace(self, **changes: object) -> "Scenario":
         """A copy with ``changes`` (field names as keywords); unknown names raise ``TypeError``."""
         return dataclasses.replace(self, **changes)
 
-    def changed(self) -> dict:
+    def changed(self) -> dict[str, object]:
         """The settings that differ from the book's defaults, ``{name: value}``."""
         base = Scenario(lab=self.lab)
         out = {f.name: getattr(self, f.name) for f in fields(self)

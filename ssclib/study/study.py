@@ -29,13 +29,15 @@ are; roots are reported in 1/s; rate-feedback gains in lb-s/in.
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 
+from ..control._validate import check_damping_ratio, readonly
 from ..control.performance import mode_shape_initial_conditions
-from ..core._checks import readonly
 from ..core.reduction import ReducedModel, reduce_model
 from ..core.statespace import TIME_UNIT_CS, Plant, plant, reduced_plant
 from ..core.structure import Modes, Structure
@@ -95,7 +97,7 @@ class LabModels:
         """Open-loop frequencies in rad/cs (for :func:`ssclib.core.tracking.track_modes`)."""
         return self.modes.omega * TIME_UNIT_CS
 
-    def track(self, A_cl) -> ModeTracking:
+    def track(self, A_cl: ArrayLike) -> ModeTracking:
         """Closed-loop roots of ``A_cl`` (cs units, full-plant state first) per structural mode."""
         return track_modes(A_cl, self.modes.Phi, M=self.structure.M, omega_open=self.omega_cs)
 
@@ -125,7 +127,7 @@ def _hand_out(value):
     return value
 
 
-def memo(method):
+def memo(method: Callable) -> Callable:
     """Cache a method of a study namespace (an object with a ``study`` attribute) in the study.
 
     The key is the method's name and its arguments (floats by value, arrays by content).
@@ -137,6 +139,11 @@ def memo(method):
         return _hand_out(self.study._remember(key, lambda: method(self, *args, **kwargs)))
 
     return wrapper
+
+
+def _higher_modes(value) -> float:
+    """The damping ratio of modes 7-19: a finite float in ``[0, 1)``."""
+    return check_damping_ratio(value, "higher_modes (damping ratio of modes 7-19)")
 
 
 class Study:
@@ -152,14 +159,14 @@ class Study:
     >>> from ssclib.study import Study
     >>> study = Study()
     >>> round(float(study.structure().modes().hz[0]), 2)
-    1.89
+    1.9
     >>> study.scenario.source("lq_r"), study.scenario.lq_r
     ('paper', 0.22)
     """
 
     __slots__ = ("_scenario", "_cache", "lq", "drf", "digital", "vlab", "tables", "_frozen")
 
-    def __init__(self, scenario: Scenario | None = None):
+    def __init__(self, scenario: Scenario | None = None) -> None:
         from .digital import DigitalDesigns
         from .drf import DRFDesigns
         from .lq import LQDesigns
@@ -191,7 +198,7 @@ class Study:
         """The settings of this study (immutable)."""
         return self._scenario
 
-    def with_changes(self, **changes) -> "Study":
+    def with_changes(self, **changes: object) -> "Study":
         """A new study whose scenario has ``changes`` (see :meth:`Scenario.replace`)."""
         return Study(self._scenario.replace(**changes))
 
@@ -211,7 +218,9 @@ class Study:
     def structure(self, higher_modes: float | None = None) -> Structure:
         """The lab structure of this scenario's parameters; undamped for ``None``, otherwise with
         the inherent damping of :func:`ssclib.model.lab.lab_damping_ratios` (modes 1-6 measured,
-        modes 7-19 ``higher_modes``)."""
+        modes 7-19 ``higher_modes``, a damping ratio in ``[0, 1)``)."""
+        if higher_modes is not None:
+            higher_modes = _higher_modes(higher_modes)
         s = self._remember(("structure",), lambda: build_lab_structure(self._scenario.lab))
         if higher_modes is None:
             return s
@@ -220,6 +229,7 @@ class Study:
     def build_models(self, higher_modes: float = 0.0) -> LabModels:
         """The plants of :class:`LabModels` for one damping of modes 7-19, built anew (uncached:
         for a search over the damping); :meth:`models` is the cached one."""
+        higher_modes = _higher_modes(higher_modes)
         n_r = self._scenario.n_modelled
         s = self.structure(higher_modes)
         modes = s.modes()
@@ -243,8 +253,16 @@ class Study:
         return self.build_models(higher_modes)
 
     def models(self, higher_modes: float = 0.0) -> LabModels:
-        """The lab plants of the paper with damping ``higher_modes`` in modes 7-19 (cached)."""
-        return self._models(float(higher_modes))
+        """The lab plants of the paper with damping ``higher_modes`` in modes 7-19 (cached).
+
+        Raises
+        ------
+        TypeError
+            ``higher_modes`` is not a real number (a string, a bool).
+        ValueError
+            ``higher_modes`` is not a damping ratio in ``[0, 1)``.
+        """
+        return self._models(_higher_modes(higher_modes))
 
     # a Study is its own namespace for memo (``self.study``)
     @property

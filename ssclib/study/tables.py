@@ -10,10 +10,15 @@ namespaces of the study (``study.lq``, ``study.drf``) and are joined here. Reach
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pandas as pd
 
 from ..model import paper
+
+if TYPE_CHECKING:
+    from .study import Study
 
 __all__ = ["CONTRACT_TABLES", "Tables"]
 
@@ -41,11 +46,23 @@ def _join(*parts) -> pd.DataFrame:
 class Tables:
     """The reproduced tables of one :class:`~ssclib.study.Study` (``study.tables``)."""
 
-    def __init__(self, study):
+    def __init__(self, study: Study) -> None:
         self.study = study
 
-    def compute(self, name: str):
-        """The table of the contract file ``name`` (a DataFrame, or an array for ``pc1000_*``)."""
+    def compute(self, name: str) -> pd.DataFrame | np.ndarray:
+        """The table of the contract file ``name`` (a DataFrame, or an array for ``pc1000_*``).
+
+        Raises
+        ------
+        KeyError
+            ``name`` is not a file of the contract; the message lists them.
+
+        Examples
+        --------
+        >>> from ssclib.study import Study
+        >>> Study().tables.compute("frequencies.csv").columns.tolist()
+        ['mode', 'paper', 'model', 'error %', 'model Hz']
+        """
         if name not in CONTRACT_TABLES:
             raise KeyError(f"no table {name!r}; the tables are {', '.join(CONTRACT_TABLES)}.")
         return getattr(self, CONTRACT_TABLES[name])()

@@ -9,15 +9,20 @@ modes 7-19. Reached as ``study.vlab`` (:class:`VirtualLabStudy`).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 
+from ..control._validate import as_vector, check_choice, check_positive, check_real, readonly
 from ..control.ratefb import closed_loop_matrix
-from ..core._checks import check_positive, readonly
 from ..core.statespace import TIME_UNIT_CS
-from ..experiment.frf import frf_error, frf_theory, peak_features
+from ..experiment.frf import Bands, frf_error, frf_theory, peak_features
+from ..experiment.simulate import MAX_RECORD_SAMPLES
 from ..experiment.vlab import (
     SignalChain,
     VirtualLab,
@@ -27,8 +32,12 @@ from ..experiment.vlab import (
 )
 from ..model import paper
 from ..model.lab import PAIRS
-from .digital import DIGITAL_DESIGNS
+from .digital import DIGITAL_DESIGNS, _check_designs
+from .scenario import Scenario
 from .study import memo
+
+if TYPE_CHECKING:
+    from .study import Study
 
 __all__ = ["VLAB_DESIGNS", "TheoryLoop", "VlabMeasurement", "VirtualLabStudy"]
 
@@ -37,8 +46,7 @@ VLAB_DESIGNS = ("open loop",) + DIGITAL_DESIGNS
 
 
 def _check_vlab_design(design):
-    if design not in VLAB_DESIGNS:
-        raise ValueError(f"design must be one of {VLAB_DESIGNS}, got {design!r}.")
+    check_choice(design, "design", VLAB_DESIGNS)
 
 
 @dataclass(frozen=True)
@@ -99,8 +107,7 @@ class VlabMeasurement:
 
     def error(self, reference: str = "theory") -> np.ndarray:
         """Relative complex error per bin of the estimate against ``'theory'`` or ``'exact'``."""
-        if reference not in ("theory", "exact"):
-            raise ValueError(f"reference must be 'theory' or 'exact', got {reference!r}.")
+        check_choice(reference, "reference", ("theory", "exact"))
         ref = {"theory": self.theory, "exact": self.exact}[reference]
         return frf_error(self.H, ref)
 
@@ -116,11 +123,12 @@ class VirtualLabStudy:
     ``pc1000_delay_steps``).
     """
 
-    def __init__(self, study):
+    def __init__(self, study: Study) -> None:
         self.study = study
 
     @property
-    def scenario(self):
+    def scenario(self) -> Scenario:
+        """The settings of the study."""
         return self.study.scenario
 
     def _defaults(self, higher_modes, drf_source):
@@ -128,19 +136,29 @@ class VirtualLabStudy:
         return (sc.vlab_higher_mode_damping if higher_modes is None else float(higher_modes),
                 sc.vlab_drf_source if drf_source is None else drf_source)
 
-    def chain(self, **changes) -> SignalChain:
+    def chain(self, **changes: object) -> SignalChain:
         """The paper's signal chain (Sec. IV) as a :class:`ssclib.experiment.vlab.SignalChain`.
 
         Sensor amplifier 6, sensor RC corner and output smoothing of the scenario, delay 1.35
         sampling periods; calibrated gains (``sensor_calibration = 1/6``,
-        ``current_amplifier = 1``). Keyword arguments change fields.
+        ``current_amplifier = 1``). Keyword arguments change fields (checked:
+        :meth:`ssclib.experiment.vlab.SignalChain.checked`).
+
+        Examples
+        --------
+        >>> from ssclib.study import Study
+        >>> c = Study().vlab.chain(delay_steps=0.85)
+        >>> c.sensor_amplifier, c.delay_steps, c.output_filter_hz
+        (6.0, 0.85, 200.0)
         """
         sc = self.scenario
         amp = sc.sensor_amplifier
         base = SignalChain(sensor_amplifier=amp, sensor_calibration=1.0 / amp, current_amplifier=1.0,
                            sensor_filter_hz=sc.sensor_filter_hz, output_filter_hz=sc.output_filter_hz,
                            delay_steps=sc.pc1000_delay_steps, excitation_entry="analog")
-        return base._replace(**changes)
+        chain = base._replace(**changes)
+        chain.checked()
+        return chain
 
     def _excitation_index(self) -> int:
         return list(PAIRS).index(self.scenario.vlab_excitation)
@@ -193,12 +211,12 @@ class VirtualLabStudy:
         C = np.hstack([Cd, np.zeros((Cd.shape[0], extra))])
         return TheoryLoop(A, B, C, TIME_UNIT_CS)
 
-    def dfrf_theory(self, design: str, freqs_hz, higher_modes: float | None = None,
+    def dfrf_theory(self, design: str, freqs_hz: ArrayLike, higher_modes: float | None = None,
                     drf_source: str | None = None) -> np.ndarray:
         """Theoretical DFRFs (in./lb) at grid points 4, 6, 8 due to excitation at 9: ``(n_freq, 3)``."""
         return frf_theory(self.theory_loop(design, higher_modes, drf_source), freqs_hz)[:, :, 0]
 
-    def dfrf_features(self, f, H, bands=None) -> pd.DataFrame:
+    def dfrf_features(self, f: ArrayLike, H: ArrayLike, bands: Bands | None = None) -> pd.DataFrame:
         """Peaks and antiresonance of one DFRF (:func:`ssclib.experiment.frf.peak_features`, bands
         of the scenario by default): a table with columns ``feature``, ``kind``, ``frequency``
         (Hz), ``magnitude`` (in./lb)."""
@@ -211,8 +229,9 @@ class VirtualLabStudy:
     def measurement(self, design: str, method: str = "single", seed: int | None = None,
                     higher_modes: float | None = None, drf_source: str | None = None,
                     probe_noise_rms: float | None = None, rms: float | None = None,
-                    n_averages: int | None = None, settle_periods=None, chain: SignalChain | None = None,
-                    progress=None) -> VlabMeasurement:
+                    n_averages: int | None = None, settle_periods: int | None = None,
+                    chain: SignalChain | None = None,
+                    progress: bool | Callable[[float], None] | None = None) -> VlabMeasurement:
         """Simulate the DFRF measurement of one law in the virtual lab (every default from the
         scenario).
 
@@ -222,6 +241,8 @@ class VirtualLabStudy:
         :func:`ssclib.experiment.vlab.dfrf_h1_averaged` (Gaussian noise, Hann window,
         ``n_averages`` segments with ``vlab_h1_overlap`` overlap, same resolution).
         """
+        _check_vlab_design(design)
+        check_choice(method, "method", ("single", "h1"))
         sc = self.scenario
         higher_modes, drf_source = self._defaults(higher_modes, drf_source)
         seed = sc.vlab_seed if seed is None else seed
@@ -243,7 +264,8 @@ class VirtualLabStudy:
                                float(rec.t.size / lab.fs))
 
     def feature_comparison(self, design: str = "MFDRF", probe: str = "w6", method: str = "single",
-                           drf_source: str | None = None, f_step: float | None = None, **kw) -> pd.DataFrame:
+                           drf_source: str | None = None, f_step: float | None = None,
+                           **kw: object) -> pd.DataFrame:
         """The Fig. 5 features of one DFRF: continuous theory, exact virtual lab and measurement.
 
         Columns ``feature``, ``kind``, then frequency (Hz) and magnitude (in./lb) of the theory on
@@ -317,7 +339,8 @@ class VirtualLabStudy:
                        & (out["measured vs theory %"].abs() <= 100 * sc.fig5_measurement_tol))
         return out.reset_index()
 
-    def stability_sweep(self, zetas, designs=DIGITAL_DESIGNS, drf_source: str | None = None) -> pd.DataFrame:
+    def stability_sweep(self, zetas: ArrayLike, designs: Sequence[str] = DIGITAL_DESIGNS,
+                        drf_source: str | None = None) -> pd.DataFrame:
         """Largest real part (1/s) of the virtual lab's loop and of the continuous loop against
         the damping ratio of modes 7-19.
 
@@ -325,8 +348,10 @@ class VirtualLabStudy:
         with the chain of :meth:`chain`; ``'continuous'``: Eqs. 21/31), ``max real`` (1/s; the
         virtual lab's is ``ln(max |z|) / dt``) and ``stable``.
         """
+        designs = _check_designs(designs, VLAB_DESIGNS)
+        zetas = as_vector(zetas, "zetas (damping ratios of modes 7-19)", allow_empty=False)
         rows = []
-        for z in np.atleast_1d(zetas):
+        for z in zetas:
             for design in designs:
                 lab = self.lab(design, float(z), drf_source=drf_source)
                 re_lab = float(np.log(lab.spectral_radius()) / lab.dt)
@@ -337,7 +362,8 @@ class VirtualLabStudy:
         return pd.DataFrame(rows, columns=["higher_modes", "design", "loop", "max real", "stable"])
 
     def free_response(self, design: str = "LQG", higher_modes: float = 0.0, seconds: float = 20.0,
-                      pulse_lb: float = 1.0, drf_source: str | None = None, progress=None):
+                      pulse_lb: float = 1.0, drf_source: str | None = None,
+                      progress: bool | Callable[[float], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Probe displacements after a one-sample force pulse at grid point 9 (in., ``(N, 3)``).
 
         Shows a spillover instability as a growing oscillation (or its decay with enough damping).
@@ -347,8 +373,13 @@ class VirtualLabStudy:
         t : ndarray (N,), s
         d : ndarray (N, 3), in.
         """
+        seconds = check_positive(seconds, "seconds")
+        pulse_lb = check_real(pulse_lb, "pulse_lb")
         lab = self.lab(design, higher_modes, drf_source=drf_source)
-        n = int(round(check_positive(seconds, "seconds") * lab.fs))
+        n = int(round(seconds * lab.fs))
+        if n > MAX_RECORD_SAMPLES:
+            raise ValueError(f"seconds = {seconds:g} s is {n} samples at {lab.fs:g} samples/s, more than "
+                             f"MAX_RECORD_SAMPLES = {MAX_RECORD_SAMPLES:.0e}.")
         e = np.zeros(n)
         e[0] = pulse_lb
         rec = lab.run(e, progress=progress)
