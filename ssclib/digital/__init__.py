@@ -7,6 +7,8 @@
 """
 
 from .discretize import (
+    MAX_DELAY_MATRIX_BYTES,
+    MAX_DELAY_STEPS,
     AliasingWarning,
     DelayedZOH,
     PoleCheck,
@@ -43,6 +45,8 @@ __all__ = [
     "integral_of_expm",
     "integral_of_expm_eq39",
     "AliasingWarning",
+    "MAX_DELAY_STEPS",
+    "MAX_DELAY_MATRIX_BYTES",
     "zoh",
     "DelayedZOH",
     "zoh_with_delay",

@@ -14,7 +14,7 @@ from .frf import (
     frf_theory,
     peak_features,
 )
-from .simulate import band_limited_noise, samples_for_resolution, simulate_discrete
+from .simulate import MAX_RECORD_SAMPLES, band_limited_noise, samples_for_resolution, simulate_discrete
 from .vlab import (
     LabRecord,
     SignalChain,
@@ -32,6 +32,7 @@ __all__ = [
     "Feature",
     "peak_features",
     "frf_error",
+    "MAX_RECORD_SAMPLES",
     "samples_for_resolution",
     "band_limited_noise",
     "simulate_discrete",

@@ -131,6 +131,11 @@ class DigitalRoots:
     max_abs_z : float
         Largest ``|z|`` of all loop eigenvalues (plant, filters, delay line, controller).
     loop : SampledClosedLoop
+    zero_eigenvalues : int
+        Loop eigenvalues at ``z = 0`` (below the smallest positive float: the delay line of an
+        integer delay). ``ln 0`` has no s-plane image, so for the assignment to modes they are
+        given the real part ``ln(tiny) / dt`` (about ``-708 / dt``); they carry no structural
+        motion and are not assigned to a mode (:attr:`roots`).
     """
 
     design: str
@@ -144,6 +149,7 @@ class DigitalRoots:
     content: np.ndarray
     max_abs_z: float
     loop: SampledClosedLoop
+    zero_eigenvalues: int = 0
 
     @property
     def nyquist(self) -> float:
@@ -347,8 +353,12 @@ class DigitalDesigns:
         z, V = sla.eig(loop.Phi_cl)
         mag = np.abs(z)
         floor = np.finfo(float).tiny
-        s = (np.log(np.maximum(mag, floor)) + 1j * np.angle(z)) / dt
+        s = (np.log(np.maximum(mag, floor)) + 1j * np.angle(z)) / dt  # z = 0: ln(tiny), counted below
         tr = associate_roots(s, V, m.modes.Phi, M=m.structure.M, omega_open=m.modes.omega)
+        zero = np.flatnonzero(mag < floor)
+        if np.intersect1d(zero, tr.index).size:
+            raise ValueError(f"{design}: a loop eigenvalue at z = 0 was assigned to a structural mode; the sampled "
+                             "loop has no s-plane root for it.")
         ref = self.continuous_roots(design, drf_source, higher_modes)
         roots = _unfold(tr.roots, dt, ref)
         return DigitalRoots(
@@ -356,7 +366,7 @@ class DigitalDesigns:
             sensor_fc_hz=None if sensor_fc_hz is None else float(sensor_fc_hz),
             output_fc_hz=None if output_fc_hz is None else float(output_fc_hz),
             roots=roots, apparent=tr.roots, aliased=np.abs(roots.imag) > np.pi / dt,
-            content=tr.content, max_abs_z=float(mag.max()), loop=loop,
+            content=tr.content, max_abs_z=float(mag.max()), loop=loop, zero_eigenvalues=int(zero.size),
         )
 
     @memo
