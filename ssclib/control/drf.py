@@ -57,7 +57,8 @@ from .ratefb import (
     min_eigenvalue_and_gradient,
     smooth_abs,
 )
-from ._validate import check_count, check_finite, check_interval, check_positive, readonly
+from ..core._checks import check_count, check_finite, check_positive, readonly
+from ._validate import check_interval
 from .sensitivity import damping_and_gradient
 
 __all__ = [

@@ -16,7 +16,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..optim.sumt import SUMTOptions
-from ._validate import check_bool, check_choice, check_count, check_finite, check_positive, readonly
+from ..core._checks import (
+    check_bool,
+    check_choice,
+    check_count,
+    check_finite,
+    check_positive,
+    readonly,
+)
 
 __all__ = ["DRFOptions", "DRFDesign"]
 

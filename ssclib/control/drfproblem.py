@@ -20,7 +20,8 @@ from numpy.typing import ArrayLike
 from scipy.optimize import linprog
 
 from ..core.statespace import Plant
-from ._validate import check_in_range, check_plant
+from ..core._checks import check_in_range
+from ._validate import check_plant
 from ..optim.multistart import MultistartResult, OptimizationError, optimum_evidence
 from .drfdesign import DRFDesign, DRFOptions
 from .performance import (

@@ -32,21 +32,20 @@ from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
 from ..core.closedloop import Controller, feedback, system_matrices
-from ._validate import (
-    SystemLike,
+from ..core._checks import (
     as_matrix,
     as_square,
     check_callable,
     check_count,
     check_finite,
     check_in_range,
-    check_interval,
     check_nonnegative,
     check_positive,
     check_positive_definite,
     check_positive_semidefinite,
     readonly,
 )
+from ._validate import SystemLike, check_interval
 
 __all__ = [
     "LQRResult",

@@ -40,16 +40,14 @@ from numpy.typing import ArrayLike
 
 from ..core.closedloop import feedback, system_matrices
 from ..core.statespace import Plant
-from ._validate import (
-    SystemLike,
+from ..core._checks import (
     as_square,
     check_count,
     check_finite,
-    check_indices,
     check_nonnegative,
     check_positive_semidefinite,
-    check_text,
 )
+from ._validate import SystemLike, check_indices, check_text
 
 __all__ = [
     "UnstableLoopError",

@@ -41,15 +41,15 @@ from numpy.typing import ArrayLike
 
 from ..core.closedloop import feedback
 from ..core.statespace import Plant
-from ._validate import (
+from ..core._checks import (
     _describe,
     check_bool,
     check_count,
     check_finite,
     check_labels,
-    check_plant,
     check_positive,
 )
+from ._validate import check_plant
 
 __all__ = [
     "is_colocated",

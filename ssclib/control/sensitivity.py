@@ -30,7 +30,8 @@ from numpy.typing import ArrayLike
 
 from ..core.statespace import Plant
 from ..core.tracking import ModeTracking, associate_roots
-from ._validate import as_square, check_finite, check_indices, check_plant
+from ..core._checks import as_square, check_finite
+from ._validate import check_indices, check_plant
 from .ratefb import _loop, check_gain_shape, closed_loop_matrix
 
 __all__ = [

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import linear_sum_assignment
 
-from ..control._validate import check_bool, check_count, check_finite, check_nonnegative, check_real
+from ..core._checks import check_bool, check_count, check_finite, check_nonnegative, check_real
 from .series import _check_AB, _check_dt, _zoh_blocks
 
 __all__ = [

@@ -25,8 +25,8 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import ArrayLike
 
-from ..control._validate import (
-    SystemLike,
+from ..control._validate import SystemLike
+from ..core._checks import (
     as_matrix,
     as_square,
     check_bool,

@@ -19,7 +19,7 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import ArrayLike
 
-from ..control._validate import (
+from ..core._checks import (
     as_square,
     as_vector,
     check_bool,

@@ -18,15 +18,14 @@ import numpy as np
 import scipy.signal as ss
 from numpy.typing import ArrayLike
 
-from ..control._validate import (
-    SystemLike,
+from ..control._validate import SystemLike, check_seed
+from ..core._checks import (
     check_bool,
     check_choice,
     check_count,
     check_finite,
     check_positive,
     check_real,
-    check_seed,
 )
 from ..core.closedloop import system_matrices
 from .frf import _EIG_COND_MAX, _check_abcd

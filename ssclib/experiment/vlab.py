@@ -16,18 +16,16 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..control._validate import (
-    SystemLike,
+from ..control._validate import SystemLike, check_interval, check_seed
+from ..core._checks import (
     as_square,
     check_choice,
     check_count,
     check_finite,
     check_in_range,
-    check_interval,
     check_labels,
     check_nonnegative,
     check_positive,
-    check_seed,
 )
 from ..core.closedloop import system_matrices
 from ..digital.discretize import MAX_DELAY_STEPS

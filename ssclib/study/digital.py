@@ -21,7 +21,7 @@ import scipy.linalg as sla
 from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
-from ..control._validate import (
+from ..core._checks import (
     as_vector,
     check_choice,
     check_count,

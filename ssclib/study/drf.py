@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
-from ..control._validate import (
+from ..core._checks import (
     _describe,
     as_vector,
     check_bool,

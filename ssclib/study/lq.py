@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
-from ..control._validate import check_bool, check_choice, check_in_range, check_positive, readonly
+from ..core._checks import check_bool, check_choice, check_in_range, check_positive, readonly
 from ..control.lq import (
     KalmanResult,
     LQRResult,

@@ -24,13 +24,12 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 import pandas as pd
 
-from ..control._validate import (
+from ..control._validate import check_damping_ratio, check_interval
+from ..core._checks import (
     _describe,
     check_choice,
     check_count,
-    check_damping_ratio,
     check_in_range,
-    check_interval,
     check_labels,
     check_nonnegative,
     check_positive,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..control._validate import check_real
+from ..core._checks import check_real
 
 __all__ = ["mode_numbers_text"]
 

@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
-from ..control._validate import as_vector, check_choice, check_positive, check_real, readonly
+from ..core._checks import as_vector, check_choice, check_positive, check_real, readonly
 from ..control.ratefb import closed_loop_matrix
 from ..core.statespace import TIME_UNIT_CS
 from ..experiment.frf import Bands, frf_error, frf_theory, peak_features
