@@ -174,7 +174,7 @@ class PC1000:
                               ("output", self.n_outputs, used(nz_rows_u)),
                               ("state", self.n_states, used(nz_x))):
             if k < need:
-                raise ValueError(f"the matrix uses {need} {name} channels/slots but {k} were declared.")
+                raise ValueError(f"n_{name}s = {k}, but the matrix uses {need} {name} channels/slots.")
         F = F.copy()
         F.setflags(write=False)
         self._F = F

@@ -266,8 +266,8 @@ def frf_single_record(x: ArrayLike, y: ArrayLike, fs: float, rtol: float = 1e-8)
 
     >>> x = np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     >>> f, H = frf_single_record(x, 2 * np.roll(x, 1), 8.0)
-    >>> f[:3], np.round(H[:3], 6)
-    (array([0., 1., 2.]), array([2.      +0.j      , 1.414214-1.414214j, 0.      -2.j      ]))
+    >>> f[:3], np.round(np.abs(H[:3]), 9), np.round(np.angle(H[1:3], deg=True), 9)
+    (array([0., 1., 2.]), array([2., 2., 2.]), array([-45., -90.]))
     """
     x, y = _check_records(x, y)
     fs = check_positive(fs, "sampling rate fs (Hz)")

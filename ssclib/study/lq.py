@@ -9,9 +9,8 @@ the LQ columns of Tables 2-5 and of the parameters table. Reached as ``study.lq`
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd

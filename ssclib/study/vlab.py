@@ -9,17 +9,25 @@ modes 7-19. Reached as ``study.vlab`` (:class:`VirtualLabStudy`).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
-from ..core._checks import as_vector, check_choice, check_positive, check_real, readonly
+from ..control._validate import check_seed
 from ..control.ratefb import closed_loop_matrix
+from ..core._checks import (
+    as_vector,
+    check_choice,
+    check_count,
+    check_nonnegative,
+    check_positive,
+    check_real,
+    readonly,
+)
 from ..core.statespace import TIME_UNIT_CS
 from ..experiment.frf import Bands, frf_error, frf_theory, peak_features
 from ..experiment.simulate import MAX_RECORD_SAMPLES
@@ -34,7 +42,7 @@ from ..model import paper
 from ..model.lab import PAIRS
 from .digital import DIGITAL_DESIGNS, _check_designs
 from .scenario import Scenario
-from .study import memo
+from .study import _higher_modes, memo
 
 if TYPE_CHECKING:
     from .study import Study
@@ -133,7 +141,9 @@ class VirtualLabStudy:
 
     def _defaults(self, higher_modes, drf_source):
         sc = self.scenario
-        return (sc.vlab_higher_mode_damping if higher_modes is None else float(higher_modes),
+        if drf_source is not None:
+            check_choice(drf_source, "drf_source", ("model", "paper"))
+        return (sc.vlab_higher_mode_damping if higher_modes is None else _higher_modes(higher_modes),
                 sc.vlab_drf_source if drf_source is None else drf_source)
 
     def chain(self, **changes: object) -> SignalChain:
@@ -177,6 +187,10 @@ class VirtualLabStudy:
         higher_modes, drf_source = self._defaults(higher_modes, drf_source)
         p = self.study.models(higher_modes).full.in_time_unit(1.0)
         Cd = p.displacement_rows(self.scenario.vlab_probes)
+        if chain is not None:
+            if not isinstance(chain, SignalChain):
+                raise TypeError(f"chain must be an ssclib.experiment.SignalChain (or None), got {type(chain).__name__}.")
+            chain.checked()
         chain = self.chain() if chain is None else chain
         if design == "open loop":
             dt = 1.0 / self.scenario.drf_rate_hz if dt is None else check_positive(dt, "sampling period dt (s)")
@@ -245,10 +259,13 @@ class VirtualLabStudy:
         check_choice(method, "method", ("single", "h1"))
         sc = self.scenario
         higher_modes, drf_source = self._defaults(higher_modes, drf_source)
-        seed = sc.vlab_seed if seed is None else seed
-        probe_noise_rms = sc.vlab_probe_noise_rms if probe_noise_rms is None else probe_noise_rms
-        rms = sc.vlab_excitation_rms if rms is None else rms
-        n_averages = sc.vlab_h1_averages if n_averages is None else n_averages
+        seed = sc.vlab_seed if seed is None else check_seed(seed)
+        probe_noise_rms = sc.vlab_probe_noise_rms if probe_noise_rms is None else check_nonnegative(
+            probe_noise_rms, "probe_noise_rms (in.)")
+        rms = sc.vlab_excitation_rms if rms is None else check_positive(rms, "rms (lb)")
+        n_averages = sc.vlab_h1_averages if n_averages is None else check_count(n_averages, "n_averages", 1)
+        if settle_periods is not None:
+            check_count(settle_periods, "settle_periods")
         lab = self.lab(design, higher_modes, chain, drf_source)
         if method == "single":
             f, H, rec = dfrf_single_period(lab, sc.vlab_resolution_hz, sc.vlab_band_hz, rms, seed, probe_noise_rms,

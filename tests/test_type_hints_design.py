@@ -1,0 +1,61 @@
+"""Every public function and method of ssclib.control, ssclib.digital, ssclib.experiment and
+ssclib.study has type hints on every argument and on its return value (issue 12)."""
+
+import importlib
+import inspect
+import pkgutil
+
+import pytest
+
+PACKAGES = ("ssclib.control", "ssclib.digital", "ssclib.experiment", "ssclib.study")
+
+
+def _modules():
+    names = []
+    for pkg in PACKAGES:
+        names.append(pkg)
+        names += [f"{pkg}.{m.name}" for m in pkgutil.iter_modules(importlib.import_module(pkg).__path__)]
+    return names
+
+
+def _public_callables(module):
+    """``(qualified name, function)`` of the functions and methods defined in ``module``."""
+    for name, obj in vars(module).items():
+        if name.startswith("_") or getattr(obj, "__module__", None) != module.__name__:
+            continue
+        if inspect.isfunction(obj):
+            yield name, obj
+        elif inspect.isclass(obj):
+            generated_init = hasattr(obj, "__dataclass_fields__") or issubclass(obj, tuple)
+            for attr, value in vars(obj).items():
+                if attr.startswith("_") and not (attr == "__init__" and not generated_init):
+                    continue
+                if isinstance(value, (staticmethod, classmethod)):
+                    value = value.__func__
+                elif isinstance(value, property):
+                    value = value.fget
+                if inspect.isfunction(value):
+                    yield f"{name}.{attr}", value
+
+
+def _missing_hints(fn):
+    sig = inspect.signature(fn)
+    missing = [p for p in sig.parameters if p not in ("self", "cls")
+               and sig.parameters[p].annotation is inspect.Parameter.empty]
+    if sig.return_annotation is inspect.Signature.empty:
+        missing.append("return")
+    return missing
+
+
+@pytest.mark.parametrize("module_name", _modules())
+def test_public_functions_have_type_hints(module_name):
+    module = importlib.import_module(module_name)
+    missing = {name: m for name, fn in _public_callables(module) if (m := _missing_hints(fn))}
+    assert not missing, f"{module_name}: functions without type hints on {missing}"
+
+
+def test_the_check_can_fail():
+    def unannotated(a, b: int):
+        return a + b
+
+    assert _missing_hints(unannotated) == ["a", "return"]
