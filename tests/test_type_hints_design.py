@@ -34,8 +34,8 @@ def _public_callables(module):
                     value = value.__func__
                 elif isinstance(value, property):
                     value = value.fget
-                if inspect.isfunction(value):
-                    yield f"{name}.{attr}", value
+                if inspect.isfunction(value) and value.__qualname__.startswith(f"{obj.__name__}."):
+                    yield f"{name}.{attr}", value  # defined in the class (not injected, e.g. by Protocol)
 
 
 def _missing_hints(fn):
@@ -59,3 +59,19 @@ def test_the_check_can_fail():
         return a + b
 
     assert _missing_hints(unannotated) == ["a", "return"]
+
+
+@pytest.mark.parametrize("module_name", _modules())
+def test_type_hints_resolve_at_run_time(module_name):
+    # typing.get_type_hints evaluates every annotation in the module's namespace (as the
+    # glossary test and Sphinx do): a name imported only for type checkers would fail here
+    import typing
+
+    module = importlib.import_module(module_name)
+    failed = {}
+    for name, fn in _public_callables(module):
+        try:
+            typing.get_type_hints(fn)
+        except Exception as exc:  # NameError, TypeError: the annotation does not evaluate
+            failed[name] = f"{type(exc).__name__}: {exc}"
+    assert not failed, f"{module_name}: annotations that do not evaluate: {failed}"

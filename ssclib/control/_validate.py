@@ -23,19 +23,16 @@ from __future__ import annotations
 
 import numbers
 from collections.abc import Iterable
-from typing import TYPE_CHECKING, Any, Union
+from typing import Any, Protocol, Union
 
 import numpy as np
 
 from ..core._checks import _describe, check_count, check_in_range, check_real
-
-if TYPE_CHECKING:
-    import control
-
-    from ..core.statespace import Plant
+from ..core.statespace import Plant
 
 __all__ = [
     "SystemLike",
+    "StateSpaceLike",
     "check_plant",
     "check_seed",
     "check_interval",
@@ -54,8 +51,6 @@ def check_plant(plant: Any, name: str = "plant") -> Any:
     For the functions that need what only a Plant carries (its DOF labels, actuators and sensors,
     its time unit), where a tuple of matrices or a python-control system is not enough.
     """
-    from ..core.statespace import Plant
-
     if not isinstance(plant, Plant):
         raise TypeError(
             f"{name} must be an ssclib Plant (from ssclib.core.plant or ssclib.core.reduced_plant), "
@@ -149,7 +144,17 @@ def check_text(value: Any, name: str) -> str:
     return value
 
 
+class StateSpaceLike(Protocol):
+    """Any system with state-space matrices ``A``, ``B``, ``C`` as attributes (a python-control
+    ``StateSpace``, a :class:`ssclib.core.closedloop.Controller`, ...): what
+    :func:`ssclib.core.closedloop.system_matrices` reads."""
+
+    A: Any
+    B: Any
+    C: Any
+
+
 #: A system as the functions of these subpackages take it: an ssclib ``Plant``, a python-control
-#: ``StateSpace`` or a tuple of its matrices ``(A, B, C)`` (``(A, B, C, D)``, ``(A, B)`` where
-#: stated).
-SystemLike = Union["Plant", "control.StateSpace", tuple]
+#: ``StateSpace`` (any object with ``A``, ``B``, ``C``) or a tuple of its matrices ``(A, B, C)``
+#: (``(A, B, C, D)``, ``(A, B)`` where stated).
+SystemLike = Union[Plant, StateSpaceLike, tuple]

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..core._checks import check_count, check_finite, check_positive, readonly
 from ..core.statespace import Plant
 from ..optim.multistart import MultistartResult, OptimizationError, multistart
 from ..optim.sumt import (
@@ -41,6 +42,7 @@ from ..optim.sumt import (
     minimise_penalty_function,
     penalty_multipliers,
 )
+from ._validate import check_interval
 from .drfdesign import DRFDesign, DRFOptions
 from .drfproblem import (
     _diagonal_estimate,
@@ -57,8 +59,6 @@ from .ratefb import (
     min_eigenvalue_and_gradient,
     smooth_abs,
 )
-from ..core._checks import check_count, check_finite, check_positive, readonly
-from ._validate import check_interval
 from .sensitivity import damping_and_gradient
 
 __all__ = [

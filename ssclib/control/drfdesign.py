@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..optim.sumt import SUMTOptions
 from ..core._checks import (
     check_bool,
     check_choice,
@@ -24,6 +23,7 @@ from ..core._checks import (
     check_positive,
     readonly,
 )
+from ..optim.sumt import SUMTOptions
 
 __all__ = ["DRFOptions", "DRFDesign"]
 

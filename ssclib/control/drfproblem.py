@@ -19,10 +19,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import linprog
 
-from ..core.statespace import Plant
 from ..core._checks import check_in_range
-from ._validate import check_plant
+from ..core.statespace import Plant
 from ..optim.multistart import MultistartResult, OptimizationError, optimum_evidence
+from ._validate import check_plant
 from .drfdesign import DRFDesign, DRFOptions
 from .performance import (
     UnstableLoopError,

@@ -31,7 +31,6 @@ import scipy.linalg as sla
 from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
-from ..core.closedloop import Controller, feedback, system_matrices
 from ..core._checks import (
     as_matrix,
     as_square,
@@ -45,6 +44,7 @@ from ..core._checks import (
     check_positive_semidefinite,
     readonly,
 )
+from ..core.closedloop import Controller, feedback, system_matrices
 from ._validate import SystemLike, check_interval
 
 __all__ = [

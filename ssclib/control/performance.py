@@ -38,8 +38,6 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import ArrayLike
 
-from ..core.closedloop import feedback, system_matrices
-from ..core.statespace import Plant
 from ..core._checks import (
     as_square,
     check_count,
@@ -47,6 +45,8 @@ from ..core._checks import (
     check_nonnegative,
     check_positive_semidefinite,
 )
+from ..core.closedloop import feedback, system_matrices
+from ..core.statespace import Plant
 from ._validate import SystemLike, check_indices, check_text
 
 __all__ = [

@@ -39,8 +39,6 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..core.closedloop import feedback
-from ..core.statespace import Plant
 from ..core._checks import (
     _describe,
     check_bool,
@@ -49,6 +47,8 @@ from ..core._checks import (
     check_labels,
     check_positive,
 )
+from ..core.closedloop import feedback
+from ..core.statespace import Plant
 from ._validate import check_plant
 
 __all__ = [

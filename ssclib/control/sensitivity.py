@@ -28,9 +28,9 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import ArrayLike
 
+from ..core._checks import as_square, check_finite
 from ..core.statespace import Plant
 from ..core.tracking import ModeTracking, associate_roots
-from ..core._checks import as_square, check_finite
 from ._validate import check_indices, check_plant
 from .ratefb import _loop, check_gain_shape, closed_loop_matrix
 

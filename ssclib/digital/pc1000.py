@@ -26,6 +26,7 @@ import scipy.linalg as sla
 from numpy.typing import ArrayLike
 
 from ..control._validate import SystemLike
+from ..control.lq import observer_controller
 from ..core._checks import (
     as_matrix,
     as_square,
@@ -36,7 +37,6 @@ from ..core._checks import (
     check_positive,
     check_real,
 )
-from ..control.lq import observer_controller
 from ..core.closedloop import system_matrices
 from ..fileio import write_matrix_csv
 from .discretize import map_to_s

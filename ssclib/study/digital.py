@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -19,6 +18,7 @@ import scipy.linalg as sla
 from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
+from ..control.lq import observer_controller
 from ..core._checks import (
     as_vector,
     check_choice,
@@ -28,7 +28,6 @@ from ..core._checks import (
     check_positive,
     readonly,
 )
-from ..control.lq import observer_controller
 from ..core.closedloop import Controller
 from ..core.statespace import TIME_UNIT_CS, Plant, plant
 from ..core.tracking import associate_roots, damping_ratio
@@ -38,10 +37,7 @@ from ..digital.sampled import SampledClosedLoop, sampled_closed_loop
 from ..model import paper
 from ..model.lab import PAIRS
 from .scenario import Scenario
-from .study import memo
-
-if TYPE_CHECKING:
-    from .study import Study
+from .study import Study, memo
 
 __all__ = ["DIGITAL_DESIGNS", "HOLD_LAG_STEPS", "LQGControllerDesign", "DigitalRoots", "DigitalDesigns"]
 

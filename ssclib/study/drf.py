@@ -11,12 +11,15 @@ unit.
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
+from ..control.drf import BarrierCycle, lqdrf, mfdrf
+from ..control.drfdesign import DRFDesign, DRFOptions
+from ..control.performance import rate_feedback_index_and_gradient
+from ..control.ratefb import closed_loop_matrix
 from ..core._checks import (
     _describe,
     as_vector,
@@ -27,10 +30,6 @@ from ..core._checks import (
     check_positive,
     check_real,
 )
-from ..control.drf import BarrierCycle, lqdrf, mfdrf
-from ..control.drfdesign import DRFDesign, DRFOptions
-from ..control.performance import rate_feedback_index_and_gradient
-from ..control.ratefb import closed_loop_matrix
 from ..core.statespace import TIME_UNIT_CS
 from ..core.tracking import ModeTracking
 from ..model import paper
@@ -39,10 +38,7 @@ from ..optim.sumt import SUMTOptions
 from ._rows import extra_rows, paper_rows, per_mode, with_error
 from .lq import ControlWeight
 from .scenario import Scenario
-from .study import memo
-
-if TYPE_CHECKING:
-    from .study import Study
+from .study import Study, memo
 
 __all__ = ["DRF_DESIGNS", "DRFDesigns"]
 

@@ -10,13 +10,11 @@ the LQ columns of Tables 2-5 and of the parameters table. Reached as ``study.lq`
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
-from ..core._checks import check_bool, check_choice, check_in_range, check_positive, readonly
 from ..control.lq import (
     KalmanResult,
     LQRResult,
@@ -34,6 +32,7 @@ from ..control.performance import (
     quadratic_index,
     strain_energy_weight,
 )
+from ..core._checks import check_bool, check_choice, check_in_range, check_positive, readonly
 from ..core.closedloop import feedback
 from ..core.reduction import reduced_stiffness
 from ..core.tracking import ModeTracking
@@ -41,10 +40,7 @@ from ..model import paper
 from ._rows import extra_rows, paper_rows, per_mode, with_error
 from .lq_table5 import LQTable5
 from .scenario import Scenario
-from .study import LabModels, memo
-
-if TYPE_CHECKING:
-    from .study import Study
+from .study import LabModels, Study, memo
 
 __all__ = ["LQ_WEIGHTS", "LQ_DESIGNS", "LQLoop", "LQDesigns"]
 

@@ -37,8 +37,8 @@ import pandas as pd
 from numpy.typing import ArrayLike
 
 from ..control._validate import check_damping_ratio
-from ..core._checks import readonly
 from ..control.performance import mode_shape_initial_conditions
+from ..core._checks import readonly
 from ..core.reduction import ReducedModel, reduce_model
 from ..core.statespace import TIME_UNIT_CS, Plant, plant, reduced_plant
 from ..core.structure import Modes, Structure

@@ -10,15 +10,11 @@ namespaces of the study (``study.lq``, ``study.drf``) and are joined here. Reach
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 import pandas as pd
 
 from ..model import paper
-
-if TYPE_CHECKING:
-    from .study import Study
+from .study import Study
 
 __all__ = ["CONTRACT_TABLES", "Tables"]
 

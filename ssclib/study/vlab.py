@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -42,10 +41,7 @@ from ..model import paper
 from ..model.lab import PAIRS
 from .digital import DIGITAL_DESIGNS, _check_designs
 from .scenario import Scenario
-from .study import _higher_modes, memo
-
-if TYPE_CHECKING:
-    from .study import Study
+from .study import Study, _higher_modes, memo
 
 __all__ = ["VLAB_DESIGNS", "TheoryLoop", "VlabMeasurement", "VirtualLabStudy"]
 
