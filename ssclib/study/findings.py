@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 
 from ..model import paper
+from .study import Study
 from .text import mode_numbers_text
 
 __all__ = ["findings"]
@@ -30,7 +31,7 @@ def _median(df: pd.DataFrame, design: str, col: str = "error %") -> float:
     return float(e.median()) if e.notna().any() else float("nan")
 
 
-def findings(study) -> pd.DataFrame:
+def findings(study: Study) -> pd.DataFrame:
     """The paper's results beside the model's, each with its tolerance and verdict.
 
     Parameters

@@ -9,10 +9,12 @@ the LQ columns of Tables 2-5 and of the parameters table. Reached as ``study.lq`
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
 from ..control.lq import (
@@ -32,7 +34,7 @@ from ..control.performance import (
     quadratic_index,
     strain_energy_weight,
 )
-from ..core._checks import readonly
+from ..core._checks import check_bool, check_choice, check_in_range, check_positive, readonly
 from ..core.closedloop import feedback
 from ..core.reduction import reduced_stiffness
 from ..core.tracking import ModeTracking
@@ -52,7 +54,8 @@ LQ_SETTINGS = ("n_modelled", "lq_r", "lq_target_zeta", "kalman_ratio", "kalman_a
                "kalman_v", "higher_mode_damping_table3", "table5_higher_modes", "table5_r")
 
 
-def paper_beside_model(df: pd.DataFrame, key: str, unit: str = "", labels=None) -> pd.DataFrame:
+def paper_beside_model(df: pd.DataFrame, key: str, unit: str = "",
+                       labels: Sequence[str] | None = None) -> pd.DataFrame:
     """A tidy table of the paper's and the model's values as columns side by side, for reading.
 
     Parameters
@@ -98,9 +101,23 @@ def paper_beside_model(df: pd.DataFrame, key: str, unit: str = "", labels=None) 
     return out
 
 
+#: The control weight ``r`` of ``R = r I`` as the methods take it: a positive number, ``'rule'``
+#: (the paper's 3 % rule, :meth:`LQDesigns.control_weight_rule`) or None (the scenario's ``lq_r``).
+ControlWeight = float | str | None
+
+
 def _check_weight(weight):
-    if weight not in LQ_WEIGHTS:
-        raise ValueError(f"weight must be one of {LQ_WEIGHTS}, got {weight!r}.")
+    check_choice(weight, "weight", LQ_WEIGHTS)
+
+
+def _check_design(design):
+    check_choice(design, "design", LQ_DESIGNS)
+
+
+def _check_models(m):
+    if not isinstance(m, LabModels):
+        raise TypeError(f"models must be an ssclib.study.LabModels (from study.models), got {type(m).__name__}.")
+    return m
 
 
 @dataclass(frozen=True)
@@ -177,8 +194,19 @@ class LQDesigns(LQTable5, StudyPart):
 
     # -- weights
     def state_weight(self, weight: str, models: LabModels, reduced: bool = False) -> np.ndarray:
-        """State weight ``Q``: ``I`` or ``[[0, 0], [0, k]]`` of Eq. (36) (full ``k`` or ``k_R``)."""
+        """State weight ``Q``: ``I`` or ``[[0, 0], [0, k]]`` of Eq. (36) (full ``k`` or ``k_R``).
+
+        Examples
+        --------
+        >>> from ssclib.study import Study
+        >>> study = Study()
+        >>> m = study.models()
+        >>> study.lq.state_weight("identity", m).shape, study.lq.state_weight("energy", m, reduced=True).shape
+        ((38, 38), (12, 12))
+        """
         _check_weight(weight)
+        _check_models(models)
+        reduced = check_bool(reduced, "reduced")
         n = len(models.reduced.dof_labels) if reduced else models.structure.n
         if weight == "identity":
             return np.eye(2 * n)
@@ -206,8 +234,16 @@ class LQDesigns(LQTable5, StudyPart):
 
         return select_control_weight(zeta, self.scenario.lq_target_zeta, r_bounds=(1e-3, 1e3))
 
-    def r_value(self, r, weight: str) -> float:
-        """The control weight ``r``: None is the scenario's ``lq_r``, ``'rule'`` the 3 % rule."""
+    def r_value(self, r: ControlWeight, weight: str) -> float:
+        """The control weight ``r``: None is the scenario's ``lq_r``, ``'rule'`` the 3 % rule.
+
+        Examples
+        --------
+        >>> from ssclib.study import Study
+        >>> Study().lq.r_value(None, "identity"), Study().lq.r_value(0.5, "energy")
+        (0.22, 0.5)
+        """
+        _check_weight(weight)
         if r is None:
             return self.scenario.lq_r
         if isinstance(r, str):
@@ -223,7 +259,7 @@ class LQDesigns(LQTable5, StudyPart):
 
     # -- regulator and filter
     @memo
-    def regulator(self, model: str = "full", weight: str = "identity", r=None,
+    def regulator(self, model: str = "full", weight: str = "identity", r: ControlWeight = None,
                   higher_modes: float = 0.0) -> LQRResult:
         """Regulator of Eqs. (9)-(13) designed on the full plant or on the reduced model (cs units).
 
@@ -239,6 +275,7 @@ class LQDesigns(LQTable5, StudyPart):
             Damping ratio of modes 7-19 of the full plant.
         """
         _check_weight(weight)
+        check_choice(model, "model", ("full", "reduced"))
         rv = self.r_value(r, weight)
         if model == "full":
             m = self.study.models(higher_modes)
@@ -293,6 +330,7 @@ class LQDesigns(LQTable5, StudyPart):
         ``model``: ``'full'`` (unreduced model, 3 sensors), ``'reduced'`` (3 sensors at 5, 7, 9)
         or ``'reduced5'`` (5 sensors: 5, 7, 9, 1, 3), the same alpha and noise for all.
         """
+        check_choice(model, "model", ("full", "reduced", "reduced5"))
         if model == "full":
             p = self.study.models(higher_modes).full
         elif model == "reduced":
@@ -304,7 +342,8 @@ class LQDesigns(LQTable5, StudyPart):
         return self._filter(p)
 
     # -- loops
-    def loop_matrices(self, design: str, m: LabModels, weight: str = "identity", r=None, cached: bool = True):
+    def loop_matrices(self, design: str, m: LabModels, weight: str = "identity", r: ControlWeight = None,
+                      cached: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``A_cl, Q_cl, x0`` of an LQ loop on the plant of ``m``.
 
         ``cached``: ``m`` is ``study.models(m.higher_modes)``, so the full-order regulator and
@@ -312,6 +351,9 @@ class LQDesigns(LQTable5, StudyPart):
         (:meth:`stabilizing_higher_mode_damping`) passes False and they are designed anew. The
         reduced-model controller never depends on ``m``.
         """
+        _check_design(design)
+        _check_models(m)
+        cached = check_bool(cached, "cached")
         rv = self.r_value(r, weight)
         Q = self.state_weight(weight, m)
         if design in ("LQR", "LQG full"):
@@ -339,7 +381,7 @@ class LQDesigns(LQTable5, StudyPart):
         raise ValueError(f"design must be one of {LQ_DESIGNS}, got {design!r}.")
 
     @memo
-    def loop(self, design: str, higher_modes: float = 0.0, weight: str = "identity", r=None) -> LQLoop:
+    def loop(self, design: str, higher_modes: float = 0.0, weight: str = "identity", r: ControlWeight = None) -> LQLoop:
         """The closed loop of an LQ design on the full structure (cached).
 
         Parameters
@@ -355,13 +397,22 @@ class LQDesigns(LQTable5, StudyPart):
             ``Q = I`` or the energy weight of Eq. (36).
         r : None, float or 'rule'
             Control weight (see :meth:`r_value`).
+
+        Examples
+        --------
+        >>> from ssclib.study import Study
+        >>> loop = Study().lq.loop("LQR")
+        >>> loop.design, loop.A_cl.shape, loop.unstable_modes
+        ('LQR', (38, 38), ())
         """
+        _check_design(design)
         _check_weight(weight)
         m = self.study.models(higher_modes)
         A_cl, Q_cl, x0 = self.loop_matrices(design, m, weight, r)
         return LQLoop(design, A_cl, Q_cl, x0, m.track(A_cl), float(higher_modes))
 
-    def index(self, design: str, higher_modes: float = 0.0, weight: str = "identity", r=None) -> np.ndarray:
+    def index(self, design: str, higher_modes: float = 0.0, weight: str = "identity",
+              r: ControlWeight = None) -> np.ndarray:
         """Quadratic index of modes 1-6 initial conditions; raises ``UnstableLoopError`` for an
         unstable loop (never NaN)."""
         return self.loop(design, higher_modes, weight, r).index()
@@ -371,7 +422,8 @@ class LQDesigns(LQTable5, StudyPart):
         m = self.study.models(higher_modes)
         return m.track(m.full.A)
 
-    def regulator_tracking(self, higher_modes: float = 0.0, weight: str = "identity", r=None) -> ModeTracking:
+    def regulator_tracking(self, higher_modes: float = 0.0, weight: str = "identity",
+                           r: ControlWeight = None) -> ModeTracking:
         """Roots of ``A - B F`` of the full-order design, per mode (cs units)."""
         return self.loop("LQR", higher_modes, weight, r).tracking
 
@@ -387,7 +439,7 @@ class LQDesigns(LQTable5, StudyPart):
         return float(f.max() / g.min())
 
     @memo
-    def stabilizing_higher_mode_damping(self, design: str = "LQG", weight: str = "identity", r=None,
+    def stabilizing_higher_mode_damping(self, design: str = "LQG", weight: str = "identity", r: ControlWeight = None,
                                         upper: float = 0.05, xtol: float = 1e-7) -> float:
         """Smallest uniform damping ratio of modes 7-19 that makes the loop asymptotically stable.
 
@@ -400,8 +452,13 @@ class LQDesigns(LQTable5, StudyPart):
         Raises
         ------
         ValueError
-            If the loop is still unstable at ``upper``.
+            If the loop is still unstable at ``upper`` (a damping ratio in (0, 1)), or a bad
+            ``design``, ``weight``, ``r``, ``xtol``.
         """
+        _check_design(design)
+        _check_weight(weight)
+        upper = check_in_range(upper, "upper (damping ratio)", 0.0, 1.0, low_open=True, high_open=True)
+        xtol = check_positive(xtol, "xtol")
 
         def worst(z):
             A_cl = self.loop_matrices(design, self.study.build_models(z), weight, r, cached=False)[0]
@@ -543,7 +600,7 @@ class LQDesigns(LQTable5, StudyPart):
         return pd.DataFrame(rows, columns=["W (times I)", "alpha (1/s)", "slowest filter RP (1/s)",
                                            "fastest filter RP (1/s)", "filter/regulator ratio"])
 
-    def kalman_noise_sweep(self, factors=(1e-2, 1.0, 1e2)) -> pd.DataFrame:
+    def kalman_noise_sweep(self, factors: ArrayLike = (1e-2, 1.0, 1e2)) -> pd.DataFrame:
         """The full-order Kalman filter (Eq. 11) with the process noise ``W`` scaled by ``factors``.
 
         The paper (Sec. III): "The alpha shift dominated the design, whereas the noise matrices
@@ -601,7 +658,8 @@ class LQDesigns(LQTable5, StudyPart):
         return pd.DataFrame(rows, columns=["design", "unstable modes, model", "unstable modes, paper",
                                            "largest RP of 7-19, model (1/s)", "largest RP of 7-19, paper (1/s)"])
 
-    def higher_mode_damping_sweep(self, dampings=None, designs=("LQG", "LQG 5-sensor")) -> pd.DataFrame:
+    def higher_mode_damping_sweep(self, dampings: ArrayLike | None = None,
+                                  designs: Sequence[str] = ("LQG", "LQG 5-sensor")) -> pd.DataFrame:
         """Largest real part of a reduced LQG loop against the damping ratio of modes 7-19.
 
         The controller stays the one designed on the reduced model (see

@@ -42,8 +42,20 @@ def _join(*parts) -> pd.DataFrame:
 class Tables(StudyPart):
     """The reproduced tables of one :class:`~ssclib.study.Study` (``study.tables``)."""
 
-    def compute(self, name: str):
-        """The table of the contract file ``name`` (a DataFrame, or an array for ``pc1000_*``)."""
+    def compute(self, name: str) -> pd.DataFrame | np.ndarray:
+        """The table of the contract file ``name`` (a DataFrame, or an array for ``pc1000_*``).
+
+        Raises
+        ------
+        KeyError
+            ``name`` is not a file of the contract; the message lists them.
+
+        Examples
+        --------
+        >>> from ssclib.study import Study
+        >>> Study().tables.compute("frequencies.csv").columns.tolist()
+        ['mode', 'paper', 'model', 'error %', 'model Hz']
+        """
         if name not in CONTRACT_TABLES:
             raise KeyError(f"no table {name!r}; the tables are {', '.join(CONTRACT_TABLES)}.")
         return getattr(self, CONTRACT_TABLES[name])()
