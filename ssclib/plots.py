@@ -249,72 +249,148 @@ def plot_dfrf_pairs(rows, probe_index=1, axes=None, fmax=30.0):
 __all__ += ["plot_stability_margins", "plot_barrier_path"]
 
 
-def plot_stability_margins(margins, ax=None, linthresh=1e-3, title=None):
+def plot_stability_margins(margins, ax=None, linthresh=1e-3, title=None, styles=None):
     """Stability margin ``-Re(lambda)`` (1/s) of every structural mode, one marker per design.
 
-    ``margins`` maps a label to the per-mode real parts (1/s, mode 1 first). The vertical axis
-    is symmetric-log (``linthresh`` 1/s): a negative margin (an unstable mode) is drawn below
-    zero, in the shaded band.
+    ``margins`` maps a label to the per-mode real parts (1/s, mode 1 first). Each label is drawn
+    in the style of its design (``ssclib.style.design_style``), updated by ``styles[label]``
+    if given (e.g. an open marker for a variant). The vertical axis is symmetric-log
+    (``linthresh`` 1/s): a negative margin (an unstable mode) is drawn below zero, in the shaded
+    band. The legend goes below the axes.
     """
-    ax = _axes(ax, (8, 4.5))
-    markers = "osD^v"
+    from .style import design_style
+
+    ax = _axes(ax, (6.8, 4.0))
     labels = list(margins)
     n = len(np.asarray(margins[labels[0]]))
     modes = np.arange(1, n + 1)
     w = 0.6 / max(len(labels), 1)
     for i, lab in enumerate(labels):
+        st = {**design_style(lab), **((styles or {}).get(lab, {}))}
+        st["linestyle"] = "none"
         m = -np.asarray(margins[lab], dtype=float)
-        ax.plot(modes + (i - (len(labels) - 1) / 2) * w, m, ls="none", marker=markers[i % len(markers)],
-                ms=5, label=lab)
+        ax.plot(modes + (i - (len(labels) - 1) / 2) * w, m, label=lab, **st)
     ax.set_yscale("symlog", linthresh=linthresh)
     lo = ax.get_ylim()[0]
-    ax.axhspan(min(lo, -linthresh), 0, color="tab:red", alpha=0.08, lw=0)
+    ax.axhspan(min(lo, -linthresh), 0, color="tab:red", alpha=0.08, lw=0, label="unstable (margin below 0)")
     ax.axhline(0, color="k", lw=0.8)
     ax.axvline(6.5, color="0.6", ls=":", lw=1)
     ax.set_xticks(modes)
     ax.set_xlabel("mode (modelled 1-6 | unmodelled 7-19)")
-    ax.set_ylabel("stability margin -Re(lambda) (1/s, symlog)")
+    ax.set_ylabel("margin -Re(λ) (1/s, symlog)")
     if title:
         ax.set_title(title)
-    ax.legend(fontsize=8)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False)
     return ax
 
 
-def plot_barrier_path(r, gains, beta, reference=None, exact=None, axes=None, entry_labels=None):
-    """Interior-penalty path: gains ``d_ij`` and objective ``beta`` against the multiplier ``r``.
+def plot_barrier_path(r, gains, reference=None, exact=None, closest=None, axes=None, entry_labels=None,
+                      design="LQDRF"):
+    """Interior-penalty path: each gain entry ``d_ij`` (lb-s/in.) against the multiplier ``r``.
 
-    ``gains`` has one row per ``r`` and one column per free gain entry (lb-s/in.); ``reference``
-    (e.g. the published gains) and ``exact`` (the exact optimum) are drawn as dashed and dotted
-    lines in each entry's colour; ``beta`` (index, design time unit) goes on the second axes
-    with ``exact`` optimum's value if given as ``(gains, beta)``.
+    One panel per entry (``axes``: a flat sequence of as many axes as ``gains`` has columns).
+    ``gains`` has one row per ``r`` (decreasing) and one column per free entry; the path is
+    drawn in the style of ``design`` (``ssclib.style.design_style``); ``reference`` (the
+    published gains, one per entry) as a dashed black line in the colour of the paper's values
+    (``design_style('paper')``); ``exact`` (the exact optimum's entries) as a dotted line in
+    the design's colour; ``closest`` (an ``r``) as a grey vertical line. ``r`` decreases to the
+    right (log scale). Returns the axes; the legend is the caller's (the handles carry labels).
     """
-    if axes is None:
-        _, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    ax, bx = axes
+    from matplotlib import ticker as mpl_ticker
+
+    from .style import design_style
+
     r = np.asarray(r, float)
     G = np.asarray(gains, float)
     labels = entry_labels or [f"d{k}" for k in range(G.shape[1])]
-    for k in range(G.shape[1]):
-        (ln,) = ax.plot(r, G[:, k], marker=".", label=labels[k])
+    axes = np.atleast_1d(axes if axes is not None else plt.subplots(1, G.shape[1], figsize=(6.8, 2.4))[1]).ravel()
+    if len(axes) < G.shape[1]:
+        raise ValueError(f"plot_barrier_path needs {G.shape[1]} axes (one per gain entry), got {len(axes)}.")
+    st = design_style(design)
+    paper_color = design_style("paper")["color"]
+    for k, ax in enumerate(axes[: G.shape[1]]):
+        ax.plot(r, G[:, k], color=st["color"], marker=st["marker"], ms=3, lw=1.2, label=f"{design} path")
         if reference is not None:
-            ax.axhline(reference[k], color=ln.get_color(), ls="--", lw=0.9)
+            ax.axhline(reference[k], color=paper_color, ls="--", lw=1.0, label="Table 1 (paper)")
         if exact is not None:
-            ax.axhline(exact[0][k], color=ln.get_color(), ls=":", lw=0.9)
+            ax.axhline(exact[k], color=st["color"], ls=":", lw=1.2, label="exact optimum")
+        if closest is not None:
+            ax.axvline(closest, color="0.5", ls=":", lw=0.9, label="closest to Table 1")
+        ax.set_xscale("log")
+        ax.set_xlim(r.max() * 1.5, r.min() / 1.5)
+        ax.set_title(labels[k])
+        ax.xaxis.set_major_locator(mpl_ticker.LogLocator(numticks=4))
+    return axes
+
+
+# -- chapter 3 (direct rate feedback)
+__all__ += ["plot_path_objective", "plot_drf_gains"]
+
+
+def plot_path_objective(paths, optimum, ax=None, closest=None, design="LQDRF"):
+    """How far the interior-penalty paths are from the optimum: ``100 (beta / beta* - 1)`` (%)
+    against the multiplier ``r``, both on log scales, ``r`` decreasing to the right.
+
+    ``paths`` maps a label to ``(r, beta)`` arrays (e.g. the log barrier and the extended
+    penalty); ``optimum`` is ``beta*`` of the exact optimum. The first path is drawn in the
+    style of ``design`` (``ssclib.style.design_style``), the others in its colour with
+    dashed lines and open markers of other shapes. ``closest`` (an ``r``) is drawn as a grey
+    vertical line. On these axes a path that approaches as ``r`` has slope 1, one that
+    approaches as ``sqrt(r)`` slope 1/2.
+    """
+    from .style import design_style
+
+    ax = _axes(ax, (6.8, 3.4))
+    st = design_style(design)
+    markers = [st["marker"], "s", "^", "v"]
+    for i, (lab, (r, beta)) in enumerate(paths.items()):
+        excess = 100.0 * (np.asarray(beta, float) / float(optimum) - 1.0)
+        kw = {"color": st["color"], "marker": markers[i % len(markers)], "ms": 4,
+              "linestyle": st["linestyle"] if i == 0 else "--", "mfc": None if i == 0 else "none"}
+        ax.plot(np.asarray(r, float), excess, label=lab, **kw)
+    if closest is not None:
+        ax.axvline(closest, color="0.5", ls=":", lw=0.9, label="closest to Table 1 (log barrier)")
     ax.set_xscale("log")
+    ax.set_yscale("log")
     ax.invert_xaxis()
     ax.set_xlabel("penalty multiplier r (fraction of the start objective)")
-    ax.set_ylabel("gain (lb-s/in)")
-    ax.set_title("gains along the path" + (" (dashed: Table 1" if reference is not None else "")
-                 + ("; dotted: exact optimum" if exact is not None else "")
-                 + (")" if reference is not None or exact is not None else ""))
-    ax.legend(fontsize=7, ncol=2)
-    bx.plot(r, beta, marker=".", color="k", label="beta on the path")
-    if exact is not None:
-        bx.axhline(exact[1], color="tab:green", ls=":", label="exact optimum")
-    bx.set_xscale("log")
-    bx.invert_xaxis()
-    bx.set_xlabel("penalty multiplier r (fraction of the start objective)")
-    bx.set_ylabel("beta = max J_i (index, cs)")
-    bx.set_title("objective along the path")
-    bx.legend(fontsize=8)
+    ax.set_ylabel("β above the exact optimum (%)")
+    ax.legend(loc="lower left", frameon=False)
+    return ax
+
+
+def plot_drf_gains(panels, entry_labels, axes=None, styles=None):
+    """The entries of direct rate feedback gains side by side (Table 1), one panel per design.
+
+    ``panels`` maps a panel title to ``{label: entries}`` (the free entries of a gain in
+    lb-s/in., in the order of ``entry_labels``). A label is drawn as markers in the style of its
+    design (``ssclib.style.design_style``; ``'paper'`` for the published values), updated by
+    ``styles[label]`` if given; the labels of a panel are offset side by side, and the second
+    label of a design gets open markers unless ``styles`` says otherwise. Each panel's legend
+    goes below it. Returns the axes.
+    """
+    from .style import design_style
+
+    if axes is None:
+        _, axes = plt.subplots(1, len(panels), figsize=(6.8, 3.6), sharey=True)
+    axes = np.atleast_1d(axes)
+    x = np.arange(len(entry_labels))
+    for ax, (title, sets) in zip(axes, panels.items()):
+        w = 0.5 / max(len(sets), 1)
+        seen = set()
+        for i, (lab, vals) in enumerate(sets.items()):
+            base = "paper" if lab == "paper" else next(k for k in ("MFDRF", "LQDRF") if lab.startswith(k))
+            kw = {**design_style(lab), "linestyle": "none", "ms": 6}
+            if base in seen:
+                kw["mfc"] = "none"
+            seen.add(base)
+            kw.update((styles or {}).get(lab, {}))
+            ax.plot(x + (i - (len(sets) - 1) / 2) * w, np.asarray(vals, float), label=lab, **kw)
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set_xticks(x)
+        ax.set_xticklabels(entry_labels)
+        ax.set_title(title)
+        ax.set_xlabel("gain entry")
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False)
+    axes[0].set_ylabel("gain (lb-s/in.)")
     return axes

@@ -70,6 +70,7 @@ def test_both_penalty_functions_end_at_the_exact_optimum_with_the_standard_setti
     assert ex.objective <= ext.objective <= ex.objective * (1 + study.scenario.lqdrf_sumt.tol)
     cmp = study.drf.penalty_comparison().set_index(["penalty", "point"])
     assert list(cmp.index.get_level_values(0).unique()) == list(ssclib.study.drf.LQDRF_PENALTY_PATHS)
+    Dp = paper.table1("LQDRF")
     for pen in ssclib.study.drf.LQDRF_PENALTY_PATHS:
         close, stop = cmp.loc[(pen, "closest to Table 1")], cmp.loc[(pen, "standard stop")]
         # the standard stop is the optimum's gain; the path comes closer to Table 1 earlier,
@@ -78,16 +79,128 @@ def test_both_penalty_functions_end_at_the_exact_optimum_with_the_standard_setti
         assert close["max |D - D_Table1|"] < stop["max |D - D_Table1|"]
         assert close["beta above optimum %"] > stop["beta above optimum %"]
         assert close["r"] > stop["r"]
-        # the refined closest point is at least as close as every cycle of the coarse path
-        coarse = study.drf.barrier_path(decades=ssclib.study.drf.LQDRF_PENALTY_PATHS[pen], penalty=pen).path
-        Dp = paper.table1("LQDRF")
-        assert close["max |D - D_Table1|"] <= min(np.abs(c.D - Dp).max() for c in coarse) + 1e-12
+        # the closest point is the nearest cycle of the drawn path, and a refinement between its
+        # neighbours is at least as close
+        path = study.drf.barrier_path(pen).path
+        assert close["max |D - D_Table1|"] == pytest.approx(min(np.abs(c.D - Dp).max() for c in path), abs=1e-15)
+    refined = study.drf.path_closest_to_table1("log", step=0.1)
+    assert study.drf.gain_distance(refined.D) <= cmp.loc[("log", "closest to Table 1"), "max |D - D_Table1|"] + 1e-12
     # the extended penalty keeps the path further inside: same r, larger beta
-    lg = study.drf.barrier_path(decades=ssclib.study.drf.LQDRF_PENALTY_PATHS["log"], penalty="log").path
-    xt = study.drf.barrier_path(decades=ssclib.study.drf.LQDRF_PENALTY_PATHS["extended"], penalty="extended").path
+    lg = study.drf.barrier_path("log").path
+    xt = study.drf.barrier_path("extended").path
     common = {c.r: c.beta for c in lg}
     pairs = [(common[c.r], c.beta) for c in xt if c.r in common]
-    assert len(pairs) >= 10 and all(b_ext > b_log for b_log, b_ext in pairs)
+    assert len(pairs) == len(xt) >= 3 and all(b_ext > b_log for b_log, b_ext in pairs)
+    # and it approaches the optimum more slowly: as sqrt(r) against r
+    best = study.drf.variant("LQDRF (exact optimum)").objective
+
+    def slope(cycles):
+        return np.polyfit(np.log([c.r for c in cycles]), np.log([c.beta / best - 1 for c in cycles]), 1)[0]
+
+    assert 0.8 < slope(lg) < 1.2 and 0.3 < slope(xt) < 0.7
+
+
+def test_path_grid_contains_the_standard_schedule_and_reproduces_the_design(study, lq):
+    per_cycle, cycles = ssclib.study.drf.LQDRF_PENALTY_PATHS["log"]
+    r = np.array(study.drf.path_r_values(per_cycle, cycles))
+    assert r.size == per_cycle * (cycles - 1) + 1 and np.all(np.diff(r) < 0)
+    n_con = len(study.drf.modes) + 1 + study.scenario.lqdrf_n_f
+    np.testing.assert_allclose(r[::per_cycle], study.scenario.lqdrf_sumt.schedule(n_con)[:cycles], rtol=1e-14)
+    # the design's own cycles are the path's points at the same r (the minimiser depends on r only)
+    agree = study.drf.path_schedule_agreement()
+    assert agree["gain"] < 1e-5 and agree["beta"] < 1e-6 and agree["zeta"] < 1e-4
+    # so the stopping rule read off the path stops where the design stopped
+    stop = study.drf.stopping_sensitivity(tols=(study.scenario.lqdrf_sumt.tol,)).iloc[0]
+    assert stop["cycle"] == len(lq.path) and stop["r"] == pytest.approx(lq.info["r"], rel=1e-12)
+    assert stop["beta"] == pytest.approx(lq.objective, rel=1e-6)
+    with pytest.raises(ValueError, match="per_cycle"):
+        study.drf.path_r_values(0)
+    with pytest.raises(ValueError, match="penalty"):
+        study.drf.barrier_path("quadratic")
+
+
+def test_start_optima_group_every_feasible_start(study, mf):
+    s = study.drf.start_summary()
+    opt = study.drf.start_optima()
+    assert opt["starts"].sum() == s["feasible"].sum() == len(mf.starts) - mf.info["failed_starts"]
+    assert opt["gamma"].is_monotonic_increasing
+    assert opt["gamma"].iloc[0] == pytest.approx(mf.objective, rel=1e-4)
+    named = sorted(int(k) for ks in opt["start numbers"] for k in ks.split(", "))
+    assert named == sorted(s.loc[s.feasible, "start"].tolist())
+    assert len(opt) >= 2  # the better optimum and at least one other
+
+
+def test_evidence_and_active_constraints(study, mf):
+    ev = study.drf.evidence("MFDRF").set_index("check")["result"]
+    assert ev["largest constraint violation"].startswith("below") and ev["KKT residual"].startswith("below")
+    assert ev["sampled neighbourhood"].endswith("none better")
+    act = study.drf.active_constraints("MFDRF")
+    assert tuple(act["constraint"]) == mf.active and (act["multiplier"] >= 0).all()
+    assert study.drf.active_text("MFDRF").startswith("the damping floors of modes ")
+    assert study.drf.constraint_text("row w7 force") == "force bound of the actuator at grid point 7"
+    assert study.drf.constraint_text("J mode 6") == "index of mode 6 equal to β"
+    ip = study.drf.evidence("LQDRF").set_index("check")["result"]  # the interior point has no active set
+    assert "perturbed KKT residual" in ip.index and "KKT residual" not in ip.index
+    assert study.drf.active_text("LQDRF") == "q at its lower bound"
+
+
+def test_comparison_tables_carry_the_paper_and_model_columns(study):
+    t2 = study.drf.comparison(2)
+    assert list(t2.columns) == ["mode"] + list(study.drf.COMPARISON_COLUMNS)
+    np.testing.assert_array_equal(t2["MFDRF paper"], paper.table(2, wide=True)["MFDRF"].to_numpy())
+    tidy = study.drf.table2()
+    np.testing.assert_array_equal(t2["LQDRF, Table 1 D"], tidy[tidy.design == "LQDRF (published D)"].model)
+    t4 = study.drf.comparison(4, exact=False)
+    assert len(t4) == 19 and "LQDRF exact optimum" not in t4.columns
+    t5 = study.drf.comparison(5)
+    assert not any(c.startswith("MFDRF") for c in t5.columns)
+    assert any(c.startswith("LQDRF model, R = ") for c in t5.columns)
+    with pytest.raises(ValueError, match="table_no"):
+        study.drf.comparison(1)
+    with pytest.raises(ValueError, match="'paper' or 'model'"):
+        study.drf.paper_and_model(tidy, "design", {"x": ("MFDRF", "both")})
+    with pytest.raises(KeyError, match="no rows"):
+        study.drf.paper_and_model(tidy, "design", {"x": ("LQG", "model")})
+
+
+def test_stability_and_root_tables(study):
+    st = study.drf.stability_table()
+    assert st["stable"].all() and (st["largest real part"] < 0).all()
+    assert set(st["gain"]) >= {"MFDRF", "LQDRF", "MFDRF (Table 1 gain)", "LQDRF (Table 1 gain)"}
+    err = study.drf.root_errors().set_index("gain")
+    assert err["stable"].all()
+    assert err.loc["MFDRF", "largest 1-6"] < 5.0  # the MFDRF roots of modes 1-6 within a few per cent
+
+
+def test_exact_gradients_agree_with_finite_differences(study):
+    g = study.drf.gradient_check(repeat=1)
+    assert len(g) == 2 and (g["difference"] < 1e-5).all()
+    assert (g["evaluations"] == 2 * len(study.drf.entries)).all()
+
+
+def test_nf_checks_are_kkt_points_and_below_the_interior_designs(study):
+    nf = study.drf.nf_sensitivity()
+    assert sorted(set(nf.n_f)) == sorted((study.scenario.lqdrf_n_f,) + study.scenario.lqdrf_n_f_checks)
+    for n_f in study.scenario.lqdrf_n_f_checks:
+        ex = study.drf.variant(f"LQDRF (exact optimum, n_f = {n_f})")
+        ip = study.drf.variant(f"LQDRF (n_f = {n_f})")
+        assert ex.kkt_residual < 1e-5 and ex.max_violation < 1e-9
+        assert ex.objective <= ip.objective <= ex.objective * (1 + study.scenario.lqdrf_sumt.tol)
+    only = study.drf.nf_sensitivity(["exact optimum"], n_f_values=[3])
+    assert list(only.n_f) == [3] and list(only.method) == ["exact optimum"]
+    with pytest.raises(ValueError, match="methods"):
+        study.drf.nf_sensitivity("exact optimum")
+    with pytest.raises(ValueError, match="n_f_values"):
+        study.drf.nf_sensitivity(n_f_values=[4])
+
+
+def test_settings_and_entries(study):
+    t = study.drf.settings()
+    assert tuple(t["name"]) == study.drf.SETTINGS and set(t["source"]) <= {"paper", "choice"}
+    assert t.set_index("name").loc["lqdrf_sumt", "value"].startswith("log penalty")
+    assert study.drf.entries == ("d55", "d57", "d59", "d77", "d79", "d99")
+    D = np.arange(9.0).reshape(3, 3)
+    np.testing.assert_array_equal(study.drf.free_entries(D), [0, 1, 2, 4, 5, 8])
 
 
 def test_table_rows_follow_the_contract(study):

@@ -17,14 +17,16 @@ import pandas as pd
 
 from ..control.drf import BarrierCycle, lqdrf, mfdrf
 from ..control.drfdesign import DRFDesign, DRFOptions
-from ..control.performance import rate_feedback_index_and_gradient
+from ..control.performance import rate_feedback_index, rate_feedback_index_and_gradient
 from ..control.ratefb import closed_loop_matrix
+from ..control.sensitivity import damping_and_gradient
 from ..core.statespace import TIME_UNIT_CS
 from ..core.tracking import ModeTracking
 from ..model import paper
 from ..model.lab import PAIRS
 from ..optim.sumt import SUMTOptions
 from ._rows import extra_rows, paper_rows, per_mode, with_error
+from .text import mode_numbers_text
 from .study import memo
 
 __all__ = ["DRF_DESIGNS", "DRFDesigns"]
@@ -32,9 +34,12 @@ __all__ = ["DRF_DESIGNS", "DRFDesigns"]
 #: The two direct rate feedback designs of the paper.
 DRF_DESIGNS = ("MFDRF", "LQDRF")
 
-#: Penalty functions compared by :meth:`DRFDesigns.penalty_comparison`, with the r range of their
-#: paths (the extended penalty approaches the optimum as sqrt(r), so its path needs more decades).
-LQDRF_PENALTY_PATHS = {"log": (-1.5, -6.0), "extended": (-1.5, -9.0)}
+#: Penalty functions compared by :meth:`DRFDesigns.penalty_comparison`, with the grid of their drawn
+#: paths (:meth:`DRFDesigns.barrier_path`): ``(points per reduction cycle of r, cycles)``. The
+#: design's log barrier over five cycles (``r0`` to ``r0 factor^4``: enough for the standard
+#: stopping rule and the tolerances of :meth:`DRFDesigns.stopping_sensitivity`), NEWSUMT-A's
+#: extended penalty over the three cycles in which it passes the published gain.
+LQDRF_PENALTY_PATHS = {"log": (2, 5), "extended": (2, 3)}
 
 
 class DRFDesigns:
@@ -78,12 +83,13 @@ class DRFDesigns:
             return self.design(design).D
         raise ValueError(f"source must be 'model' or 'paper', got {source!r}.")
 
-    def _lqdrf(self, n_f: int, method: str, sumt: SUMTOptions | None = None, local_samples: int = 200):
+    def _lqdrf(self, n_f: int, method: str, sumt: SUMTOptions | None = None, local_samples: int = 200,
+               start=None, n_starts: int = 10):
         sc = self.scenario
         m = self.study.models(0.0)
         p = m.full
         opts = DRFOptions(method=method, sumt=sumt if sumt is not None else sc.lqdrf_sumt,
-                          local_samples=local_samples)
+                          local_samples=local_samples, start=start, n_starts=n_starts)
         return lqdrf(p, m.modes.Phi, sc.zeta_l, np.eye(p.n_states), sc.lq_r * np.eye(p.B.shape[1]), self.modes,
                      x0=int(n_f), q_bounds=(sc.lqdrf_q_lower, sc.lqdrf_q_upper), M=m.structure.M, options=opts)
 
@@ -109,20 +115,25 @@ class DRFDesigns:
     def variant(self, name: str) -> DRFDesign:
         """An extra DRF design of :attr:`variants`.
 
-        ``'LQDRF (exact optimum)'``: the same problem solved to its KKT point by SLSQP
-        (multistart); ``'LQDRF (n_f = k)'``: the interior-penalty design with ``k`` initial
-        conditions; ``'LQDRF (exact optimum, n_f = k)'``: its exact optimum. ``'MFDRF'`` and
-        ``'LQDRF'`` give :meth:`design`.
+        ``'LQDRF (exact optimum)'``: the same problem solved to its KKT point by SLSQP from the
+        deterministic multistart (ten starts); ``'LQDRF (n_f = k)'``: the interior-penalty design
+        with ``k`` initial conditions; ``'LQDRF (exact optimum, n_f = k)'``: the KKT point SLSQP
+        reaches from the design ``'LQDRF'`` (one start: the design's gain, polished for ``k``
+        initial conditions). The
+        ``n_f`` checks carry no neighbourhood samples (``local_samples = 0``; their KKT residual
+        is computed). ``'MFDRF'`` and ``'LQDRF'`` give :meth:`design`.
         """
         if name in DRF_DESIGNS:
             return self.design(name)
         if name not in self.variants:
             raise KeyError(f"DRF variants are {self.variants}; got {name!r}.")
-        n_f = self.scenario.lqdrf_n_f
-        if "n_f = " in name:
-            n_f = int(name.split("n_f = ")[1].rstrip(")"))
-        method = "SLSQP" if "exact optimum" in name else "interior-penalty"
-        return self._lqdrf(n_f, method)
+        if name == "LQDRF (exact optimum)":
+            return self._lqdrf(self.scenario.lqdrf_n_f, "SLSQP")
+        n_f = int(name.split("n_f = ")[1].rstrip(")"))
+        # the n_f checks are compared by their indices only: no neighbourhood samples
+        if "exact optimum" in name:
+            return self._lqdrf(n_f, "SLSQP", start=self.design("LQDRF").D, n_starts=1, local_samples=0)
+        return self._lqdrf(n_f, "interior-penalty", local_samples=0)
 
     def gains(self, published: bool = True) -> dict:
         """Gains (lb-s/in.) of the DRF rows of the tables: the designs, the exact LQDRF optimum
@@ -175,18 +186,62 @@ class DRFDesigns:
         return pd.concat([df, extra_rows(extra, key)], ignore_index=True)
 
     # -- the interior-penalty paths
-    @memo
-    def barrier_path(self, step: float = 0.25, decades: tuple = (-1.5, -6.0), penalty: str = "log") -> DRFDesign:
-        """The LQDRF interior-penalty path on a fine grid of ``r`` (for chapter 3).
+    def path_r_values(self, per_cycle: int = 2, cycles: int = 5) -> tuple:
+        """The multipliers ``r`` of a drawn LQDRF path: the standard schedule refined.
 
-        ``r = 10^k`` for ``k`` from ``decades[0]`` down to ``decades[1]`` in steps of ``step``;
-        no stopping rule (:class:`ssclib.optim.sumt.SUMTOptions` ``r_values``); ``penalty``
-        ``'log'`` (the design's) or ``'extended'`` (NEWSUMT-A's). Returns the design at the last
-        ``r`` with its ``path``.
+        ``r_k = r_0 factor^(k / per_cycle)`` for ``k = 0 .. per_cycle (cycles - 1)``, with
+        ``r_0`` (``0.1 / m`` for ``m`` constraints) and ``factor`` of the scenario's
+        ``lqdrf_sumt`` (:class:`ssclib.optim.sumt.SUMTOptions`): every ``per_cycle``-th point is a
+        point of the standard schedule, so the stopping rule can be read off the path
+        (:meth:`stopping_sensitivity`).
         """
-        ks = np.arange(decades[0], decades[1] - 1e-9, -abs(step))
-        opts = SUMTOptions(r_values=tuple(float(10.0**k) for k in ks), penalty=penalty)
+        per_cycle, cycles = int(per_cycle), int(cycles)
+        if per_cycle < 1 or cycles < 1:
+            raise ValueError(f"per_cycle and cycles must be integers >= 1, got {per_cycle!r}, {cycles!r}.")
+        sc = self.scenario
+        n_con = len(self.modes) + 1 + sc.lqdrf_n_f  # damping floors, D > 0, the n_f indices
+        r0 = replace(sc.lqdrf_sumt, penalty="log", r_values=None).schedule(n_con)[0]
+        k = np.arange(per_cycle * (cycles - 1) + 1)
+        return tuple(float(r0 * sc.lqdrf_sumt.factor ** (kk / per_cycle)) for kk in k)
+
+    def barrier_path(self, penalty: str = "log", per_cycle: int | None = None, cycles: int | None = None) -> DRFDesign:
+        """The LQDRF interior-penalty path on a grid of ``r`` finer than the method's (chapter 3).
+
+        The multipliers of :meth:`path_r_values` (``per_cycle`` points per reduction cycle over
+        ``cycles`` cycles; default ``LQDRF_PENALTY_PATHS[penalty]``), each cycle started from the
+        previous minimiser, no stopping rule (:class:`ssclib.optim.sumt.SUMTOptions`
+        ``r_values``), the same strictly feasible start as the design; ``penalty`` ``'log'`` (the
+        design's) or ``'extended'`` (NEWSUMT-A's). Returns the design at the last ``r`` with its
+        ``path`` (one :class:`~ssclib.control.drf.BarrierCycle` per ``r``), without neighbourhood
+        samples.
+        """
+        if penalty not in LQDRF_PENALTY_PATHS:
+            raise ValueError(f"penalty must be one of {tuple(LQDRF_PENALTY_PATHS)}, got {penalty!r}.")
+        n, k = LQDRF_PENALTY_PATHS[penalty]
+        return self._barrier_path(n if per_cycle is None else int(per_cycle), k if cycles is None else int(cycles),
+                                  penalty)
+
+    @memo
+    def _barrier_path(self, per_cycle: int, cycles: int, penalty: str) -> DRFDesign:
+        opts = SUMTOptions(r_values=self.path_r_values(per_cycle, cycles), penalty=penalty)
         return self._lqdrf(self.scenario.lqdrf_n_f, "interior-penalty", sumt=opts, local_samples=0)
+
+    def path_schedule_agreement(self) -> dict:
+        """How well the drawn log-barrier path stands for the design's own cycles.
+
+        The design ``'LQDRF'`` visits the standard schedule ``r_0 factor^j``, each cycle started
+        from the previous minimiser; :meth:`barrier_path` reaches the same ``r`` through the
+        points in between. A barrier minimiser depends on ``r`` alone, so the two agree to the
+        inner tolerance. Returns the largest differences over the design's cycles:
+        ``{'gain': lb-s/in., 'beta': relative, 'zeta': absolute}``.
+        """
+        n = LQDRF_PENALTY_PATHS["log"][0]
+        path = self.barrier_path("log").path
+        own = self.design("LQDRF").path
+        pairs = [(c, path[n * j]) for j, c in enumerate(own) if n * j < len(path)]
+        return {"gain": max(float(np.abs(a.D - b.D).max()) for a, b in pairs),
+                "beta": max(abs(a.beta - b.beta) / abs(a.beta) for a, b in pairs),
+                "zeta": max(float(np.abs(a.zeta - b.zeta).max()) for a, b in pairs)}
 
     @memo
     def extended_design(self) -> DRFDesign:
@@ -200,16 +255,23 @@ class DRFDesigns:
         """Largest entry difference (lb-s/in.) of ``D`` from the published LQDRF gain of Table 1."""
         return float(np.abs(np.asarray(D) - paper.table1("LQDRF")).max())
 
-    @memo
-    def path_closest_to_table1(self, penalty: str = "log", step: float = 0.02) -> BarrierCycle:
+    def path_closest_to_table1(self, penalty: str = "log", step: float | None = None) -> BarrierCycle:
         """The point of the LQDRF interior-penalty path nearest the Table 1 gain.
 
-        The path of :meth:`barrier_path` on its grid (``LQDRF_PENALTY_PATHS``), then followed
-        again from the start with steps of ``step`` decades of ``r`` between the two grid
-        neighbours of its nearest cycle; the distance is :meth:`gain_distance`.
+        ``step=None``: the cycle of :meth:`barrier_path` nearest it (the distance is
+        :meth:`gain_distance`), an upper bound on how close the path comes. A number: the path
+        followed again from the start, with steps of ``step`` decades of ``r`` between the two
+        grid neighbours of that cycle, and the nearest of those cycles (slower).
         """
-        dec = LQDRF_PENALTY_PATHS[penalty]
-        path = self.barrier_path(decades=dec, penalty=penalty).path
+        path = self.barrier_path(penalty=penalty).path
+        k = min(range(len(path)), key=lambda i: self.gain_distance(path[i].D))
+        if step is None:
+            return path[k]
+        return self._closest_refined(penalty, float(step))
+
+    @memo
+    def _closest_refined(self, penalty: str, step: float) -> BarrierCycle:
+        path = self.barrier_path(penalty=penalty).path
         k = min(range(len(path)), key=lambda i: self.gain_distance(path[i].D))
         lo, hi = np.log10(path[min(k + 1, len(path) - 1)].r), np.log10(path[max(k - 1, 0)].r)
         fine = np.arange(hi, lo - 1e-9, -abs(step))
@@ -243,47 +305,53 @@ class DRFDesigns:
         return pd.DataFrame(rows, columns=["penalty", "point", "r", "cycles", "beta above optimum %",
                                            "max |D - D_Table1|", "max |zeta - zeta_Table2|"])
 
-    @memo
-    def _standard_schedule_path(self, n_cycles: int = 6) -> tuple:
-        sc = self.scenario
-        n_con = len(self.modes) + 1 + sc.lqdrf_n_f
-        rv = tuple(sc.lqdrf_sumt.schedule(n_con)[:n_cycles])
-        design = self._lqdrf(sc.lqdrf_n_f, "interior-penalty", sumt=SUMTOptions(r_values=rv), local_samples=0)
-        return tuple(design.path)
-
     def stopping_sensitivity(self, tols=(1e-1, 3e-2, 1e-2, 1e-3, 1e-4)) -> pd.DataFrame:
         """Where the SUMT stopping rule ends the LQDRF path of ``lqdrf_sumt``, per tolerance.
 
-        For each relative tolerance: the cycle at which ``|beta_k - beta_{k-1}| <= tol beta_k``
-        first holds, its ``r``, ``beta``, damping of modes 1-6 and the largest distance of its
-        gains from Table 1 (lb-s/in.).
+        Read off the log-barrier :meth:`barrier_path` at the points of the standard schedule
+        ``r_0 factor^j`` (see :meth:`path_schedule_agreement`): for each relative tolerance, the
+        cycle ``j + 1`` at which ``|beta_j - beta_{j-1}| <= tol beta_j`` first holds, its ``r``,
+        ``beta``, the largest distance of its gains from Table 1 (lb-s/in.) and the damping of
+        modes 1-6; blank where the rule does not stop within the path's cycles.
         """
         n_r = self.scenario.n_modelled
-        path = self._standard_schedule_path()
+        path = self.barrier_path("log").path[:: LQDRF_PENALTY_PATHS["log"][0]]
         rows = []
         for tol in tols:
             k = next((k for k in range(1, len(path))
                       if abs(path[k].beta - path[k - 1].beta) <= tol * abs(path[k].beta)), None)
             if k is None:
-                rows.append((tol, np.nan, np.nan, np.nan) + (np.nan,) * n_r)
+                rows.append((tol, np.nan, np.nan, np.nan, np.nan) + (np.nan,) * n_r)
                 continue
             c = path[k]
             rows.append((tol, k + 1, c.r, c.beta, self.gain_distance(c.D)) + tuple(c.zeta))
         cols = ["tol", "cycle", "r", "beta", "max |D - D_Table1|"] + [f"zeta {i + 1}" for i in range(n_r)]
         return pd.DataFrame(rows, columns=cols)
 
-    def nf_sensitivity(self) -> pd.DataFrame:
+    def nf_sensitivity(self, methods=("interior penalty", "exact optimum"), n_f_values=None) -> pd.DataFrame:
         """The paper's check of n_f (Sec. III): LQDRF with n_f = 3, 6, 9 initial conditions.
 
-        One row per ``n_f`` and method (``interior penalty``: the design's method; ``exact
-        optimum``: SLSQP): ``beta`` (index with q at its bound), the damping of modes 1-6 and
-        the Table 3 indices (q = 1, higher modes 0.001) of modes 1-6.
+        One row per ``n_f`` and method of ``methods``: ``'interior penalty'`` (the design's
+        method) and ``'exact optimum'`` (SLSQP: the multistart optimum for the design's ``n_f``,
+        for the checks the design's gain polished for ``n_f`` initial conditions; see
+        :meth:`variant`), for each ``n_f`` of ``n_f_values`` (default the design's ``lqdrf_n_f``
+        and the checks ``lqdrf_n_f_checks``). Columns ``n_f``, ``method``, ``beta`` (index with q
+        at its bound), the damping of modes 1-6 and the Table 3 indices (q = 1, higher modes
+        0.001) of modes 1-6.
         """
+        known = ("interior penalty", "exact optimum")
+        if isinstance(methods, str) or not methods or any(mt not in known for mt in methods):
+            raise ValueError(f"methods must be a non-empty sequence of {known}, got {methods!r}.")
         sc = self.scenario
         n_r = sc.n_modelled
+        allowed = (sc.lqdrf_n_f,) + tuple(sc.lqdrf_n_f_checks)
+        n_fs = allowed if n_f_values is None else tuple(n_f_values)
+        if any(k not in allowed for k in n_fs):
+            raise ValueError(f"n_f_values must be among the scenario's {sorted(allowed)}, got {n_f_values!r}.")
         rows = []
-        for n_f in sorted((sc.lqdrf_n_f,) + sc.lqdrf_n_f_checks):
-            for method, label in (("interior penalty", "LQDRF"), ("exact optimum", "LQDRF (exact optimum)")):
+        for n_f in sorted(set(n_fs)):
+            for method in methods:
+                label = "LQDRF" if method == "interior penalty" else "LQDRF (exact optimum)"
                 name = label if n_f == sc.lqdrf_n_f else (
                     f"LQDRF (n_f = {n_f})" if method == "interior penalty" else f"LQDRF (exact optimum, n_f = {n_f})")
                 d = self.variant(name)
@@ -302,6 +370,284 @@ class DRFDesigns:
         df = pd.DataFrame(rows, columns=["start", "gamma", "feasible", "message"])
         df["best"] = np.isclose(df["gamma"], df["gamma"].min(), rtol=1e-5, atol=0)
         return df
+
+    @property
+    def entries(self) -> tuple:
+        """Names of the free entries of a symmetric gain, ``('d55', 'd57', 'd59', 'd77', 'd79',
+        'd99')`` for the pairs at grid points 5, 7, 9: ``d_ij`` is the gain from the sensor at
+        grid point ``j`` to the actuator at grid point ``i``, in the order of
+        :meth:`free_entries`."""
+        grid = [int(lab[1:]) for lab in PAIRS]
+        return tuple(f"d{grid[i]}{grid[j]}" for i, j in zip(*np.triu_indices(len(grid))))
+
+    @staticmethod
+    def free_entries(D) -> np.ndarray:
+        """The upper-triangle entries of a square gain ``D`` (row by row), as :attr:`entries`."""
+        D = np.asarray(D)
+        return D[np.triu_indices(D.shape[0])]
+
+    #: Columns of :meth:`comparison`: heading -> (row label of the table, 'paper' or 'model').
+    COMPARISON_COLUMNS = {
+        "MFDRF paper": ("MFDRF", "paper"), "MFDRF model": ("MFDRF", "model"),
+        "MFDRF, Table 1 D": ("MFDRF (published D)", "model"), "LQDRF paper": ("LQDRF", "paper"),
+        "LQDRF model": ("LQDRF", "model"), "LQDRF exact optimum": ("LQDRF (exact optimum)", "model"),
+        "LQDRF, Table 1 D": ("LQDRF (published D)", "model"),
+    }
+
+    def comparison(self, table_no: int, exact: bool = True, unit: str = "") -> pd.DataFrame:
+        """Table ``table_no`` (2, 3, 4 or 5) for reading: one column per design and source.
+
+        The columns of :attr:`COMPARISON_COLUMNS` that the table has (Table 5: LQDRF only,
+        and the design evaluated with the other reading of ``R``), by :meth:`paper_and_model`;
+        ``exact=False`` leaves out the exact LQDRF optimum; ``unit`` (e.g. ``'1/s'``) is added to
+        every heading in parentheses. ``Table 1 D`` is the published gain on this model (the
+        paper's value of that gain is the ``paper`` column of its design).
+        """
+        tables = {2: (self.table2, "design", ""), 3: (self.table3, "design", ""), 4: (self.table4, "column", " RP"),
+                  5: (self.table5, "design", "")}
+        if table_no not in tables:
+            raise ValueError(f"table_no must be one of {sorted(tables)}, got {table_no!r}.")
+        make, key, suffix = tables[table_no]
+        df = make()
+        labels = set(df[key])
+        cols = {h: (lab + suffix, w) for h, (lab, w) in self.COMPARISON_COLUMNS.items()
+                if lab + suffix in labels and (exact or "exact" not in lab)}
+        if table_no == 5:
+            other = [d for d in df[key].unique() if d.startswith("LQDRF (R = ")]
+            cols.update({f"LQDRF model, {d[len('LQDRF ('):-1]}": (d, "model") for d in other})
+        if unit:
+            cols = {f"{h} ({unit})": v for h, v in cols.items()}
+        return self.paper_and_model(df, key, cols)
+
+    def root_errors(self) -> pd.DataFrame:
+        """How well the real parts of Table 4 agree: per DRF gain (the designs and the Table 1
+        gains), the median and largest ``|error|`` (%) of modes 1-6 and the median of modes
+        7-19 (no damping in modes 7-19), and whether every root is stable."""
+        t4 = self.table4()
+        n_r = self.scenario.n_modelled
+        rows = []
+        for d in ("MFDRF", "LQDRF", "MFDRF (published D)", "LQDRF (published D)"):
+            x = t4[t4.column == d + " RP"].set_index("mode")
+            e = x["error %"].abs()
+            rows.append((d.replace("(published D)", "(Table 1 gain)"), e.iloc[:n_r].median(), e.iloc[:n_r].max(),
+                         e.iloc[n_r:].median(), bool((x["model"] < 0).all())))
+        return pd.DataFrame(rows, columns=["gain", "median 1-6", "largest 1-6", "median 7-19", "stable"])
+
+    def stability_table(self) -> pd.DataFrame:
+        """The guarantee on all modes: for each gain of :meth:`gains` (``(published D)`` named
+        ``(Table 1 gain)``) on the paper's model (no damping in modes 7-19), the largest real
+        part of the 19 tracked roots (1/s), its mode and whether the loop is stable."""
+        rows = []
+        for name, D in self.gains().items():
+            rp = self.tracking(D).roots.real / TIME_UNIT_CS
+            rows.append((name.replace("(published D)", "(Table 1 gain)"), float(rp.max()), int(np.argmax(rp)) + 1,
+                         bool(rp.max() < 0)))
+        return pd.DataFrame(rows, columns=["gain", "largest real part", "mode", "stable"])
+
+    #: The scenario settings of chapter 3, in the order :meth:`settings` lists them.
+    SETTINGS = ("zeta_l", "n_m", "lq_r", "lqdrf_n_f", "lqdrf_n_f_checks", "lqdrf_q_lower", "lqdrf_q_upper",
+                "mfdrf_starts", "lqdrf_sumt")
+
+    def settings(self) -> pd.DataFrame:
+        """The settings the DRF designs use (:attr:`SETTINGS`), from ``scenario.table()``:
+        ``name``, ``value`` (as text; the interior-penalty options by the fields that differ
+        from nothing: penalty, ``r0``, factor, tolerance), ``unit``, ``source`` (paper, choice)
+        and ``note`` (the paper's sentence or the reason for the choice)."""
+        t = self.scenario.table().set_index("name").loc[list(self.SETTINGS)].reset_index()
+
+        def text(v):
+            if isinstance(v, SUMTOptions):
+                r0 = "0.1/m" if v.r0 is None else f"{v.r0:g}"
+                return f"{v.penalty} penalty, r0 = {r0}, factor {v.factor:g}, tol {v.tol:g}"
+            if isinstance(v, tuple):
+                return ", ".join(map(str, v))
+            return f"{v:g}" if isinstance(v, float) else str(v)
+
+        t["value"] = t["value"].map(text)
+        return t[["name", "value", "unit", "source", "note"]]
+
+    @staticmethod
+    def constraint_text(name: str) -> str:
+        """A constraint of a :class:`~ssclib.control.drfdesign.DRFDesign` in words
+        (``'zeta mode 2'`` -> ``'damping of mode 2 at its floor'``)."""
+        if name.startswith("zeta mode "):
+            return f"damping of mode {name.split()[-1]} at its floor"
+        if name.startswith("row w") and name.endswith(" force"):
+            return f"force bound of the actuator at grid point {name.split()[1][1:]}"
+        if name.startswith("J mode "):
+            return f"index of mode {name.split()[-1]} equal to β"
+        if name == "D > 0":
+            return "smallest eigenvalue of D at its floor"
+        if name.startswith("log10 q "):
+            return f"q at its {name.split()[2]} bound"
+        return name
+
+    def active_constraints(self, name: str) -> pd.DataFrame:
+        """Active constraints of the design or variant ``name`` with their Lagrange multipliers
+        (non-negative, scaled problem; :class:`~ssclib.control.drfdesign.DRFDesign`):
+        ``constraint`` (the solver's name), ``meaning`` (:meth:`constraint_text`),
+        ``multiplier``."""
+        d = self.variant(name)
+        return pd.DataFrame([(c, self.constraint_text(c), float(d.multipliers.get(c, np.nan))) for c in d.active],
+                            columns=["constraint", "meaning", "multiplier"])
+
+    def active_text(self, name: str) -> str:
+        """The active constraints of ``name`` as prose: ``'the damping floors of modes 2, 4 and
+        6 and the force bounds of the actuators at grid points 5 and 7'``."""
+        d = self.variant(name)
+        modes = [int(c.split()[-1]) for c in d.active if c.startswith("zeta mode ")]
+        rows = [int(c.split()[1][1:]) for c in d.active if c.startswith("row w")]
+        J = [int(c.split()[-1]) for c in d.active if c.startswith("J mode ")]
+        parts = []
+        if modes:
+            parts.append(f"the damping floor{'s' if len(modes) > 1 else ''} of mode{'s' if len(modes) > 1 else ''} "
+                         f"{mode_numbers_text(modes)}")
+        if rows:
+            parts.append(f"the force bound{'s' if len(rows) > 1 else ''} of the actuator{'s' if len(rows) > 1 else ''} "
+                         f"at grid point{'s' if len(rows) > 1 else ''} {mode_numbers_text(rows)}")
+        if J:
+            parts.append(f"the index bound of mode{'s' if len(J) > 1 else ''} {mode_numbers_text(J)}")
+        parts += [self.constraint_text(c) for c in d.active
+                  if not c.startswith(("zeta mode ", "row w", "J mode "))]
+        if not parts:
+            return "no constraint"
+        return parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1]
+
+    def evidence(self, name: str) -> pd.DataFrame:
+        """The evidence that the design or variant ``name`` solves its problem, as text for a
+        table (``check``, ``result``), with round-off-level quantities as bounds.
+
+        The damping of modes 1-6 against the floor, the smallest eigenvalue of ``D``, the largest
+        scaled violation (``below 1e-9``), the KKT residual (``below 1e-5``; for the interior
+        point, which has no active constraint, the residual of the perturbed KKT conditions and
+        the last quasi-Newton decrement instead) and the sampled neighbourhood (how many
+        samples were feasible, whether one was better by more than ``1e-6`` relative).
+        """
+        from ..notebook import below
+
+        d = self.variant(name)
+        n_r = self.scenario.n_modelled
+        rows = [("damping of modes 1-6", ", ".join(f"{z:.4f}" for z in self.tracking(d.D).zeta[:n_r])
+                 + f" (floor {d.zeta_floor:g})"),
+                ("smallest eigenvalue of D", f"{np.linalg.eigvalsh(0.5 * (d.D + d.D.T)).min():.4f} lb-s/in."),
+                ("largest constraint violation", below(d.max_violation, 1e-9))]
+        if d.method == "interior-penalty":
+            rows += [("perturbed KKT residual", below(d.info["barrier_kkt_residual"], 1e-4)),
+                     ("last quasi-Newton decrement", below(d.info["barrier_decrement"], 1e-10))]
+        else:
+            rows.append(("KKT residual", below(d.kkt_residual, 1e-5)))
+        if d.local_samples:
+            x = d.local_improvement
+            better = ("none better" if not x > 1e-6 else
+                      "better ones, by less than 0.01 %" if x < 1e-4 else f"better ones, by {100 * x:.2g} %")
+            rows.append(("sampled neighbourhood", f"{d.local_feasible} of {d.local_samples} samples feasible, "
+                         + better))
+        return pd.DataFrame(rows, columns=["check", "result"])
+
+    def start_optima(self, rtol: float = 1e-4) -> pd.DataFrame:
+        """The local optima the MFDRF starts end at, before polishing (from :meth:`start_summary`).
+
+        The feasible starts' ``gamma`` (lb-s/in.) grouped within the relative tolerance
+        ``rtol``, smallest first: ``gamma`` (the group's smallest), ``starts`` (how many) and
+        ``start numbers`` (0-based, as text). Starts that failed are not in a group; their
+        count and messages are in :meth:`start_summary`.
+        """
+        s = self.start_summary()
+        s = s[s["feasible"]].sort_values("gamma")
+        groups = []
+        for g, k in zip(s["gamma"], s["start"]):
+            if groups and np.isclose(g, groups[-1][0], rtol=rtol, atol=0):
+                groups[-1][1].append(int(k))
+            else:
+                groups.append([float(g), [int(k)]])
+        return pd.DataFrame([(g, len(ks), ", ".join(map(str, sorted(ks)))) for g, ks in groups],
+                            columns=["gamma", "starts", "start numbers"])
+
+    @staticmethod
+    def paper_and_model(df: pd.DataFrame, key: str, columns: dict) -> pd.DataFrame:
+        """A tidy table of paper and model values as one column per design, for reading.
+
+        ``df`` has ``mode``, ``key`` (the design or column label), ``paper`` and ``model``
+        (the tables of this namespace); ``columns`` maps each heading to ``(label, 'paper')``
+        or ``(label, 'model')``. Returns ``mode`` and the headings in order (blank where a
+        label has no row for a mode).
+        """
+        out = pd.DataFrame({"mode": sorted(df["mode"].unique())})
+        for heading, (label, which) in columns.items():
+            if which not in ("paper", "model"):
+                raise ValueError(f"column {heading!r}: the value must be 'paper' or 'model', got {which!r}.")
+            rows = df[df[key] == label]
+            if rows.empty:
+                raise KeyError(f"column {heading!r}: no rows with {key} = {label!r}; there are "
+                               f"{list(dict.fromkeys(df[key]))}.")
+            out[heading] = out["mode"].map(rows.set_index("mode")[which]).astype(float)
+        return out
+
+    def gradient_check(self, name: str = "LQDRF (exact optimum)", rel_step: float = 1e-6,
+                       repeat: int = 5) -> pd.DataFrame:
+        """Exact against central finite-difference gradients at the gain of the design ``name``.
+
+        For the LQDRF indices ``J_i`` of the ``n_f`` initial conditions (Eqs. 29-35, ``q`` of the
+        design; :func:`ssclib.control.performance.rate_feedback_index_and_gradient`, one extra
+        Lyapunov solve per initial condition) and the damping ratios of the constrained modes
+        (:func:`ssclib.control.sensitivity.damping_and_gradient`, left eigenvectors): the
+        gradient with respect to the six free entries of the symmetric ``D``, exactly and by
+        central differences with the step ``rel_step`` times the largest gain (two evaluations
+        per entry). Columns ``quantity``, ``exact (ms)`` and ``finite differences (ms)`` (the
+        fastest of ``repeat`` runs on this machine), ``evaluations`` (of the finite-difference
+        gradient) and ``difference`` (largest ``|exact - fd|`` over the largest ``|exact|``).
+        Not cached: it measures time.
+        """
+        import time
+
+        d = self.variant(name)
+        m = self.study.models(0.0)
+        p = m.full
+        sc = self.scenario
+        Q, R = np.eye(p.n_states), sc.lq_r * np.eye(p.B.shape[1])
+        x0 = m.x0[:, : sc.lqdrf_n_f]
+        q = d.q if d.q is not None else 1.0
+        iu = np.triu_indices(d.D.shape[0])
+        h = float(rel_step) * float(np.abs(d.D).max())
+
+        def sym(k):
+            E = np.zeros_like(d.D)
+            E[iu[0][k], iu[1][k]] = E[iu[1][k], iu[0][k]] = 1.0
+            return E
+
+        def index(D):
+            return np.asarray(rate_feedback_index(p, D, Q, R, x0, q), float).ravel()
+
+        def damping(D):
+            return damping_and_gradient(p, D, m.modes.Phi, self.modes, M=m.structure.M)[0]
+
+        def exact_index():
+            g = rate_feedback_index_and_gradient(p, d.D, Q, R, x0, q).dJ_dD
+            return np.array([[np.sum(gi * sym(k)) for k in range(iu[0].size)] for gi in g])
+
+        def exact_damping():
+            g = damping_and_gradient(p, d.D, m.modes.Phi, self.modes, M=m.structure.M)[1]
+            return np.array([[np.sum(gi * sym(k)) for k in range(iu[0].size)] for gi in g])
+
+        def fd(f):
+            return np.column_stack([(f(d.D + h * sym(k)) - f(d.D - h * sym(k))) / (2 * h) for k in range(iu[0].size)])
+
+        def fastest(fn):
+            best, out = np.inf, None
+            for _ in range(max(int(repeat), 1)):
+                t0 = time.perf_counter()
+                out = fn()
+                best = min(best, time.perf_counter() - t0)
+            return 1e3 * best, out
+
+        rows = []
+        for quantity, f, exact in ((f"indices J_i ({sc.lqdrf_n_f} initial conditions)", index, exact_index),
+                                   (f"damping ratios ({len(self.modes)} modes)", damping, exact_damping)):
+            t_ex, g_ex = fastest(exact)
+            t_fd, g_fd = fastest(lambda f=f: fd(f))
+            rows.append((quantity, t_ex, t_fd, 2 * iu[0].size, float(np.abs(g_ex - g_fd).max() / np.abs(g_ex).max())))
+        return pd.DataFrame(rows, columns=["quantity", "exact (ms)", "finite differences (ms)", "evaluations",
+                                           "difference"])
 
     # -- the tables
     def table1(self) -> pd.DataFrame:
