@@ -413,11 +413,11 @@ glue_all({"slope_log": slope(fine.path), "slope_ext": slope(ext_path.path)})
 # ({meth}`ssclib.study.drf.DRFDesigns.stopping_sensitivity`):
 
 # %% tags=["nbval-check-output"]
-cols = {"tol": "tol", "cycle": "stops at cycle", "r": "r", "beta": "β",
+cols = {"tol": "tol", "cycle": "stops at cycle", "r": "r", "beta": "β (in.² cs)",
         "max |D - D_Table1|": "max |D - D_Table 1| (lb-s/in.)",
         **{f"zeta {k}": f"ζ{k}" for k in range(1, 7)}}
 show(study.drf.stopping_sensitivity(), cols, digits={"tol": "g1", "stops at cycle": 0, "r": "g2",
-                                                     "β": 3, "max |D - D_Table 1| (lb-s/in.)": 4})
+                                                     "β (in.² cs)": 3})
 
 # %% [markdown]
 # The design itself runs the method with the standard tolerance: its own cycles, started each
@@ -725,14 +725,14 @@ glue_all({"t4_mf_max": er.loc["MFDRF", "largest 1-6"], "t4_hi_lo": er["median 7-
 # %% tags=["nbval-check-output"]
 design_row = study.drf.nf_sensitivity(["interior penalty"], n_f_values=[sc.lqdrf_n_f])
 nf = pd.concat([design_row, study.drf.nf_sensitivity(["exact optimum"])])
-show(nf, {"n_f": "n_f", "method": "method", "beta": "β",
-          **{f"zeta {k}": f"ζ{k}" for k in range(1, 7)}}, digits={"β": 3})
+show(nf, {"n_f": "n_f", "method": "method", "beta": "β (in.² cs)",
+          **{f"zeta {k}": f"ζ{k}" for k in range(1, 7)}}, digits={"β (in.² cs)": 3})
 
 # %% [markdown]
 # and the Table 3 indices of modes 1-6 ($q = 1$, in.² cs):
 
 # %% tags=["nbval-check-output"]
-show(nf, {"n_f": "n_f", "method": "method", **{f"J {k}": f"J{k}" for k in range(1, 7)}},
+show(nf, {"n_f": "n_f", "method": "method", **{f"J {k}": f"J{k} (in.² cs)" for k in range(1, 7)}},
      digits=1)
 
 # %% tags=["remove-input"]
@@ -833,7 +833,8 @@ glue_all({"fd_ratio_J": f"{speed.iloc[0]:.0f}", "fd_ratio_z": f"{speed.iloc[1]:.
 # eigenvectors): on this run it was about {glue:text}`fd_ratio_z` times faster than the
 # {glue:text}`fd_evals` evaluations of the differences. That of the indices costs one more
 # Lyapunov solve per initial condition ({glue:text}`n_f_grad` here), so it gains less: about
-# {glue:text}`fd_ratio_J` times. `benchmarks/bench_drf.py` times whole designs both ways.
+# {glue:text}`fd_ratio_J` times. Whole designs run both ways with
+# `DRFOptions(gradient="fd")` ({class}`ssclib.control.DRFOptions`).
 
 # %% [markdown]
 # (sec-ch3-try-it)=
