@@ -832,8 +832,9 @@ glue_all({"fd_ratio_J": f"{speed.iloc[0]:.0f}", "fd_ratio_z": f"{speed.iloc[1]:.
 # ratio comes with the eigendecomposition that the constraint needs anyway (left
 # eigenvectors): on this run it was about {glue:text}`fd_ratio_z` times faster than the
 # {glue:text}`fd_evals` evaluations of the differences. That of the indices costs one more
-# Lyapunov solve per initial condition ({glue:text}`n_f_grad` here), so it gains less: about
-# {glue:text}`fd_ratio_J` times. Whole designs run both ways with
+# Lyapunov solve per initial condition ({glue:text}`n_f_grad` here), while the differences need
+# only one per evaluation (for all initial conditions at once): on this run it was about
+# {glue:text}`fd_ratio_J` times faster. Whole designs run both ways with
 # `DRFOptions(gradient="fd")` ({class}`ssclib.control.DRFOptions`).
 
 # %% [markdown]
