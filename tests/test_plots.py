@@ -35,7 +35,7 @@ def test_s_plane_draws_the_upper_half_plane_only():
 def test_s_plane_spillover_and_stability_margins_draw():
     ax = plots.plot_s_plane_spillover(ROOTS, title="t")
     assert ax.get_xscale() == "symlog" and ax.get_title() == "t"
-    ax = plots.plot_stability_margins({"A": [-1.0, -0.1, 0.01], "B": [-2.0, -0.2, -0.02]})
+    ax = plots.plot_stability_margins({"MFDRF": [-1.0, -0.1, 0.01], "LQDRF": [-2.0, -0.2, -0.02]})
     np.testing.assert_allclose(ax.lines[0].get_ydata(), [1.0, 0.1, -0.01])
 
 
@@ -58,9 +58,10 @@ def test_series_error_dfrf_and_barrier_path_draw():
     f = np.linspace(0.0, 30.0, 5)
     m = SimpleNamespace(f=f, H=np.ones((5, 2)), theory=np.ones((5, 2)))
     assert plots.plot_dfrf_pairs({"MFDRF": m}).shape == (1, 2)
-    axes = plots.plot_barrier_path([1.0, 0.1], [[1.0, 2.0], [1.1, 2.1]], [3.0, 2.5], reference=[1.0, 2.0],
-                                   exact=([1.05, 2.05], 2.4), entry_labels=["d11", "d12"])
-    assert len(axes) == 2
+    axes = plots.plot_barrier_path([1.0, 0.1], [[1.0, 2.0], [1.1, 2.1]], reference=[1.0, 2.0],
+                                   exact=[1.05, 2.05], closest=0.5, entry_labels=["d11", "d12"])
+    assert len(axes) == 2 and axes[1].get_title() == "d12"
+    np.testing.assert_allclose(axes[1].lines[0].get_ydata(), [2.0, 2.1])
 
 
 @pytest.mark.parametrize("call, error, match", [
@@ -83,10 +84,10 @@ def test_series_error_dfrf_and_barrier_path_draw():
     (lambda: plots.plot_series_error({"a": 1.0}), TypeError, r"errors\['a'\] must be a SeriesError"),
     (lambda: plots.plot_dfrf_pairs({"a": SimpleNamespace(f=[0.0], H=np.ones((1, 1)), theory=np.ones((1, 1)))}),
      ValueError, "probe_index must be a column"),
-    (lambda: plots.plot_barrier_path([1.0, -0.1], [[1.0], [1.0]], [1.0, 1.0]), ValueError, "must be > 0"),
-    (lambda: plots.plot_barrier_path([1.0, 0.1], [[1.0]], [1.0, 1.0]), ValueError, "gains must have one row per r"),
-    (lambda: plots.plot_barrier_path([1.0], [[1.0]], [1.0], exact=[1.0, 2.0]), TypeError, "exact must be a"),
-    (lambda: plots.plot_barrier_path([1.0], [[1.0, 2.0]], [1.0], entry_labels=["d"]), ValueError, "entry_labels"),
+    (lambda: plots.plot_barrier_path([1.0, -0.1], [[1.0], [1.0]]), ValueError, "must be > 0"),
+    (lambda: plots.plot_barrier_path([1.0, 0.1], [[1.0]]), ValueError, "gains must have one row per r"),
+    (lambda: plots.plot_barrier_path([1.0], [[1.0]], exact=[1.0, 2.0]), ValueError, "exact"),
+    (lambda: plots.plot_barrier_path([1.0], [[1.0, 2.0]], entry_labels=["d"]), ValueError, "entry_labels"),
 ])
 def test_bad_input_is_refused(call, error, match):
     with pytest.raises(error, match=match):
