@@ -162,47 +162,61 @@ def plot_s_plane_spillover(root_sets, ax=None, linthresh=0.01, title=None):
 __all__ += ["plot_root_migration", "plot_series_error"]
 
 
-def plot_root_migration(stages, ax=None, linthresh=0.1, title=None, nyquist=None):
+def plot_root_migration(stages, ax=None, linthresh=0.1, title=None, nyquist=None, color=None, marker="o"):
     """Roots of the same modes through successive stages (continuous, sampled, delayed, filtered).
 
     ``stages`` maps a label to a complex array of per-mode roots (1/s), all in the same mode
-    order; a grey line joins each mode's roots from stage to stage, each stage gets its marker.
-    The real axis is symmetric-log (``linthresh`` 1/s) so that the small real parts of the
-    uncontrolled modes and the large ones of the controlled modes both show; the imaginary axis
-    (rad/s) is logarithmic. ``nyquist`` (rad/s) draws the Nyquist frequency.
+    order; a grey line joins each mode's roots from stage to stage. All stages are drawn in
+    ``color`` and the last one with the filled ``marker`` (the design's colour and marker of
+    ``ssclib.style.design_style``; default matplotlib's first colour and a circle); the
+    earlier stages have an open circle, a plus, a cross, ... in turn. The real axis is
+    symmetric-log (``linthresh`` 1/s) so that the small real parts of the uncontrolled modes and
+    the large ones of the controlled modes both show; the imaginary axis (rad/s) is logarithmic.
+    ``nyquist`` (rad/s) draws the Nyquist frequency. The right half plane is shaded.
     """
     ax = _axes(ax, (7, 5))
+    color = "C0" if color is None else color
     labels = list(stages)
     R = np.array([np.asarray(stages[k], dtype=complex) for k in labels])
     for j in range(R.shape[1]):
         ax.plot(R[:, j].real, np.abs(R[:, j].imag), color="0.75", lw=0.8, zorder=1)
-    markers = "osD^vP*X"
+    markers = "o+x1234"
+    last = len(labels) - 1
     for i, lab in enumerate(labels):
-        ax.plot(R[i].real, np.abs(R[i].imag), ls="none", marker=markers[i % len(markers)], ms=5,
-                label=lab, zorder=2 + i, mfc="none" if i == 0 else None)
+        m = marker if i == last else markers[i % len(markers)]
+        ax.plot(R[i].real, np.abs(R[i].imag), ls="none", marker=m, ms=5 if i == last else 6,
+                color=color, mfc=color if i == last else "none", label=lab, zorder=2 + i)
     ax.axvline(0, color="k", lw=0.8)
     if nyquist is not None:
-        ax.axhline(nyquist, color="tab:red", ls="--", lw=0.8, label=f"Nyquist {nyquist:.0f} rad/s")
+        ax.axhline(nyquist, color="0.3", ls="--", lw=0.8, label=f"Nyquist {nyquist:.0f} rad/s")
     ax.set_xscale("symlog", linthresh=linthresh)
     ax.set_yscale("log")
-    ax.set_xlabel("real part (1/s, symmetric log scale)")
+    lo, hi = ax.get_xlim()
+    lo = min(lo, 1.5 * float(R.real.min()))  # room for the markers at the left edge
+    ax.axvspan(0, hi, color="0.5", alpha=0.12, lw=0)
+    ax.set_xlim(lo, hi)
+    ax.set_xlabel(f"real part (1/s), linear within +-{linthresh:g}, logarithmic beyond")
     ax.set_ylabel("imaginary part (rad/s)")
     if title:
         ax.set_title(title)
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False)
     return ax
 
 
-def plot_series_error(errors, ax=None, marks=None, floor=1e-17):
+def plot_series_error(errors, ax=None, marks=None, floor=1e-17, legend=True):
     """Relative error of the truncated series for ``e^{A dt}`` against the step.
 
     ``errors`` maps a label to a :class:`ssclib.digital.SeriesError`; the plain series is drawn
-    solid, the scaled one dashed. ``marks`` maps a label to a step (s) drawn as a vertical line
-    (for example the paper's 0.001 s). Errors below ``floor`` (exact agreement) are drawn at it.
+    solid, the scaled one dashed, one colour per matrix (brown, cyan, ...: none of the designs'
+    colours). ``marks`` maps a label to a step (s)
+    drawn as a vertical dotted line (for example the paper's 0.001 s). Errors below ``floor``
+    (exact agreement) are drawn at it. ``legend=False`` leaves the legend to the caller (for
+    one legend of a figure: ``ax.get_legend_handles_labels()``).
     """
     ax = _axes(ax, (7, 4.5))
+    colors = ("tab:brown", "tab:cyan", "tab:olive", "tab:pink")  # no design's colour: these are matrices
     for i, (lab, err) in enumerate(errors.items()):
-        color = f"C{i}"
+        color = colors[i % len(colors)]
         ax.loglog(err.dt, np.clip(err.plain, floor, None), "-", color=color, label=f"{lab}: plain series")
         ax.loglog(err.dt, np.clip(err.scaled, floor, None), "--", color=color,
                   label=f"{lab}: scaling and squaring")
@@ -213,7 +227,8 @@ def plot_series_error(errors, ax=None, marks=None, floor=1e-17):
     ax.set_xlabel("time step dt (s)")
     ax.set_ylabel("relative error vs scipy.linalg.expm")
     ax.set_ylim(floor / 2, 1e3)
-    ax.legend(fontsize=7, loc="upper left")
+    if legend:
+        ax.legend(fontsize=8, loc="upper left")
     return ax
 
 
@@ -318,3 +333,91 @@ def plot_barrier_path(r, gains, beta, reference=None, exact=None, axes=None, ent
     bx.set_title("objective along the path")
     bx.legend(fontsize=8)
     return axes
+
+
+# -- chapter 4: the digital implementation
+
+__all__ += ["plot_series_terms", "plot_decay_panels", "plot_damping_needed"]
+
+
+def plot_series_terms(term_norms, n_terms, ax=None):
+    """1-norms of the terms ``(A dt)^k / k!`` of the exponential series against ``k``.
+
+    ``term_norms`` maps a label (a step, say) to the norms of terms ``0, 1, ...``; ``n_terms``
+    (the paper's 15) marks the last term the truncated series keeps with a dotted line. Lines
+    are shades of viridis, dark to light in the order of ``term_norms``.
+    """
+    ax = _axes(ax, (7, 4.5))
+    shades = plt.cm.viridis(np.linspace(0.15, 0.8, max(len(term_norms), 1)))
+    for i, (lab, norms) in enumerate(term_norms.items()):
+        norms = np.asarray(norms, float)
+        ax.semilogy(np.arange(norms.size), norms, "o-", ms=3, color=shades[i], label=lab)
+    ax.axvline(n_terms - 1, color="k", ls=":", lw=0.8, label=f"last of the {n_terms} terms kept")
+    ax.set_xlabel("term k")
+    ax.set_ylabel("1-norm of (A dt)^k / k!")
+    ax.legend(fontsize=8)
+    return ax
+
+
+def plot_decay_panels(decay, key, axes, chosen=None, chosen_label=None, xlabel=None, log_x=True, ticks=None):
+    """Decay rate of each controlled mode against a setting, one panel per mode, one line per design.
+
+    ``decay`` is a long table with columns ``key`` (the setting: a filter corner in Hz, a
+    sampling rate), ``design``, ``mode`` and ``percent`` (decay rate as a share of the
+    continuous loop's, :meth:`ssclib.study.digital.DigitalDesigns.sensor_filter_decay`). Each
+    design has its colour, marker and line style (``ssclib.style.design_style``); the
+    continuous design (100 %) and the stability limit (0 %) are drawn as horizontal lines and a
+    ``chosen`` value of the setting as a vertical dotted line. ``axes`` holds one axes per mode;
+    ``ticks`` are the setting's values to label (default all of them). Returns the legend handles
+    and labels (for one legend of the figure).
+    """
+    from .style import design_style
+
+    values = np.sort(decay[key].unique()) if ticks is None else np.asarray(ticks, float)
+    for ax, mode in zip(np.ravel(axes), np.sort(decay["mode"].unique())):
+        for design in decay["design"].unique():
+            d = decay[(decay["design"] == design) & (decay["mode"] == mode)].sort_values(key)
+            ax.plot(d[key], d["percent"], ms=4, label=design, **design_style(design))
+        ax.axhline(100, color="0.4", lw=0.8, ls="-.", label="continuous loop (100 %)")
+        ax.axhline(0, color="k", lw=0.8, label="stability limit (0 %)")
+        if chosen is not None:
+            ax.axvline(chosen, color="k", ls=":", lw=1.0, label=chosen_label or f"chosen {chosen:g}")
+        if log_x:
+            ax.set_xscale("log")
+            ax.set_xticks(values)
+            ax.set_xticklabels([f"{v:g}" for v in values])
+            ax.xaxis.set_minor_formatter(plt.NullFormatter())
+        ax.set_title(f"mode {mode}")
+        if xlabel:
+            ax.set_xlabel(xlabel)
+    return np.ravel(axes)[0].get_legend_handles_labels()
+
+
+def plot_damping_needed(need, ax=None, chosen=None, chosen_label=None, reference=None, reference_label=None,
+                        xlabel=None, ylabel="damping ratio of the higher modes"):
+    """The damping ratio modes 7-19 need for a stable loop against a setting, one line per design.
+
+    ``need`` is a table indexed by the setting with one column per design (as
+    :meth:`ssclib.study.digital.DigitalDesigns.stabilizing_damping_vs_sensor_filter` returns);
+    each design in its ``ssclib.style.design_style``. ``reference`` (a damping ratio, e.g.
+    the paper's low estimate 0.001) is a horizontal dashed line, ``chosen`` a vertical dotted one.
+    """
+    from .style import design_style
+
+    ax = _axes(ax, (7, 3.5))
+    for design in need.columns:
+        ax.plot(need.index, need[design], ms=4, label=design, **design_style(design))
+    if reference is not None:
+        ax.axhline(reference, color="0.4", ls="--", lw=0.9, label=reference_label or f"{reference:g}")
+    if chosen is not None:
+        ax.axvline(chosen, color="k", ls=":", lw=1.0, label=chosen_label or f"chosen {chosen:g}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xticks(need.index)
+    ax.set_xticklabels([f"{v:g}" for v in need.index])
+    ax.xaxis.set_minor_formatter(plt.NullFormatter())
+    ax.set_ylabel(ylabel)
+    if xlabel:
+        ax.set_xlabel(xlabel)
+    ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5), frameon=False)
+    return ax
