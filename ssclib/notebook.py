@@ -102,12 +102,33 @@ def below(value: float, bound: float) -> str:
     >>> below(3.1e-16, 1e-12)
     'below 1e-12'
     >>> below(2.5e-6, 1e-9)
-    '2.5e-06'
+    '2.5e-6'
+    >>> below(0.003, 0.01)
+    'below 0.01'
     """
     v, b = float(value), float(bound)
     if not np.isfinite(v):
         raise ValueError(f"value must be finite, got {value!r}.")
-    return f"below {b:g}" if abs(v) < b else f"{v:.2g}"
+    if not (np.isfinite(b) and b > 0):
+        raise ValueError(f"bound must be finite and > 0, got {bound!r}.")
+    return f"below {_short(b, 6)}" if abs(v) < b else _short(v, 2)
+
+
+def _short(x: float, sig: int = 1) -> str:
+    """``x`` to ``sig`` significant digits, an exponent without padding: ``1e-9``, ``2.5e-6``."""
+    text = f"{x:.{sig}g}"
+    if "e" in text:
+        mantissa, exponent = text.split("e")
+        text = f"{mantissa}e{int(exponent)}"
+    return text
+
+
+def _blank(v: Any) -> bool:
+    """Whether a table cell is missing (None, NaN, NaT); a list or an array never is."""
+    try:
+        return bool(pd.isna(v))
+    except (TypeError, ValueError):
+        return False
 
 
 class Table:
@@ -125,9 +146,14 @@ class Table:
 
     def _cells(self) -> pd.DataFrame:
         out = self.frame.copy()
-        for col, f in self._formats.items():
-            out[col] = [("–" if pd.isna(v) else f(v)) for v in out[col]]
-        return out.fillna("–")
+        for col in out.columns:
+            f = self._formats.get(col)
+            if f is not None:
+                out[col] = [("–" if _blank(v) else f(v)) for v in out[col]]
+            elif any(_blank(v) for v in out[col]):
+                # only a column with blanks changes: the others keep pandas' own layout
+                out[col] = [("–" if _blank(v) else v) for v in out[col]]
+        return out
 
     def _repr_html_(self) -> str:
         return self._cells().to_html(index=self._show_index, classes="dataframe", border=0,

@@ -51,13 +51,6 @@ def _root_sets(root_sets: Any) -> list[tuple[str, np.ndarray, dict]]:
     return out
 
 
-def _grid_points(labels: Iterable[str], name: str) -> list[int]:
-    """Grid point numbers of translation labels ``w1`` ... ``w9`` (``KeyError`` for others)."""
-    from .model.lab import GRID_LABELS
-
-    return [int(lab[1:]) for lab in check_labels(labels, name, GRID_LABELS, allow_empty=True)]
-
-
 def draw_lab_schematic(params: LabParameters, ax: Axes | None = None, pairs: Iterable[str] | None = None,
                        extra_sensors: Iterable[str] | None = None) -> Axes:
     """Side view of the laboratory structure (the paper's Figs. 1-2, redrawn).
@@ -76,14 +69,14 @@ def draw_lab_schematic(params: LabParameters, ax: Axes | None = None, pairs: Ite
     KeyError
         A pair or sensor is not a grid-point translation ``w1`` ... ``w9``.
     """
-    from .model.lab import EXTRA_SENSORS, GEOMETRY, PAIRS, LabParameters
+    from .model.lab import EXTRA_SENSORS, GEOMETRY, PAIRS, LabParameters, grid_points
 
     if not isinstance(params, LabParameters):
         raise TypeError(f"params must be LabParameters, got {type(params).__name__}.")
     pairs = PAIRS if pairs is None else tuple(pairs)
     extra_sensors = EXTRA_SENSORS if extra_sensors is None else tuple(extra_sensors)
-    pair_points = _grid_points(pairs, "pairs")
-    extra_points = _grid_points(extra_sensors, "extra_sensors")
+    pair_points = grid_points(pairs, "pairs")
+    extra_points = grid_points(extra_sensors, "extra_sensors")
     ax = _axes(ax, (5, 7))
     L = float(GEOMETRY["beam_length"])
     n_el = int(GEOMETRY["n_elements"])

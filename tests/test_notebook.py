@@ -59,3 +59,30 @@ def test_side_by_side_bad_input():
         side_by_side(pd.concat([TIDY, TIDY]), "design")
     with pytest.raises(TypeError, match="digits must be an integer, got 2.5"):
         side_by_side(TIDY, "design", 2.5)
+
+
+def test_below_states_a_bound_or_the_value_without_exponent_padding():
+    from ssclib.notebook import below
+
+    assert below(3e-16, 1e-9) == "below 1e-9"
+    assert below(-3e-16, 1.5e-8) == "below 1.5e-8"
+    assert below(2.5e-6, 1e-9) == "2.5e-6"
+    assert below(0.004, 0.01) == "below 0.01"
+    with pytest.raises(ValueError, match="bound"):
+        below(1.0, 0.0)
+    with pytest.raises(ValueError, match="finite"):
+        below(np.nan, 1.0)
+
+
+def test_show_renames_rounds_and_blanks_without_warnings(recwarn):
+    from ssclib.notebook import show
+
+    df = pd.DataFrame({"mode": [1, 2], "paper": [12.0, None], "note": ["a", None],
+                       "mixed": pd.Series([1.5, "x"], dtype=object)})
+    t = show(df, {"mode": "mode", "paper": "paper (rad/s)", "note": "note", "mixed": "mixed"}, digits=1)
+    text = repr(t)
+    assert "paper (rad/s)" in text and "12.0" in text and text.count("–") == 2
+    assert "<table" in t._repr_html_()
+    assert not [w for w in recwarn if issubclass(w.category, FutureWarning)]
+    with pytest.raises(KeyError, match="no columns"):
+        show(df, {"absent": "x"})

@@ -35,6 +35,7 @@ import pandas as pd
 from ssclib import digital, plots, style
 from ssclib.core import TIME_UNIT_CS
 from ssclib.model import paper
+from ssclib.model.lab import grid_points
 from ssclib.notebook import below, glue_all, mode_numbers_text, show
 from ssclib.study import DIGITAL_DESIGNS, DRF_DESIGNS, Study
 from ssclib.study.digital import HOLD_LAG_STEPS
@@ -66,7 +67,7 @@ glue_all({
     "fo": sc.output_filter_hz, "fc": sc.sensor_filter_hz, "fc_source": sc.source("sensor_filter_hz"),
     "n_in": digital.PC1000_INPUTS, "n_out": digital.PC1000_OUTPUTS, "n_slots": digital.PC1000_STATES,
     "n_matrix": digital.PC1000_INPUTS + digital.PC1000_STATES, "n_pairs": len(models.full.actuators),
-    "pair_points": mode_numbers_text([int(p[1:]) for p in models.full.actuators]),
+    "pair_points": mode_numbers_text(grid_points(models.full.actuators)),
     "amp_gain": sc.sensor_amplifier, "cs": TIME_UNIT_CS, "n_dof": models.structure.n, "n_ctrl": n6,
     "first_unmod": n6 + 1, "kalman_ratio": sc.kalman_ratio, "alpha_s": study.lq.kalman_alpha() / TIME_UNIT_CS,
     "alpha_source": sc.source("kalman_alpha"),

@@ -37,7 +37,7 @@ import pandas as pd
 from ssclib import plots, style
 from ssclib.experiment import samples_for_resolution
 from ssclib.model import paper
-from ssclib.model.lab import PAIRS
+from ssclib.model.lab import PAIRS, grid_points
 from ssclib.notebook import glue_all, mode_numbers_text, show
 from ssclib.study import DRF_DESIGNS, VLAB_DESIGNS, Study
 
@@ -51,8 +51,8 @@ from ssclib.study.digital import HOLD_LAG_STEPS
 n_dof, n_R = int(paper.value("n")), sc.n_modelled
 zeta_ol = paper.open_loop_damping()[:n_R]  # measured damping of modes 1-6 (Table 4)
 glue_all({
-    "probes_gp": mode_numbers_text([p[1:] for p in sc.vlab_probes]), "exc_gp": sc.vlab_excitation[1:],
-    "pairs_gp": mode_numbers_text([p[1:] for p in PAIRS]), "df": sc.vlab_resolution_hz,
+    "probes_gp": mode_numbers_text(grid_points(sc.vlab_probes)), "exc_gp": sc.vlab_excitation[1:],
+    "pairs_gp": mode_numbers_text(grid_points(PAIRS)), "df": sc.vlab_resolution_hz,
     "n_dof": n_dof, "lo_modes": f"1-{n_R}", "hi_modes": f"{n_R + 1}-{n_dof}",
     "amp": sc.sensor_amplifier, "fs_drf": sc.drf_rate_hz, "fs_lqg": 1.0 / sc.lqg_dt,
     "delay": sc.pc1000_delay_steps, "hold": HOLD_LAG_STEPS, "f_out": sc.output_filter_hz,
@@ -240,7 +240,7 @@ glue_all({
 # of Fig. 5 (MFDRF, grid point 6; the experiment magnitude is the simulated measurement).
 
 # %% tags=["nbval-check-output"]
-gp = mode_numbers_text([p[1:] for p in PAIRS])
+gp = mode_numbers_text(grid_points(PAIRS))
 for d in DRF_DESIGNS:
     print(f"{d} D (lb-s/in.), rows and columns at grid points {gp}:")
     print(np.round(study.drf.gain(d, sc.vlab_drf_source), 4) + 0.0)

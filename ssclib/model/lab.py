@@ -20,13 +20,21 @@ Units: inches, pounds (force), seconds; mass in lb-s^2/in.
 from __future__ import annotations
 
 import json
+from collections.abc import Iterable
 from dataclasses import asdict, dataclass, fields
 from importlib import resources
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..core._checks import as_vector, check_count, check_nonnegative, check_positive, check_real
+from ..core._checks import (
+    as_vector,
+    check_count,
+    check_labels,
+    check_nonnegative,
+    check_positive,
+    check_real,
+)
 from ..core.assembly import Assembler
 from ..core.elements import beam_element, hermite_shape, string_element
 from ..core.structure import Structure
@@ -36,6 +44,7 @@ __all__ = [
     "G",
     "GEOMETRY",
     "GRID_LABELS",
+    "grid_points",
     "PAIRS",
     "EXTRA_SENSORS",
     "REDUCED_DOF",
@@ -78,7 +87,28 @@ def _geometry():
 GEOMETRY = _geometry()
 
 
+#: Labels of the beam's translation DOF, ``'w1'`` (top) to ``'w9'`` (bottom): ``'w<grid point>'``.
 GRID_LABELS = tuple(f"w{i}" for i in range(1, 10))
+
+
+def grid_points(labels: Iterable[str], name: str = "labels") -> list[int]:
+    """Grid point numbers of translation labels: ``['w5', 'w7']`` -> ``[5, 7]``.
+
+    ``name`` names the argument in an error message.
+
+    Raises
+    ------
+    TypeError
+        ``labels`` is not a sequence of strings.
+    KeyError
+        A label is not one of :data:`GRID_LABELS`.
+
+    Examples
+    --------
+    >>> grid_points(PAIRS)
+    [5, 7, 9]
+    """
+    return [int(lab[1:]) for lab in check_labels(labels, name, GRID_LABELS, allow_empty=True)]
 
 
 def _grid_dofs(name):
