@@ -502,7 +502,7 @@ def save_lab_parameters(fit: LabFit, path: str | os.PathLike | None = None) -> N
     path = _data_path() if path is None else path
     payload = {
         "description": "Reconstructed parameters of the laboratory structure (inches, pounds, seconds); "
-        "written by ssclib.lab.save_lab_parameters from ssclib.lab.fit_lab_parameters.",
+        "written by ssclib.calibration.save_lab_parameters from ssclib.calibration.fit_lab_parameters.",
         "fit": {"cost": fit.cost, "starts": fit.starts, "best_start": fit.best_start, "weights": FIT_WEIGHTS},
         "parameters": asdict(fit.parameters),
     }

@@ -474,7 +474,7 @@ def select_control_weight(design_fn: Callable[[float], ArrayLike], target_zeta: 
     ----------
     design_fn : callable
         ``r -> damping ratios`` of the tracked modes (e.g. the first ``n_m`` entries of
-        :func:`ssclib.modes.track_modes` ``.zeta`` of the designed loop). Structure independent.
+        :func:`ssclib.core.tracking.track_modes` ``.zeta`` of the designed loop). Structure independent.
     target_zeta : float
         Required smallest damping ratio (e.g. 0.03), in (0, 1).
     r_bounds : (float, float)

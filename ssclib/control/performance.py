@@ -7,13 +7,13 @@ control effort folded into ``Q_cl``) equals ``x0^T P x0`` with ``A_cl^T P + P A_
 Lyapunov solver still returns a matrix: :func:`lyapunov_cost_matrix` therefore checks stability
 first and raises :class:`UnstableLoopError`.
 
-The LQ loops (Eqs. 15/19 and 21/24) are built in :mod:`ssclib.lq`; here are the generic index,
+The LQ loops (Eqs. 15/19 and 21/24) are built in :mod:`ssclib.control.lq`; here are the generic index,
 the direct-rate-feedback index ``u = -D y`` of Eqs. (29)-(32), (35) with its gradient, the
 mode-shape initial conditions of the paper (after Eq. 10) and the strain-energy weight of
 Eq. (36).
 
 Units: every function is unit-agnostic. The caller passes matrices in one time unit (for the
-paper's designs the "cs" of :data:`ssclib.plant.TIME_UNIT_CS`); ``J`` is then an integral over
+paper's designs the "cs" of :data:`ssclib.core.statespace.TIME_UNIT_CS`); ``J`` is then an integral over
 that time unit, with the weights as given in that unit. The same weights therefore do not give
 the same physical index in two time units. For ``x = [q'; q]`` (Eq. 5), a velocity in in./cs is
 ``tu = 0.01`` times the same velocity in in./s, so with one ``Q`` in both units

@@ -113,7 +113,7 @@ def closed_loop_matrix(plant: Plant, D: ArrayLike) -> np.ndarray:
         Structure with force actuators and velocity sensors, in any time unit.
     D : array_like, shape (n_c, n_s)
         Rate gain in lb-s/in. (``u = -D y``, Eq. 25), converted to the plant's unit with
-        :meth:`ssclib.plant.Plant.rate_gain`.
+        :meth:`ssclib.core.statespace.Plant.rate_gain`.
 
     Returns
     -------

@@ -60,7 +60,7 @@ def _open_loop_frequencies(plant, Phi, M):
 
     From the plant itself: ``A[:n, n:] = -M^-1 K`` (Eq. 5), so for mass-normalized modes
     ``omega_i^2 = (Phi^T K Phi)_ii = -(Phi^T M A[:n, n:] Phi)_ii``. They are the weights of the
-    modal energy with which :func:`ssclib.modes.associate_roots` assigns roots to modes, the
+    modal energy with which :func:`ssclib.core.tracking.associate_roots` assigns roots to modes, the
     same ones the tables of closed-loop roots use, so the damping constraints of the designs
     refer to the roots that are reported. (Rounding below zero, e.g. a rigid-body mode, is
     taken as 0.)
@@ -147,14 +147,14 @@ def tracked_roots(plant: Plant, D: ArrayLike, Phi: ArrayLike, *, M: ArrayLike | 
     Phi : array_like, shape (n, k)
         Mass-normalized open-loop modes (``Structure.modes().Phi``; all ``n`` modes recommended).
     M : array_like, optional
-        Mass matrix for exact modal coordinates (see :func:`ssclib.modes.track_modes`); the
+        Mass matrix for exact modal coordinates (see :func:`ssclib.core.tracking.track_modes`); the
         open-loop frequencies that weight the modal energy are then taken from the plant
         (``omega_i^2 = -(Phi^T M A[:n, n:] Phi)_ii``), as in the tables of closed-loop roots.
 
     Returns
     -------
-    ssclib.modes.ModeTracking
-        Roots in the plant's time unit (convert with :meth:`ssclib.plant.Plant.per_second`).
+    ssclib.core.tracking.ModeTracking
+        Roots in the plant's time unit (convert with :meth:`ssclib.core.statespace.Plant.per_second`).
     """
     Phi = _check_phi(plant, Phi)
     A_cl = closed_loop_matrix(plant, D)
@@ -174,7 +174,7 @@ def damping_and_gradient(plant: Plant, D: ArrayLike, Phi: ArrayLike, modes: Sequ
         Rate gain, lb-s/in. (Eq. 25).
     Phi : array_like, shape (n, k)
         Mass-normalized open-loop modes; the closed-loop root of each is found by eigenvector
-        content (:func:`ssclib.modes.associate_roots`).
+        content (:func:`ssclib.core.tracking.associate_roots`).
     modes : sequence of int
         0-based columns of ``Phi`` whose damping is wanted (default the first six).
     M : array_like, optional

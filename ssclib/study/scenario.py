@@ -151,7 +151,7 @@ class Scenario:
     # -- chapter 5: the virtual laboratory
     vlab_higher_mode_damping: float = _choice(
         0.02, "1 (damping ratio)", "damping of modes 7-19 in the virtual lab: the paper measured only "
-        "modes 1-6 (0.1-0.4 %) and observed its LQG experiment stable, which needs more damping "
+        "modes 1-6, and observed its LQG experiment stable, which needs more damping "
         "than that in 7-19 (chapter 5 computes the threshold); chosen above that threshold, "
         "knowing the observation, so the virtual lab cannot confirm it")
     vlab_probes: tuple = _from_paper("DFRF grid points", convert=_grid_labels)

@@ -171,6 +171,19 @@ class Study:
     scenario : Scenario, optional
         The settings; default the book's (:class:`~ssclib.study.scenario.Scenario` ``()``).
 
+    Attributes
+    ----------
+    lq : ssclib.study.lq.LQDesigns
+        Chapter 2: LQR, Kalman filter, LQG and spillover.
+    drf : ssclib.study.drf.DRFDesigns
+        Chapter 3: MFDRF and LQDRF.
+    digital : ssclib.study.digital.DigitalDesigns
+        Chapter 4: the PC-1000 and the sampled-data loops.
+    vlab : ssclib.study.vlab.VirtualLabStudy
+        Chapter 5: the virtual laboratory and Fig. 5.
+    tables : ssclib.study.tables.Tables
+        The tables of the reproduction contract.
+
     Examples
     --------
     >>> from ssclib.study import Study
