@@ -221,7 +221,7 @@ def bounds_report(p: LabParameters, rtol=1e-3):
     return pd.DataFrame(rows, columns=["parameter", "lower", "value", "upper", "position", "at_bound"])
 
 
-def fit_lab_parameters(n_starts=32, seed=0, x0=None, progress=None) -> LabFit:
+def fit_lab_parameters(n_starts=32, seed=0, x0=None, progress=None, data=None) -> LabFit:
     """Fit the unknown parameters to the calibration data (reproducible multistart).
 
     Nonlinear least squares (``scipy.optimize.least_squares``, trust-region reflective) in the
@@ -239,11 +239,14 @@ def fit_lab_parameters(n_starts=32, seed=0, x0=None, progress=None) -> LabFit:
         An extra starting point tried first (for instance the stored fit).
     progress : callable, optional
         Called as ``progress(k, n, best_cost)`` after each start.
+    data : dict, optional
+        The targets, in the form of :func:`calibration_data` (the default); the ensemble of
+        plausible models (:mod:`ssclib.study.ensemble`) passes perturbed ones.
     """
     from scipy.optimize import least_squares
     from scipy.stats import qmc
 
-    data = calibration_data()
+    data = calibration_data() if data is None else data
     names = LabParameters.names()
     lo = np.log([PARAMETER_BOUNDS[n][0] for n in names])
     hi = np.log([PARAMETER_BOUNDS[n][1] for n in names])

@@ -27,3 +27,12 @@ def _register(name: str) -> None:
 
 for _name in CONTRACT_TABLES:
     _register(_name)
+
+
+@register("ensemble.csv")
+def _ensemble_summary():
+    """Median and 95 % band of every result over the shipped ensemble (chapter 7), beside the
+    paper and the book's model (:func:`ssclib.study.ensemble.ensemble_summary`)."""
+    from ..study.ensemble import ensemble_summary
+
+    return ensemble_summary(book_study())

@@ -13,7 +13,7 @@ import os
 import sys
 import traceback
 
-from . import reproduce
+from . import ensemble, reproduce
 
 DESCRIPTION = """\
 Recompute the analytical results of the paper "Analytical and Experimental Investigation of
@@ -32,6 +32,7 @@ Write one CSV file per published table into DIR (created if missing):
   table5.csv        quadratic performance index with the energy Q of Eq. (36)
   parameters.csv    design parameters (LQR R, LQDRF q, MFDRF gamma, Kalman alpha shift)
   fig5.csv          MFDRF frequency-response features of Fig. 5 (Hz, in./lb)
+  ensemble.csv      median and 95 % band of every result over the shipped ensemble
   pc1000_*.csv      48 x 48 PC-1000 coefficient matrices of Eq. (37), no header
 
 Tables are tidy: key columns, then `paper` (the published value, blank where the paper has
@@ -80,6 +81,7 @@ def _parser() -> argparse.ArgumentParser:
         action="store_true",
         help="show the full traceback when a table fails",
     )
+    ensemble.add_parser(commands)
     return parser
 
 
@@ -191,6 +193,8 @@ def main(argv=None) -> int:
             return int(exc.code or 0)
         if args.command == "reproduce":
             return _reproduce(args)
+        if args.command == "ensemble":
+            return ensemble.run(args)
         parser.error(f"unknown command {args.command!r}")  # pragma: no cover - argparse rejects it
         return 2  # pragma: no cover
     except KeyboardInterrupt:  # while parsing, loading or checking: write_tables reports its own

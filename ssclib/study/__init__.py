@@ -9,6 +9,8 @@
   the designs of each chapter, reached as ``study.lq``, ``study.drf``, ``study.digital``,
   ``study.vlab``;
 * :mod:`ssclib.study.tables`: the tables of the reproduction contract (``study.tables``);
+* :mod:`ssclib.study.ensemble`: an ensemble of plausible laboratory models, each a study of its
+  own, and the spread of every result over it (chapter 7);
 * :mod:`ssclib.study.text`: computed numbers as prose.
 
 Examples
