@@ -369,7 +369,7 @@ def member_entries(study) -> pd.DataFrame:
       ``r``, ``LQG stabilizing higher-mode damping`` the smallest damping of modes 7-19 that
       stabilizes the reduced LQG, ``MFDRF gamma``, ``LQDRF beta`` ...);
     * ``table5 reading Q_R X, R Y: LQG/LQR mode 6``: the mode-6 ratio under each reading of
-      chapter 2 (:meth:`ssclib.study.lq.LQDesigns.table5_readings`);
+      chapter 2 (:meth:`ssclib.study.lq_table5.LQTable5.table5_readings`);
     * ``LQG RP mode k (higher modes 0.001)``: the reduced LQG's roots with the Table 3 damping
       (1/s); with zero damping they are ``table4 LQG RP mode k``.
 
@@ -626,7 +626,7 @@ def run_ensemble(out, n: int = ENSEMBLE_SIZE, seed: int = ENSEMBLE_SEED, n_jobs:
         refused.
     n_jobs : int, optional
         Parallel workers of :class:`joblib.Parallel`: ``None`` uses the active
-        :func:`joblib.parallel_config` (all local cores with the default ``loky`` backend),
+        ``joblib.parallel_config`` (all local cores with the default ``loky`` backend),
         ``-1`` all cores, ``1`` no parallelism. Under ``joblib.parallel_config(backend="dask")``
         with a ``dask.distributed.Client`` the members are computed on its cluster.
     compute : callable, optional
