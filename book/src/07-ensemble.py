@@ -46,7 +46,8 @@ prov = ens.provenance
 # %% [markdown]
 # ## What is uncertain: the targets
 #
-# Chapter 1 fitted {glue:text}`n_params` unknown parameters to 43 published numbers: the 19
+# Chapter 1 fitted {glue:text}`n_params` unknown parameters to {glue:text}`n_targets` published
+# numbers: the 19
 # open-loop frequencies of Table 4, and the real parts (Table 4) and damping ratios (Table 2) of
 # modes 1-6 under the two published gains of Table 1. Two things make those numbers uncertain
 # as targets, and {class}`ssclib.study.ensemble.Perturbation` draws both for every member:
@@ -84,7 +85,7 @@ groups = [
 rows = [(label, len(v), float(np.min(h)), 100 * float(np.max(h / np.abs(v))),
          100 * float(np.sqrt(np.mean((res[g] - res[g].mean()) ** 2)))) for g, label, v, h in groups]
 uncertainty = pd.DataFrame(rows, columns=["targets", "n", "half unit", "rounding %", "misfit %"])
-glue_all({"n_params": len(lab.LabParameters.names()),
+glue_all({"n_params": len(lab.LabParameters.names()), "n_targets": int(uncertainty["n"].sum()),
           "round_f1": 100 * half["omega"][0] / data["omega"][0]})
 
 # %% tags=["nbval-check-output"]
@@ -107,10 +108,10 @@ show(uncertainty, {"targets": "targets", "n": "number", "half unit": "half unit 
 # (`fit_lab_parameters(n_starts=0, x0=stored, data=targets)`, same bounds and weights), then
 # every result of the book on `Study(Scenario(lab=fitted))`:
 # {func}`~ssclib.study.ensemble.member_entries` calls the same methods the chapters call. A
-# member *fails*, and is counted with its reason, when the fit raises, when it ends above ten
-# times the stored fit's cost, or when a design of the study raises. The book's ensemble is
-# shipped with the package; `python -m ssclib ensemble --n 200 --out DIR` computes it again
-# (README, "The ensemble of plausible models").
+# member *fails*, and is counted with its reason, when the fit raises, when it ends above
+# {glue:text}`max_cost:.0f` times the stored fit's cost, or when a design of the study raises.
+# The book's ensemble is shipped with the package; `python -m ssclib ensemble --n 200 --out DIR`
+# computes it again (README, "The ensemble of plausible models").
 
 # %% tags=["remove-input"]
 ok = ens.ok
@@ -119,7 +120,7 @@ glue_all({
     "size": ens.size, "seed": prov["seed"], "n_ok": len(ok), "n_failed": len(ens.failures),
     "date": prov["date"], "cpu_member": prov["seconds per member"]["median cpu"],
     "cost_lo": float(cost_ratio.quantile(0.025)), "cost_hi": float(cost_ratio.quantile(0.975)),
-    "nfev": int(np.median(ok["fit nfev"])),
+    "nfev": int(np.median(ok["fit nfev"])), "max_cost": prov["max cost ratio"],
 })
 
 # %% [markdown]
@@ -199,7 +200,7 @@ show(counts, {"table": "table", "design": "design or column", "inside": "paper i
 # outside it is a difference between the paper and the book that no plausible reconstruction
 # closes.
 
-# %% mystnb={"figure": {"caption": "Tables 2, 3 and 5: the ensemble's central 95 % (bars) and the paper's value (crosses), each relative to the ensemble's median, for modes 1-6 of each design (left to right). A logarithmic scale: the paper's Table 5 LQG index of mode 6 lies 6-7 times above the band.", "name": "fig-ch7-bands"}} tags=["hide-input"]
+# %% mystnb={"figure": {"caption": "Tables 2, 3 and 5: the ensemble's central 95 % (bars) and the paper's value (crosses), each relative to the ensemble's median, for modes 1-6 of each design (left to right). A logarithmic scale: the paper's Table 5 LQG index of mode 6 lies six to eight times above the band.", "name": "fig-ch7-bands"}} tags=["hide-input"]
 designs = {"table2": paper.TABLE2_DESIGNS, "table3": paper.TABLE2_DESIGNS, "table5": paper.TABLE5_DESIGNS}
 titles = {"table2": "Table 2: damping ratios", "table3": "Table 3: indices, Q = I",
           "table5": "Table 5: indices, energy Q"}
