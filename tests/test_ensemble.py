@@ -10,6 +10,7 @@ from __future__ import annotations
 import decimal
 import os
 import time
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -167,13 +168,13 @@ def test_failures_are_results_with_their_reason(monkeypatch):
     assert row["seconds"] >= 0 and np.isnan(row["lab E_steel"])
 
     stored = lab_parameters()
-    bad = calfit.LabFit(stored, 11 * E._stored_fit_cost(), None, None, 1, 0, 5)
+    bad = SimpleNamespace(parameters=stored, cost=11 * E._stored_fit_cost(), nfev=5)  # what compute_member reads
     monkeypatch.setattr(calfit, "fit_lab_parameters", lambda **kw: bad)
     row = E.compute_member(0)
     assert row["status"] == "failed" and "not converged" in row["reason"] and row["reason"].startswith("fit:")
     assert row["lab E_steel"] == stored.E_steel  # what the fit gave is kept
 
-    good = calfit.LabFit(stored, E._stored_fit_cost(), None, None, 1, 0, 5)
+    good = SimpleNamespace(parameters=stored, cost=E._stored_fit_cost(), nfev=5)
     monkeypatch.setattr(calfit, "fit_lab_parameters", lambda **kw: good)
 
     def infeasible(study):
