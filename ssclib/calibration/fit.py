@@ -375,7 +375,8 @@ def bounds_report(p: LabParameters, rtol: float = 1e-3) -> pd.DataFrame:
 
 
 def fit_lab_parameters(n_starts: int = 32, seed: int = 0, x0: LabParameters | None = None,
-                       progress: Callable[[int, int, float], object] | None = None) -> LabFit:
+                       progress: Callable[[int, int, float], object] | None = None,
+                       data: Mapping | None = None) -> LabFit:
     """Fit the unknown parameters to the calibration data (reproducible multistart).
 
     Nonlinear least squares (``scipy.optimize.least_squares``, trust-region reflective) in the
@@ -394,6 +395,9 @@ def fit_lab_parameters(n_starts: int = 32, seed: int = 0, x0: LabParameters | No
     progress : callable, optional
         Called as ``progress(k, n, best_cost)`` after each start (``best_cost`` is ``inf``
         while no start has finished).
+    data : dict, optional
+        The targets, in the form of :func:`calibration_data` (the default); the ensemble of
+        plausible models (:mod:`ssclib.study.ensemble`) passes perturbed ones.
 
     Returns
     -------
@@ -420,7 +424,7 @@ def fit_lab_parameters(n_starts: int = 32, seed: int = 0, x0: LabParameters | No
     if x0 is not None:
         _check_parameters(x0)
     check_callable(progress, "progress", optional=True)
-    data = calibration_data()
+    data = calibration_data() if data is None else data
     names = LabParameters.names()
     lo = np.log([PARAMETER_BOUNDS[n][0] for n in names])
     hi = np.log([PARAMETER_BOUNDS[n][1] for n in names])
