@@ -27,7 +27,6 @@
 
 # %%
 import dataclasses
-import inspect
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -36,7 +35,7 @@ import pandas as pd
 import ssclib
 from ssclib import calibration, plots, style
 from ssclib.model import lab, paper
-from ssclib.notebook import below, glue, glue_all, show
+from ssclib.notebook import below, glue_all, show
 from ssclib.study import Study
 
 style.use_book_style()
@@ -156,15 +155,19 @@ show(weights, digits=1)
 stored = lab.lab_parameters()
 refit = calibration.fit_lab_parameters(n_starts=0, x0=stored)
 change = np.abs(refit.parameters.to_vector() / stored.to_vector() - 1).max()
-print(f"fit cost {refit.cost:.4f}; largest change of a parameter on refinement: {below(change, 1e-3)}")
+print(f"fit cost {refit.cost:.4f}; largest change of a parameter on refinement: "
+      f"{below(change, 1e-3)}")
 
 # %% tags=["remove-input"]
+import inspect
+
 STEP = inspect.signature(calibration.fit_sensitivity).parameters["rel_step"].default
 bounds = calibration.bounds_report(stored)
 sens = calibration.fit_sensitivity(stored).sort_values("jacobian norm", ascending=False)
 on_bound = bounds.loc[bounds.at_bound != "", "parameter"].tolist()
+n_starts = inspect.signature(calibration.fit_lab_parameters).parameters["n_starts"]
 glue_all({
-    "n_starts": inspect.signature(calibration.fit_lab_parameters).parameters["n_starts"].default,
+    "n_starts": n_starts.default,
     "n_params": len(lab.LabParameters.names()),
     "on_bound": ", ".join(on_bound) or "no parameter",
     "sharp": ", ".join(n.replace("_", " ") for n in sens["parameter"][:4]),
@@ -189,17 +192,19 @@ show(bounds, {"parameter": "parameter", "lower": "lower bound", "value": "fitted
 p = stored
 info = lab.lab_structure().info
 print(f"Young's modulus {p.E_steel / 1e6:.2f} x 10^6 psi")
-print(f"bottom cable tension {p.tension_bottom:.1f} lb, top {info['tension_top']:.1f} lb, "
-      f"total weight {info['total_weight']:.2f} lb")
-print(f"cable lengths: top {p.cable_length_top:.1f} in., bottom {p.cable_length_bottom:.1f} in.")
-print(f"weights: coil {p.coil_mass * lab.G:.3f} lb, cable clamp {p.cable_clamp_mass * lab.G:.3f} lb, "
+print(f"bottom cable tension {p.tension_bottom:.1f} lb, "
+      f"top {info['tension_top']:.1f} lb, total weight {info['total_weight']:.2f} lb")
+print(f"cable lengths: top {p.cable_length_top:.1f} in., "
+      f"bottom {p.cable_length_bottom:.1f} in.")
+print(f"weights: coil {p.coil_mass * lab.G:.3f} lb, "
+      f"cable clamp {p.cable_clamp_mass * lab.G:.3f} lb, "
       f"crosspiece clamp {p.crosspiece_clamp_mass * lab.G:.3f} lb")
 print(f"crosspiece clamped {p.crosspiece_position:.1f} in. below grid point 1")
-print(f"crosspiece alone: {np.sqrt(p.crosspiece_stiffness / p.crosspiece_mass) / (2 * np.pi):.2f} Hz")
+f_cross = np.sqrt(p.crosspiece_stiffness / p.crosspiece_mass) / (2 * np.pi)
+print(f"crosspiece alone: {f_cross:.2f} Hz")
 
 # %% tags=["remove-input"]
 grid_xc = 1 + p.crosspiece_position / paper.value("beam element length")
-f_cross = np.sqrt(p.crosspiece_stiffness / p.crosspiece_mass) / (2 * np.pi)
 hz = lab.lab_structure().modes().hz
 glue_all({"xc": p.crosspiece_position, "xc_grid": round(grid_xc, 1), "f_cross": f_cross,
           "f3": hz[2], "f4": hz[3]})
@@ -214,15 +219,18 @@ glue_all({"xc": p.crosspiece_position, "xc_grid": round(grid_xc, 1), "f_cross": 
 
 # %% tags=["nbval-check-output"]
 report = calibration.fit_report(stored)
-largest = report.groupby("group", as_index=False)["error %"].agg(lambda e: np.abs(e).max())
-show(largest, {"group": "calibration quantities", "error %": "largest |model/paper - 1| (%)"}, digits=2)
+largest = report.groupby("group", as_index=False)["error %"].agg(
+    lambda e: np.abs(e).max())
+show(largest, {"group": "calibration quantities",
+               "error %": "largest |model/paper - 1| (%)"}, digits=2)
 
 # %% [markdown]
 # and every quantity, the paper beside the model (frequencies in rad/s, real parts in 1/s,
 # damping ratios dimensionless):
 
 # %%
-show(report, {"quantity": "quantity", "paper": "paper", "model": "model", "error %": "error (%)"},
+show(report, {"quantity": "quantity", "paper": "paper", "model": "model",
+              "error %": "error (%)"},
      digits={"paper": "g4", "model": "g4", "error (%)": 2})
 
 # %% [markdown]
@@ -232,7 +240,8 @@ show(report, {"quantity": "quantity", "paper": "paper", "model": "model", "error
 # {glue:text}`loose` are the loosest, so their values matter least to anything that follows.
 
 # %%
-show(sens, {"parameter": "parameter", "cost change +": f"cost change, +{100 * STEP:g} %",
+show(sens, {"parameter": "parameter",
+            "cost change +": f"cost change, +{100 * STEP:g} %",
             "cost change -": f"cost change, -{100 * STEP:g} %",
             "jacobian norm": "|d residuals / d ln p|"}, digits="g3")
 
@@ -244,9 +253,10 @@ show(sens, {"parameter": "parameter", "cost change +": f"cost change, +{100 * ST
 
 # %% tags=["nbval-check-output"]
 freq = study.tables.frequencies()
-show(freq, {"mode": "mode", "paper": "paper (rad/s)", "model": "model (rad/s)", "model Hz": "model (Hz)",
-            "error %": "error (%)"}, digits={"paper (rad/s)": 1, "model (rad/s)": 2, "model (Hz)": 3,
-                                            "error (%)": 2}, index="mode")
+show(freq, {"mode": "mode", "paper": "paper (rad/s)", "model": "model (rad/s)",
+            "model Hz": "model (Hz)", "error %": "error (%)"},
+     digits={"paper (rad/s)": 1, "model (rad/s)": 2, "model (Hz)": 3, "error (%)": 2},
+     index="mode")
 
 # %% mystnb={"figure": {"caption": "Error of the model's natural frequencies against the paper's Table 4. The six modelled modes (left of the dotted line) are fitted with three times the weight of the others.", "name": "fig-ch1-frequencies"}} tags=["hide-input"]
 fig, ax = plt.subplots(figsize=style.figsize(3.0))
@@ -324,10 +334,14 @@ A_R, _ = ssclib.first_order(red.MinvC, red.MinvK, red.MinvU(lab.PAIRS))
 lam = np.linalg.eigvals(A_R)
 lam = lam[lam.imag > 0][np.argsort(lam[lam.imag > 0].imag)]
 full = sd.modes()
-print("frequency error (relative):", below(np.abs(np.abs(lam) / full.omega[:6] - 1).max(), 1e-12))
-print("damping error:", below(np.abs(-lam.real / np.abs(lam) - lab.lab_damping_ratios()[:6]).max(), 1e-12))
-shape_err = np.linalg.norm(red.MinvK @ red.Phi_R - red.Phi_R * full.omega[:6] ** 2) / np.linalg.norm(red.MinvK)
-print("mode-shape residual |m_R^-1 k_R Phi_R - Phi_R diag(w^2)| / |m_R^-1 k_R|:", below(shape_err, 1e-12))
+freq_err = np.abs(np.abs(lam) / full.omega[:6] - 1).max()
+zeta_err = np.abs(-lam.real / np.abs(lam) - lab.lab_damping_ratios()[:6]).max()
+residual = red.MinvK @ red.Phi_R - red.Phi_R * full.omega[:6] ** 2
+shape_err = np.linalg.norm(residual) / np.linalg.norm(red.MinvK)
+print("frequency error (relative):", below(freq_err, 1e-12))
+print("damping error:", below(zeta_err, 1e-12))
+print("mode-shape residual |m_R^-1 k_R Phi_R - Phi_R diag(w^2)| / |m_R^-1 k_R|:",
+      below(shape_err, 1e-12))
 
 # %% [markdown]
 # ## Try it
@@ -366,7 +380,8 @@ s = lab.lab_structure()
 s2 = ssclib.Structure(2 * s.M, 2 * s.K, s.dof_labels)
 w, w2 = s.modes().omega, s2.modes().omega
 print(f"largest frequency change: {below(np.abs(w2 / w - 1).max(), 1e-12)}")
-print(f"shape ratio: {np.abs(s2.modes().Phi[:, 0]).max() / np.abs(s.modes().Phi[:, 0]).max():.4f}")
+phi, phi2 = s.modes().Phi[:, 0], s2.modes().Phi[:, 0]
+print(f"shape ratio: {np.abs(phi2).max() / np.abs(phi).max():.4f}")
 
 # %% [markdown]
 # ```{solution-end}
@@ -388,7 +403,9 @@ print(f"shape ratio: {np.abs(s2.modes().Phi[:, 0]).max() / np.abs(s.modes().Phi[
 # nearby) the coupling with modes 3 and 4 changes and so does their spacing.
 
 # %%
-moved = lab.build_lab_structure(dataclasses.replace(lab.lab_parameters(), crosspiece_position=40.0))
+at_5 = 4 * paper.value("beam element length")  # grid point 5, in. below grid point 1
+moved = lab.build_lab_structure(
+    dataclasses.replace(lab.lab_parameters(), crosspiece_position=at_5))
 print("Hz, clamp near grid point 7:", np.round(lab.lab_structure().modes().hz[:6], 2))
 print("Hz, clamp at grid point 5:  ", np.round(moved.modes().hz[:6], 2))
 
@@ -411,9 +428,10 @@ print("Hz, clamp at grid point 5:  ", np.round(moved.modes().hz[:6], 2))
 # which the beam swings and rocks on its cables (1 and 2) move most.
 
 # %%
+p0, hz0 = lab.lab_parameters(), lab.lab_structure().modes().hz[:6]
 for factor in (0.8, 1.2):
-    q = dataclasses.replace(lab.lab_parameters(), tension_bottom=factor * lab.lab_parameters().tension_bottom)
-    change = 100 * (lab.build_lab_structure(q).modes().hz[:6] / lab.lab_structure().modes().hz[:6] - 1)
+    q = dataclasses.replace(p0, tension_bottom=factor * p0.tension_bottom)
+    change = 100 * (lab.build_lab_structure(q).modes().hz[:6] / hz0 - 1)
     print(f"tension x {factor}: frequency change (%)", np.round(change, 1))
 
 # %% [markdown]
