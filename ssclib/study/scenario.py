@@ -72,7 +72,7 @@ class Scenario:
     Every field can be changed with :meth:`replace`; the defaults are the book's. Units are
     those of each field's ``unit`` (:meth:`table`).
 
-    Every field is checked when the scenario is made (:meth:`__post_init__`): a value of the
+    Every field is checked when the scenario is made (``__post_init__``): a value of the
     wrong kind (a string or a bool where a number is needed, a float where a count is needed,
     a list where a tuple is needed) raises ``TypeError``, a value out of its range or an unknown
     option ``ValueError``, an unknown grid point ``KeyError``; each message names the field.
