@@ -414,3 +414,57 @@ def test_spillover_figure_draws_each_design_in_its_style(study):
         assert lines[d].get_linestyle() == "None"
     labels = ax.get_legend_handles_labels()[1]
     assert set(roots) <= set(labels) and "unstable half plane" in labels
+
+
+def test_spillover_classification_sorts_the_unmodelled_modes(study):
+    """Recomputed from the loops and the paper's Table 4: each class is what its name says."""
+    cls = study.lq.spillover_classification(0.05)
+    n_r = study.scenario.n_modelled
+    assert list(cls.index) == list(range(n_r + 1, 20)) and cls.attrs["clear"] == 0.05
+    pub4 = paper.table(4, wide=True)
+    rp = np.column_stack([study.lq.loop("LQG").roots.real, pub4["LQG RP"],
+                          study.lq.loop("LQG 5-sensor").roots.real, pub4["LQG 5-sensor RP"]])[n_r:]
+    np.testing.assert_array_equal(cls.iloc[:, :4].to_numpy(), rp)
+    np.testing.assert_array_equal(cls["largest |RP| (1/s)"], np.abs(rp).max(axis=1))
+    want = np.where((rp > 0.05).all(axis=1), "clearly unstable",
+                    np.where((rp < -0.05).all(axis=1), "clearly stable",
+                             np.where((np.abs(rp) <= 0.05).all(axis=1), "near the axis", "mixed")))
+    np.testing.assert_array_equal(cls["class"], want)
+    # the clearly unstable modes are unstable in the model and in the paper, with both sensor sets
+    clearly = set(cls.index[cls["class"] == "clearly unstable"])
+    assert clearly and clearly <= set(study.lq.loop("LQG").unstable_modes) & set(
+        study.lq.loop("LQG 5-sensor").unstable_modes) & set(paper.value("LQG spillover modes"))
+    # a band wider than every real part puts every mode near the axis; a narrow one none
+    wide = study.lq.spillover_classification(1.01 * np.abs(rp).max())
+    assert (wide["class"] == "near the axis").all()
+    assert not (study.lq.spillover_classification(1e-6)["class"] == "near the axis").any()
+    for bad in (0.0, -0.05, np.nan):
+        with pytest.raises(ValueError, match="clear"):
+            study.lq.spillover_classification(bad)
+
+
+def test_modelled_mode_shift_is_the_reduced_designs_own(study, models, monkeypatch):
+    """Modes 1-6 of the reduced LQG sit at the reduced regulator's roots, not the full one's."""
+    from ssclib.core import TIME_UNIT_CS
+
+    sh = study.lq.modelled_mode_shift()
+    assert list(sh.index) == list(range(1, 7))
+    pr = models.reduced_plant
+    ev = np.linalg.eigvals(pr.A - pr.B @ study.lq.regulator("reduced").F)
+    ev = ev[ev.imag > 0]
+    np.testing.assert_allclose(sh["reduced regulator RP (1/s)"], ev[np.argsort(ev.imag)].real / TIME_UNIT_CS,
+                               rtol=1e-9)
+    np.testing.assert_array_equal(sh["LQG RP, model (1/s)"], study.lq.loop("LQG").roots.real[:6])
+    pub4 = paper.table(4, wide=True).loc[1:6]
+    np.testing.assert_allclose(sh["LQG vs regulator, paper (%)"],
+                               100 * _rel(pub4["LQG RP"], pub4["LQG full regulator RP"]), rtol=1e-12)
+    # the chapter's claim: within 2 % of the reduced regulator, more than 10 % off the full one
+    assert sh["LQG vs reduced regulator (%)"].max() < 2
+    assert sh["LQG vs regulator, model (%)"].max() > 10
+    # a reduced regulator with a real pole cannot be matched to the modes by frequency
+    real = study.lq.regulator("reduced")
+    pairs = real.poles[real.poles.imag > 0][1:]  # one pair made two real poles
+    fake = type(real)(real.F, real.S, np.concatenate([pairs, pairs.conj(), [-1.0, -2.0]]))
+    monkeypatch.setattr(study.lq, "regulator", lambda *a, **k: fake)
+    with pytest.raises(ValueError, match="complex pole pairs"):
+        study.lq.modelled_mode_shift()

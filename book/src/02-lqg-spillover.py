@@ -33,15 +33,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-import ssclib
 from ssclib import plots, style
 from ssclib.control.performance import UnstableLoopError
 from ssclib.core import TIME_UNIT_CS
-from ssclib.model import paper
-from ssclib.model.lab import lab_damping_ratios
+from ssclib.model import lab, paper
 from ssclib.notebook import below, glue_all, mode_numbers_text, show
 from ssclib.study import Study
-from ssclib.study.lq import paper_beside_model
+from ssclib.study.lq import LQ_DESIGNS, paper_beside_model
 
 style.use_book_style()
 study = Study()
@@ -148,9 +146,9 @@ glue_all({"r_rule": rule.r, "r_rule_pct": 100 * (1 - rule.r / study.scenario.lq_
 # (`scipy.optimize.brentq`) finds the $\alpha$ that meets the rule. The factor three is the
 # scenario's `kalman_ratio` (tagged `paper`), and `kalman_alpha = None` means "by the rule". The
 # noise is a choice, small and uniform: $W$ = {glue:text}`kalman_w:g` $I$ on every state,
-# $V$ = {glue:text}`kalman_v:g` $I$ (`kalman_w`, `kalman_v`). The same $\alpha$ and noise serve every filter of the chapter (full model, reduced
-# model with three and with five sensors), as in the paper ("the same alpha shift and system and
-# measurement noise matrices").
+# $V$ = {glue:text}`kalman_v:g` $I$ (`kalman_w`, `kalman_v`). The same $\alpha$ and noise
+# serve every filter of the chapter (full model, reduced model with three and with five
+# sensors), as in the paper ("the same alpha shift and system and measurement noise matrices").
 
 # %% tags=["nbval-check-output"]
 s = 1 / TIME_UNIT_CS  # 1/cs -> 1/s
@@ -293,7 +291,7 @@ glue_all({"pflt_lo": pflt.min(), "pflt_hi": pflt.max(), "pflt_lo_mode": int(pflt
 # an assigned root tells how clear the association is:
 
 # %% tags=["nbval-check-output"]
-for d in ssclib.study.LQ_DESIGNS:
+for d in LQ_DESIGNS:
     loop = study.lq.loop(d)
     n, content = loop.A_cl.shape[0], loop.tracking.min_content
     print(f"{d:13s} {n:3d} states, smallest modal content {content:.2f}")
@@ -353,9 +351,9 @@ glue_all({
 #
 # ## Roots and spillover: Table 4
 #
-# Real parts ({term}`RP`) of the closed-loop roots (1/s, paper's zero damping in modes 7-19): the full-order
-# regulator $A - BF$, and the reduced-model LQG on the full structure with three and five
-# sensors ($A_E$). The open-loop roots are in chapter 1, the filter's above.
+# Real parts ({term}`RP`) of the closed-loop roots (1/s, paper's zero damping in modes 7-19):
+# the full-order regulator $A - BF$, and the reduced-model LQG on the full structure with three
+# and five sensors ($A_E$). The open-loop roots are in chapter 1, the filter's above.
 
 # %% tags=["nbval-check-output"]
 t4 = study.lq.table4()
@@ -378,35 +376,28 @@ show(agree, digits=1)
 show(study.lq.spillover_summary(), digits=3)
 
 # %% tags=["remove-input"]
-clear = 0.05  # 1/s: a real part above this counts as "clearly" unstable in the text below
-rp = {}  # real parts of the reduced LQG roots per mode, 1/s: (design, 'model' or 'paper')
-for d, col in {"LQG": "LQG RP", "LQG 5-sensor": "LQG 5-sensor RP"}.items():
-    rp[d, "model"] = pd.Series(study.lq.loop(d).roots.real, index=pub4.index)
-    rp[d, "paper"] = pub4[col]
-clearly = sorted(set.intersection(*(set(r.index[r > clear]) for r in rp.values())))
-reg_rp = pd.Series(reg, index=pub4.index)
-near_reg = 100 * (rp["LQG", "model"].loc[:6] / reg_rp.loc[:6] - 1).abs().max()
-near_reg_p = 100 * (pub4["LQG RP"].loc[:6] / preg.loc[:6] - 1).abs().max()
-red_poles = study.lq.regulator("reduced").poles  # 1/cs, six pole pairs
-red_poles = red_poles[red_poles.imag > 0]
-red_poles = red_poles[np.argsort(red_poles.imag)]  # by frequency, mode 1 first
-near_red = 100 * np.abs(rp["LQG", "model"].loc[:6].to_numpy() / (red_poles.real * s) - 1).max()
-e4 = agree.set_index(["column", "modes"])
+cls = study.lq.spillover_classification()  # modes 7-19 of the reduced LQG, 1/s
+clearly = cls.index[cls["class"] == "clearly unstable"]
+near = cls[cls["class"] == "near the axis"]
+shift = study.lq.modelled_mode_shift().max()  # the largest over modes 1-6
+e4 = agree.set_index(["column", "modes"]).loc["LQG full regulator RP"]
+n_r = study.scenario.n_modelled
+u3, u5 = (study.lq.loop(d).unstable_modes for d in ("LQG", "LQG 5-sensor"))
+u_p = paper.value("LQG spillover modes")
 glue_all({
-    "t4_reg6": e4.loc[("LQG full regulator RP", "1-6"), "largest |error| (%)"],
-    "t4_reg19": e4.loc[("LQG full regulator RP", "7-19"), "largest |error| (%)"],
-    "t4_reg19med": e4.loc[("LQG full regulator RP", "7-19"), "median |error| (%)"],
-    "reg_hi_lo": reg_rp.loc[7:].min(), "reg_hi_hi": reg_rp.loc[7:].max(), "near_reg": near_reg,
-    "near_reg_p": near_reg_p, "near_red": near_red,
-    "clear": clear, "clearly": mode_numbers_text(clearly),
-    "others": max(r.drop(clearly).max() for r in rp.values()),
-    "small": max(r.loc[11:].abs().max() for r in rp.values()),
-    "unstable": mode_numbers_text(study.lq.loop("LQG").unstable_modes),
-    "n_unstable": len(study.lq.loop("LQG").unstable_modes),
-    "unstable5": mode_numbers_text(study.lq.loop("LQG 5-sensor").unstable_modes),
-    "unstable_paper": mode_numbers_text(paper.value("LQG spillover modes")),
-    "in_both": mode_numbers_text(sorted(set(study.lq.loop("LQG").unstable_modes)
-                                        & set(paper.value("LQG spillover modes"))))})
+    "t4_reg6": e4.loc["1-6", "largest |error| (%)"],
+    "t4_reg19": e4.loc["7-19", "largest |error| (%)"],
+    "t4_reg19med": e4.loc["7-19", "median |error| (%)"],
+    "reg_hi_lo": reg[n_r:].min(), "reg_hi_hi": reg[n_r:].max(),
+    "near_reg": shift["LQG vs regulator, model (%)"],
+    "near_reg_p": shift["LQG vs regulator, paper (%)"],
+    "near_red": shift["LQG vs reduced regulator (%)"],
+    "clear": cls.attrs["clear"], "clearly": mode_numbers_text(clearly),
+    "others": cls.drop(clearly)["largest RP (1/s)"].max(),
+    "small": near["largest |RP| (1/s)"].max(), "small_modes": mode_numbers_text(near.index),
+    "unstable": mode_numbers_text(u3), "n_unstable": len(u3),
+    "unstable5": mode_numbers_text(u5), "unstable_paper": mode_numbers_text(u_p),
+    "in_both": mode_numbers_text(sorted(set(u3) & set(u_p)))})
 
 # %% [markdown]
 # The regulator roots of modes 1-6 agree within {glue:text}`t4_reg6:.1f` %; those of the
@@ -416,22 +407,26 @@ glue_all({
 # reconstruction is close to the paper's structure, not identical to it.
 #
 # The reduced-model LQG shows what the paper reports. In modes 1-6 its real parts stay within
-# {glue:text}`near_reg:.0f` % of the full-order regulator's (paper: {glue:text}`near_reg_p:.0f` %),
-# and within {glue:text}`near_red:.1f` % of those of the regulator designed on the reduced model
-# itself: the change in modes 1-6 is the reduced design's own (its $Q = I$ weights the
-# {glue:text}`n_ctrl` states of the six-mode model, not the {glue:text}`n_plant` of the
-# structure), not an effect of the estimator or of the unmodelled modes. In modes 7-19 the real parts collapse from the regulator's
-# {glue:text}`reg_hi_lo:.2f` to {glue:text}`reg_hi_hi:.2f` 1/s towards the axis, and some cross
-# it. With three sensors the model has {glue:text}`n_unstable` unstable modes,
+# {glue:text}`near_reg:.0f` % of the full-order regulator's (paper:
+# {glue:text}`near_reg_p:.0f` %), and within {glue:text}`near_red:.1f` % of those of the
+# regulator designed on the reduced model itself
+# ({meth}`ssclib.study.lq.LQDesigns.modelled_mode_shift`): the change in modes 1-6 is the
+# reduced design's own (its $Q = I$ weights the {glue:text}`n_ctrl` states of the six-mode
+# model, not the {glue:text}`n_plant` of the structure), not an effect of the estimator or of
+# the unmodelled modes. In modes 7-19 the real parts collapse from the regulator's
+# {glue:text}`reg_hi_lo:.2f` to {glue:text}`reg_hi_hi:.2f` 1/s towards the axis, and some
+# cross it. With three sensors the model has {glue:text}`n_unstable` unstable modes,
 # {glue:text}`unstable`; the paper names {glue:text}`unstable_paper`; both have
 # {glue:text}`in_both`. With five sensors the model's unstable modes are {glue:text}`unstable5`.
 # Whether a given mode lands just left or just right of the axis depends on real parts of at
-# most {glue:text}`small:.3f` 1/s in magnitude (modes 11-19, model and paper, both sensor sets),
-# which a small change in the high modes' shapes at the sensors can flip. Only modes
-# {glue:text}`clearly` have a real part above {glue:text}`clear:g` 1/s in both models and with
-# both sensor sets; no other root of the reduced LQG, in either model, exceeds
-# {glue:text}`others:.3f` 1/s. The robust finding is the paper's: modes {glue:text}`clearly`
-# clearly unstable, and the rest of the unmodelled modes with almost no margin.
+# most {glue:text}`small:.3f` 1/s in magnitude (modes {glue:text}`small_modes`, model and
+# paper, both sensor sets), which a small change in the high modes' shapes at the sensors can
+# flip. Only modes {glue:text}`clearly` have a real part above {glue:text}`clear:g` 1/s in
+# both models and with both sensor sets; no other root of the reduced LQG, in either model,
+# exceeds {glue:text}`others:.3f` 1/s
+# ({meth}`ssclib.study.lq.LQDesigns.spillover_classification`). The robust finding is the
+# paper's: modes {glue:text}`clearly` clearly unstable, and the rest of the unmodelled modes
+# with almost no margin.
 #
 # {numref}`fig-ch2-splane` shows the spillover in the $s$ plane. The real axis is logarithmic on
 # both sides of a narrow linear band around zero, so that roots a thousandth of a 1/s from the
@@ -475,14 +470,15 @@ plots.plot_damping_sweep(sweep_z, {"LQG": z3, "LQG 5-sensor": z5},
 plt.show()
 
 # %% tags=["remove-input"]
-zeta_meas = lab_damping_ratios()[:study.scenario.n_modelled]
-k = int(rp["LQG", "model"].idxmax())
+zeta_meas = lab.lab_damping_ratios()[:n_r]
+k = int(cls["LQG, model (1/s)"].idxmax())  # the least stable mode
+rp_k = cls.loc[k, "LQG, model (1/s)"]
 omega_k = m0.modes.omega[k - 1]
 glue_all({"z3": z3, "z5": z5, "z_t3": z_t3, "zmeas_lo": zeta_meas.min(),
           "zmeas_lo_mode": int(zeta_meas.argmin() + 1), "zmeas_hi": zeta_meas.max(),
-          "n_above": int((zeta_meas > z3).sum()), "k_worst": k, "rp_k": rp["LQG", "model"][k],
-          "rp_k_paper": pub4.loc[k, "LQG RP"], "omega_k": omega_k, "shift_k": z_t3 * omega_k,
-          "rp_k_t3": study.lq.loop("LQG", z_t3).roots.real[k - 1], "z_pred": rp["LQG", "model"][k] / omega_k,
+          "n_above": int((zeta_meas > z3).sum()), "k_worst": k, "rp_k": rp_k,
+          "rp_k_paper": cls.loc[k, "LQG, paper (1/s)"], "omega_k": omega_k, "shift_k": z_t3 * omega_k,
+          "rp_k_t3": study.lq.loop("LQG", z_t3).roots.real[k - 1], "z_pred": rp_k / omega_k,
           "sweep_modes": mode_numbers_text(sorted(set(sweep_z["least stable mode"])))})
 
 # %% [markdown]
@@ -576,8 +572,8 @@ glue_all({
 # The pattern between the columns is the paper's. The observer's cost (LQG against LQR) is
 # largest in {glue:text}`obs_top` (mode 1: model {glue:text}`obs_m1:+.0f` %, paper
 # {glue:text}`obs_p1:+.0f` %), and {glue:text}`obs_m_lo:.0f` to {glue:text}`obs_m_hi:.0f` % in
-# modes 2-6 (paper {glue:text}`obs_p_lo:.0f` to {glue:text}`obs_p_hi:.0f` %). The five-sensor filter makes mode 5
-# worse than the three-sensor LQG (model {glue:text}`d53_5:+.0f` %, paper
+# modes 2-6 (paper {glue:text}`obs_p_lo:.0f` to {glue:text}`obs_p_hi:.0f` %). The five-sensor
+# filter makes mode 5 worse than the three-sensor LQG (model {glue:text}`d53_5:+.0f` %, paper
 # {glue:text}`d53p_5:+.0f` %) and mode 6 better (model {glue:text}`d53_6:+.0f` %, paper
 # {glue:text}`d53p_6:+.0f` %).
 #
@@ -851,7 +847,8 @@ glue_all({
 # the four loops with any damping of modes 7-19, $Q = I$ or Eq. (36) (`weight="energy"`) and
 # any $r$ (`"rule"` for the 3 % rule); `study.lq.higher_mode_damping_sweep(dampings)`,
 # `study.lq.kalman_noise_sweep(factors)` and `study.lq.table5_margin_sweep(margins)` repeat
-# the sweeps of this chapter on other grids.
+# the sweeps of this chapter on other grids, and `study.lq.spillover_classification(clear)`
+# sorts the unmodelled modes with a wider or narrower band `clear` (1/s) around the axis.
 #
 # ## Exercises
 #

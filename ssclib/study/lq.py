@@ -685,3 +685,119 @@ class LQDesigns(LQTable5, StudyPart):
                 loop = self.loop(d, float(zi))
                 rows.append((float(zi), d, loop.max_real_part, int(np.argmax(loop.roots.real)) + 1))
         return pd.DataFrame(rows, columns=["damping", "design", "largest RP (1/s)", "least stable mode"])
+
+    # -- chapter 2's reading of Table 4 (the facts the text states)
+    def spillover_classification(self, clear: float = 0.05) -> pd.DataFrame:
+        """The unmodelled modes of the reduced-model LQG sorted by how clearly they are (un)stable.
+
+        The real parts of the roots of modes 7-19 of the reduced-model LQG on the full plant
+        (``A_E`` of Eq. 21, the paper's zero damping in modes 7-19) with three and with five
+        sensors, the model's (:meth:`loop`) and the paper's (Table 4, columns ``LQG RP`` and
+        ``LQG 5-sensor RP``), four real parts per mode. A mode is ``'clearly unstable'`` when
+        all four exceed ``clear``, ``'clearly stable'`` when all four lie below ``-clear``,
+        ``'near the axis'`` when all four lie within ``clear`` of zero, and ``'mixed'``
+        otherwise: the first class is what model and paper agree on whatever the sensor set,
+        the third is where a small change of the high modes' shapes at the sensors can move a
+        root across the axis.
+
+        Parameters
+        ----------
+        clear : float
+            Distance from the imaginary axis (1/s, positive) beyond which a root counts as
+            clearly off it; default 0.05 1/s.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Index ``mode`` (the unmodelled modes, 7-19); columns ``LQG, model (1/s)``,
+            ``LQG, paper (1/s)``, ``LQG 5-sensor, model (1/s)``, ``LQG 5-sensor, paper (1/s)``,
+            ``largest RP (1/s)`` and ``largest |RP| (1/s)`` (over the four), ``class``;
+            ``attrs['clear']`` is ``clear``.
+
+        Raises
+        ------
+        ValueError
+            If ``clear`` is not a positive finite number.
+
+        Examples
+        --------
+        >>> from ssclib.study import Study
+        >>> cls = Study().lq.spillover_classification()
+        >>> [int(m) for m in cls.index[cls["class"] == "clearly unstable"]]
+        [9, 10]
+        """
+        clear = check_positive(clear, "clear (1/s)")
+        n_r = self.scenario.n_modelled
+        t4 = self.table4()
+        cols = {}
+        for design in ("LQG", "LQG 5-sensor"):
+            rows = t4[t4.column == f"{design} RP"].set_index("mode").sort_index()
+            for kind in ("model", "paper"):
+                cols[f"{design}, {kind} (1/s)"] = rows[kind]
+        rp = pd.DataFrame(cols).loc[n_r + 1:]
+        rp.index.name = "mode"
+        out = rp.copy()
+        out["largest RP (1/s)"] = rp.max(axis=1)
+        out["largest |RP| (1/s)"] = rp.abs().max(axis=1)
+        kind = np.select([(rp > clear).all(axis=1), (rp < -clear).all(axis=1),
+                          (rp.abs() <= clear).all(axis=1)],
+                         ["clearly unstable", "clearly stable", "near the axis"], "mixed")
+        out["class"] = kind
+        out.attrs["clear"] = clear
+        return out
+
+    def modelled_mode_shift(self) -> pd.DataFrame:
+        """How far the reduced-model LQG moves the roots of modes 1-6 from the regulators' roots.
+
+        Real parts (1/s) of the root of each modelled mode: of the three-sensor reduced-model
+        LQG on the full plant (``A_E``, Eq. 21, the paper's zero damping in modes 7-19), of the
+        full-order regulator ``A - B F`` (Eq. 13, Table 4's regulator column), the same two from
+        the paper's Table 4, and of the regulator designed on the reduced model itself,
+        ``A_R - B_R F_R`` (Eqs. 20-21, its pole pairs in order of frequency). The reduced
+        controller alone moves modes 1-6: on the reduced plant ``A_E`` has exactly the roots of
+        ``A_R - B_R F_R`` and of the filter (separation), so the LQG's distance from the
+        reduced regulator measures what the estimator and the unmodelled modes add.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Index ``mode`` (1-6); columns ``LQG RP, model (1/s)``, ``regulator RP, model (1/s)``,
+            ``reduced regulator RP (1/s)``, ``LQG RP, paper (1/s)``, ``regulator RP, paper
+            (1/s)``, and the relative distances ``|LQG/regulator - 1|`` in the model and in the
+            paper and ``|LQG/reduced regulator - 1|`` in the model (``LQG vs regulator, model
+            (%)``, ``LQG vs regulator, paper (%)``, ``LQG vs reduced regulator (%)``).
+
+        Raises
+        ------
+        ValueError
+            If the reduced regulator does not have one complex pole pair per modelled mode (a
+            scenario whose regulator overdamps a mode), so that its poles cannot be matched to
+            the modes by frequency.
+        """
+        from ..core.statespace import TIME_UNIT_CS
+
+        n_r = self.scenario.n_modelled
+        t4 = self.table4().set_index(["column", "mode"])
+        modes = pd.RangeIndex(1, n_r + 1, name="mode")
+
+        def column(name, kind):
+            return t4.loc[name, kind].reindex(modes).to_numpy(dtype=float)
+
+        poles = self.regulator("reduced").poles
+        pairs = poles[poles.imag > 0]
+        if pairs.size != n_r:
+            raise ValueError(f"the reduced regulator has {pairs.size} complex pole pairs, not one for each of "
+                             f"the {n_r} modelled modes; its poles cannot be matched to the modes by frequency.")
+        reduced = pairs[np.argsort(pairs.imag)].real / TIME_UNIT_CS  # by frequency, mode 1 first
+        out = pd.DataFrame({
+            "LQG RP, model (1/s)": column("LQG RP", "model"),
+            "regulator RP, model (1/s)": column("LQG full regulator RP", "model"),
+            "reduced regulator RP (1/s)": reduced,
+            "LQG RP, paper (1/s)": column("LQG RP", "paper"),
+            "regulator RP, paper (1/s)": column("LQG full regulator RP", "paper"),
+        }, index=modes)
+        lqg, lqg_p = out["LQG RP, model (1/s)"], out["LQG RP, paper (1/s)"]
+        out["LQG vs regulator, model (%)"] = 100 * (lqg / out["regulator RP, model (1/s)"] - 1).abs()
+        out["LQG vs regulator, paper (%)"] = 100 * (lqg_p / out["regulator RP, paper (1/s)"] - 1).abs()
+        out["LQG vs reduced regulator (%)"] = 100 * (lqg / out["reduced regulator RP (1/s)"] - 1).abs()
+        return out
