@@ -145,7 +145,9 @@ def _half_units(values) -> np.ndarray:
     whole = all(e == -1 and v == v.to_integral_value() for e, v in zip(exps, vals))
     if whole:
         exps = np.zeros_like(exps)
-    return 0.5 * 10.0 ** exps.astype(float)
+    # 5 x 10^(e - 1) from its decimal form: correctly rounded on every numpy (a float power of
+    # 10 is not: numpy 1.26's gives 0.049999999999999996 for 0.5 x 10^-1)
+    return np.array([float(decimal.Decimal(5).scaleb(int(e) - 1)) for e in exps])
 
 
 def printed_half_units() -> dict:
