@@ -164,7 +164,7 @@ class Table:
 
 
 def show(df: pd.DataFrame, columns: Mapping | None = None, digits: int | Mapping = 4,
-         index: str | None = None) -> Table:
+         index: str | None = None, tiny: float | None = None) -> Table:
     """A table laid out for reading: chosen columns renamed with their units, numbers rounded,
     missing values as a dash, no meaningless row numbers.
 
@@ -179,6 +179,9 @@ def show(df: pd.DataFrame, columns: Mapping | None = None, digits: int | Mapping
         ``{heading: decimals}`` per column (default 4).
     index : str, optional
         A column to show as the row labels (e.g. ``"mode"``); default none.
+    tiny : float, optional
+        Round-off level: a float with ``|value| < tiny`` shows as the bound (``below 1e-9``,
+        :func:`below`), not as digits that change with the machine; default none.
 
     Returns
     -------
@@ -193,7 +196,13 @@ def show(df: pd.DataFrame, columns: Mapping | None = None, digits: int | Mapping
      mode paper (rad/s) model (rad/s)
         1          12.0          11.9
         2             –          30.1
+    >>> show(pd.DataFrame({"real part (1/s)": [-3.7, 2e-14]}), digits="g3", tiny=1e-9)
+    real part (1/s)
+               -3.7
+         below 1e-9
     """
+    if tiny is not None and not (np.isfinite(tiny) and tiny > 0):
+        raise ValueError(f"tiny must be finite and > 0, got {tiny!r}.")
     out = df.copy()
     if columns is not None:
         missing = [c for c in columns if c not in out.columns]
@@ -212,9 +221,12 @@ def show(df: pd.DataFrame, columns: Mapping | None = None, digits: int | Mapping
         if isinstance(d, str):
             if not (d.startswith("g") and d[1:].isdigit()):
                 raise ValueError(f"digits {d!r}: give a number of decimals or 'g<significant digits>'.")
-            formats[col] = lambda v, n=int(d[1:]): f"{v:.{n}g}"
+            fmt = (lambda v, n=int(d[1:]): f"{v:.{n}g}")
         else:
-            formats[col] = lambda v, n=int(d): f"{v:.{n}f}"
+            fmt = (lambda v, n=int(d): f"{v:.{n}f}")
+        if tiny is not None:
+            fmt = (lambda v, f=fmt: below(v, tiny) if np.isfinite(v) and abs(v) < tiny else f(v))
+        formats[col] = fmt
     return Table(out, formats, index is not None)
 
 

@@ -43,6 +43,7 @@ from ssclib.study.digital import HOLD_LAG_STEPS
 style.use_book_style()
 study = Study()
 sc = study.scenario  # the settings of the study
+study
 
 # %% [markdown]
 # The chapter reads these settings of the study's scenario, each tagged with where it comes from

@@ -44,6 +44,7 @@ from ssclib.study import DRF_DESIGNS, VLAB_DESIGNS, Study
 style.use_book_style()
 study = Study()
 sc = study.scenario
+study
 
 # %% tags=["remove-input"]
 from ssclib.study.digital import HOLD_LAG_STEPS
@@ -545,6 +546,7 @@ glue_all({
 
 # %%
 h1 = study.vlab.measurement("MFDRF", "h1")
+print(f"{h1.seconds:.1f} s of record, {h1.f.size} frequencies")
 
 # %% tags=["remove-input"]
 glue_all({"h1_seconds": h1.seconds, "h1_n": int(sc.vlab_h1_averages), "h1_overlap": 100 * sc.vlab_h1_overlap})
@@ -705,6 +707,7 @@ glue_all({
 zetas = np.concatenate([np.linspace(0.0, 1e-3, 6),
                         np.geomspace(1.25e-3, 0.03, 16)])
 sweep = study.vlab.stability_sweep(zetas)
+print(f"{zetas.size} damping ratios from 0 to {zetas.max():g}")
 
 # %% mystnb={"figure": {"caption": "Largest real part of each loop against the damping ratio of modes 7-19, continuous (left) and in the virtual lab (right); a loop is stable below the black zero line. Each law has its colour and line style; its marker on the zero line is its threshold (the continuous DRF loops are stable without damping and have none). Where MFDRF and LQDRF coincide, LQDRF is the wide pale line. The vertical lines are the candidates of the damping section.", "name": "fig-ch5-margin"}} tags=["hide-input"]
 marks = {f"{name} ({z:.3g})": z for name, z in candidates.items() if z > 0}

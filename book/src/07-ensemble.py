@@ -42,6 +42,7 @@ study = Study()
 book = ensemble.member_entries(study)  # the book's own values, by the chapters' code
 summary = ens.summary(reference=book).set_index("entry")
 prov = ens.provenance
+ens
 
 # %% [markdown]
 # ## What is uncertain: the targets
@@ -233,44 +234,41 @@ plt.show()
 # indices in the design time unit; roots in 1/s; Fig. 5 in Hz and in./lb; "inside": the paper
 # meets the band).
 
-# %% tags=["remove-input"]
-def entry_table(prefix):
-    rows = summary[summary.index.str.startswith(prefix) & summary["paper"].notna()].reset_index()
-    rows["inside"] = rows["paper inside"].map({True: "yes", False: "no"})
-    return show(rows, {"entry": "entry", "paper": "paper", "model": "book", "median": "median",
-                       "low": "2.5 %", "high": "97.5 %", "inside": "inside"}, digits="g4")
-
-
 # %% [markdown]
 # **Table 2**, closed-loop damping ratios:
 
 # %% tags=["hide-input", "scroll-output"]
-entry_table("table2 ")
+show(ensemble.entry_rows(summary, "table2 "), ensemble.ENTRY_HEADINGS, digits="g4",
+     tiny=1e-9)
 
 # %% [markdown]
 # **Table 3**, performance indices with $Q = I$ (the LQG column needs a stable loop; see below):
 
 # %% tags=["hide-input", "scroll-output"]
-entry_table("table3 ")
+show(ensemble.entry_rows(summary, "table3 "), ensemble.ENTRY_HEADINGS, digits="g4",
+     tiny=1e-9)
 
 # %% [markdown]
 # **Table 4**, open- and closed-loop roots of the 19 modes:
 
 # %% tags=["hide-input", "scroll-output"]
-entry_table("table4 ")
+show(ensemble.entry_rows(summary, "table4 "), ensemble.ENTRY_HEADINGS, digits="g4",
+     tiny=1e-9)
 
 # %% [markdown]
 # **Table 5**, performance indices with the energy weight of Eq. (36):
 
 # %% tags=["hide-input", "scroll-output"]
-entry_table("table5 ")
+show(ensemble.entry_rows(summary, "table5 "), ensemble.ENTRY_HEADINGS, digits="g4",
+     tiny=1e-9)
 
 # %% [markdown]
 # **Fig. 5**, the MFDRF frequency response at grid point 6 (the experiment magnitude from the
 # simulated measurement of chapter 5):
 
 # %% tags=["hide-input"]
-entry_table("fig5 ")
+show(ensemble.entry_rows(summary, "fig5 "), ensemble.ENTRY_HEADINGS, digits="g4",
+     tiny=1e-9)
 
 # %% tags=["remove-input"]
 def band_of(entry):

@@ -109,6 +109,8 @@ __all__ = [
     "Ensemble",
     "load_ensemble",
     "ensemble_summary",
+    "ENTRY_HEADINGS",
+    "entry_rows",
 ]
 
 #: Seed of the book's ensemble (the year of the paper).
@@ -994,3 +996,47 @@ def ensemble_summary(study: Study | None = None, ensemble: Ensemble | None = Non
     ensemble = load_ensemble() if ensemble is None else ensemble
     study = Study() if study is None else study
     return ensemble.summary(reference=member_entries(study))
+
+
+#: Headings of :func:`entry_rows` for a table of the book (``{column: heading}``).
+ENTRY_HEADINGS = {"entry": "entry", "paper": "paper", "model": "book", "median": "median",
+                  "low": "2.5 %", "high": "97.5 %", "inside": "inside"}
+
+
+def entry_rows(summary: pd.DataFrame, prefix: str) -> pd.DataFrame:
+    """The rows of an :meth:`Ensemble.summary` whose entry starts with ``prefix`` and that have
+    a paper value, with ``inside`` spelled ``yes`` / ``no``: one table of chapter 7.
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        :meth:`Ensemble.summary`, with ``entry`` as a column or as the index.
+    prefix : str
+        Start of the entries' names, e.g. ``"table2 "``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The columns of :data:`ENTRY_HEADINGS`, one row per entry.
+
+    Raises
+    ------
+    ValueError
+        No entry starts with ``prefix``.
+
+    Examples
+    --------
+    >>> s = pd.DataFrame({"entry": ["table2 a", "table2 b", "fig5 c"], "paper": [1.0, None, 2.0],
+    ...                   "model": [1.1, 1.2, 2.1], "median": [1.0, 1.2, 2.0], "low": [0.9, 1.1, 1.9],
+    ...                   "high": [1.2, 1.3, 2.2], "paper inside": [True, None, True]})
+    >>> entry_rows(s, "table2 ")[["entry", "inside"]].to_dict("records")
+    [{'entry': 'table2 a', 'inside': 'yes'}]
+    """
+    if "entry" not in summary.columns:
+        summary = summary.reset_index()
+    rows = summary[summary["entry"].str.startswith(prefix)]
+    if rows.empty:
+        raise ValueError(f"no entry of the summary starts with {prefix!r}.")
+    rows = rows[rows["paper"].notna()].reset_index(drop=True)
+    rows = rows.assign(inside=rows["paper inside"].map({True: "yes", False: "no"}))
+    return rows[list(ENTRY_HEADINGS)]
