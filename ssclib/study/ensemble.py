@@ -10,28 +10,9 @@ over the members says how far it depends on the choice of the reconstruction.
 
 The uncertainty of the targets (:class:`Perturbation`)
 ------------------------------------------------------
-Two parts, drawn independently for every member from its own seed:
-
-* **Rounding.** A published number is known only to the last digit printed. Each target is
-  drawn uniformly within +-half a unit of its last printed digit, read from the printed value
-  itself in ``ssclib/data/paper.json`` (which keeps the paper's trailing zeros): ``0.0304`` is
-  +-0.00005, ``-2.1`` is +-0.05 (:func:`printed_half_units`). One exception: a column whose every
-  entry ends in ``.0`` (the open-loop frequencies of Table 4, all of Tables 3 and 5) was printed
-  as whole numbers, the ``.0`` being the text recovery's (no table prints an index as
-  ``10675.0``); its unit is 1, so the frequencies are +-0.5 rad/s, as chapter 1 reads them. The
-  published gains of Table 1, inputs of the fit, are rounded the same way (+-0.00005 lb-s/in.;
-  the six distinct entries of each symmetric matrix, mirrored).
-* **Misfit (residual bootstrap).** No parameter set of the model reproduces the targets
-  exactly: the stored fit leaves log-ratio residuals ``ln(paper / model)`` of a few per cent
-  (:func:`ssclib.calibration.fit.fit_report`). Within each residual group of
-  :data:`ssclib.calibration.fit.FIT_WEIGHTS` (frequencies 1-6, frequencies 7-19, DRF real
-  parts, DRF damping ratios), the group's residuals, centred on their mean, are drawn with
-  replacement and added to the (rounded) targets in log space: each member's targets differ
-  from the paper's by a misfit of the size the book's own model has.
-
-Left fixed: the measured open-loop damping of modes 1-6 (Table 4), which the study reads from
-the paper as the structure's inherent damping, and every setting of the
-:class:`~ssclib.study.Scenario` but its laboratory parameters.
+The rounding of the published numbers (Tables 1, 2 and 4) to their last printed digit and a
+residual bootstrap of the stored fit's misfit, drawn for every member from its own seed
+(:mod:`ssclib.study.ensemble_targets`).
 
 A member is *failed*, counted and reported with its reason, never dropped silently, when the
 fit raises, when it ends with a cost above ``max_cost_ratio`` times the stored fit's, or when a
@@ -56,7 +37,18 @@ The results (:class:`Ensemble`)
 The ensemble of the book ships as ``ssclib/data/ensemble.csv`` with ``ensemble.json``
 (:func:`load_ensemble`). :meth:`Ensemble.summary` gives every entry's median and central 95 %
 band beside the paper and the book's model; :meth:`Ensemble.fraction` answers a new question of
-the members in one call.
+the members in one call (:mod:`ssclib.study.ensemble_results`).
+
+The module is split by concern; every name is importable from here:
+
+* :mod:`ssclib.study.ensemble_targets`: the perturbed calibration targets of a member;
+* this module: a member's entries and its computation (:func:`member_entries`,
+  :func:`compute_member`), the resumable parallel run (:func:`run_ensemble`) and the summary
+  of ``python -m ssclib reproduce`` (:func:`ensemble_summary`);
+* :mod:`ssclib.study.ensemble_files`: the member files and the provenance the run writes;
+* :mod:`ssclib.study.ensemble_results`: :class:`~ssclib.study.ensemble_results.Ensemble`,
+  :func:`~ssclib.study.ensemble_results.load_ensemble`,
+  :func:`~ssclib.study.ensemble_results.entry_rows`.
 
 Examples
 --------
@@ -72,24 +64,52 @@ True
 from __future__ import annotations
 
 import datetime
-import decimal
-import functools
 import json
 import os
 import platform
-import re
 import sys
 import time
 import traceback
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from ..model.lab import LabParameters
+from .ensemble_files import (
+    _combine,
+    _git_commit,
+    _member_path,
+    _previous_runs,
+    _read_members,
+    _sig,
+    _stat,
+    _versions,
+    _write_frame,
+    _write_text,
+)
+from .ensemble_results import (
+    _REQUIRED,
+    ENTRY_HEADINGS,
+    META_COLUMNS,
+    Ensemble,
+    EnsembleFraction,
+    _data_file,  # noqa: F401 - the shipped files, reached by this module's name too
+    entry_rows,
+    load_ensemble,
+)
+from .ensemble_targets import (
+    ENSEMBLE_SEED,
+    Perturbation,
+    _decimal_half_unit,
+    _half_units,
+    _printed_paper,
+    fit_log_residuals,
+    member_seed,
+    member_targets,
+    printed_half_units,
+)
 from .study import Study
 
 __all__ = [
@@ -113,220 +133,12 @@ __all__ = [
     "entry_rows",
 ]
 
-#: Seed of the book's ensemble (the year of the paper).
-ENSEMBLE_SEED = 1990
 #: Number of members of the book's ensemble.
 ENSEMBLE_SIZE = 200
 #: A member whose refit ends above this multiple of the stored fit's cost has not converged.
 MAX_COST_RATIO = 10.0
-#: The columns of a member's row before its quantities: its number, seed, status (``ok`` or
-#: ``failed``), the reason of a failure, wall-clock and processor seconds of its worker, the
-#: fit's cost and residual evaluations. The fitted laboratory parameters (``lab <name>``) and
-#: the entries of :func:`member_entries` follow.
-META_COLUMNS = ("member", "seed", "status", "reason", "seconds", "cpu seconds", "fit cost", "fit nfev")
-_REQUIRED = ("member", "seed", "status", "reason")
 
 _FLOAT_DIGITS = 6  # significant digits of the shipped quantities
-
-
-# -- the perturbation model -------------------------------------------------------------------
-@functools.lru_cache(maxsize=1)
-def _printed_paper() -> dict:
-    """paper.json with every number as the :class:`decimal.Decimal` printed (trailing zeros kept)."""
-    text = resources.files("ssclib").joinpath("data/paper.json").read_text(encoding="utf-8")
-    return json.loads(text, parse_float=decimal.Decimal)
-
-
-def _half_units(values) -> np.ndarray:
-    """Half a unit of the last printed digit of each value of one printed column.
-
-    A column whose every entry ends in ``.0`` was printed as whole numbers (module docstring).
-    """
-    vals = [decimal.Decimal(v) if not isinstance(v, decimal.Decimal) else v for v in values]
-    exps = np.array([v.as_tuple().exponent for v in vals], dtype=int)
-    whole = all(e == -1 and v == v.to_integral_value() for e, v in zip(exps, vals))
-    if whole:
-        exps = np.zeros_like(exps)
-    # 5 x 10^(e - 1) from its decimal form: correctly rounded on every numpy (a float power of
-    # 10 is not: numpy 1.26's gives 0.049999999999999996 for 0.5 x 10^-1)
-    return np.array([float(decimal.Decimal(5).scaleb(int(e) - 1)) for e in exps])
-
-
-def printed_half_units() -> dict:
-    """Half a unit of the last printed digit of every calibration target and published gain.
-
-    Returns
-    -------
-    dict
-        In the form of :func:`ssclib.calibration.fit.calibration_data`: ``omega`` (19, rad/s),
-        ``drf_rp`` and ``drf_zeta`` (``{'MFDRF': (6,), 'LQDRF': (6,)}``, 1/s and damping
-        ratio), ``D`` (``{design: (3, 3)}``, lb-s/in.).
-
-    Examples
-    --------
-    >>> h = printed_half_units()
-    >>> float(h["omega"][0]), float(h["drf_rp"]["MFDRF"][0]), float(h["drf_zeta"]["MFDRF"][1])
-    (0.5, 0.05, 5e-05)
-    """
-    from ..model.lab import N_R
-
-    raw = _printed_paper()["tables"]
-    t4, t2, t1 = raw["4"]["columns"], raw["2"]["columns"], raw["1"]["designs"]
-    designs = ("MFDRF", "LQDRF")
-    return {
-        "omega": _half_units(t4["open loop IP"]),
-        "drf_rp": {d: _half_units(t4[f"{d} RP"])[:N_R] for d in designs},
-        "drf_zeta": {d: _half_units(t2[d])[:N_R] for d in designs},
-        "D": {d: _half_units(np.ravel(t1[d])).reshape(3, 3) for d in designs},
-    }
-
-
-def _target_labels(data: dict) -> list:
-    """``(group, label, key path)`` of every target, in the order of the fit's residuals."""
-    from ..calibration.fit import FIT_WEIGHTS
-    from ..model.lab import N_R
-
-    low, high = list(FIT_WEIGHTS)[:2]
-    out = [(low if i < N_R else high, f"omega {i + 1}", ("omega", i)) for i in range(len(data["omega"]))]
-    for d in ("MFDRF", "LQDRF"):
-        out += [("DRF root", f"{d} RP {i + 1}", ("drf_rp", d, i)) for i in range(N_R)]
-        out += [("DRF damping", f"{d} zeta {i + 1}", ("drf_zeta", d, i)) for i in range(N_R)]
-    return out
-
-
-def fit_log_residuals(parameters: LabParameters | None = None) -> dict[str, np.ndarray]:
-    """The stored fit's log-ratio residuals ``ln(paper / model)`` per residual group.
-
-    Unweighted (the weights of :data:`ssclib.calibration.fit.FIT_WEIGHTS` divided out), from
-    :func:`ssclib.calibration.fit.fit_report` at ``parameters`` (default the stored fit).
-
-    Returns
-    -------
-    dict
-        ``{group: ndarray}``, the groups of ``FIT_WEIGHTS``, entries in the order of the targets.
-    """
-    from ..calibration.fit import fit_report
-    from ..model.lab import lab_parameters
-
-    rep = fit_report(lab_parameters() if parameters is None else parameters)
-    out = {}
-    for group, g in rep.groupby("group", sort=False):
-        out[group] = np.log(g["paper"].to_numpy(float) / g["model"].to_numpy(float))
-    return out
-
-
-def _copy_data(data: dict) -> dict:
-    return {k: ({d: np.array(v, dtype=float) for d, v in val.items()} if isinstance(val, dict)
-                else np.array(val, dtype=float)) for k, val in data.items()}
-
-
-@dataclass(frozen=True)
-class Perturbation:
-    """The uncertainty model of the calibration targets (module docstring).
-
-    Attributes
-    ----------
-    rounding : bool
-        Draw each target uniformly within +-half a unit of its last printed digit.
-    bootstrap : bool
-        Add, per residual group, the stored fit's centred log residuals drawn with replacement.
-    gains : bool
-        Round the published gains of Table 1 too (they are inputs of the fit).
-    """
-
-    rounding: bool = True
-    bootstrap: bool = True
-    gains: bool = True
-
-    def __post_init__(self):
-        for name in ("rounding", "bootstrap", "gains"):
-            if not isinstance(getattr(self, name), (bool, np.bool_)):
-                raise TypeError(f"Perturbation.{name} must be True or False, got {getattr(self, name)!r}.")
-
-    def describe(self) -> str:
-        """One line for the provenance."""
-        parts = []
-        if self.rounding:
-            parts.append("targets uniform within +-half a unit of their last printed digit")
-        if self.gains:
-            parts.append("Table 1 gains likewise (symmetric)")
-        if self.bootstrap:
-            parts.append("plus, per residual group, the stored fit's centred log residuals resampled "
-                         "with replacement, added in log space")
-        return "; ".join(parts) or "none (the published targets)"
-
-    def targets(self, rng: np.random.Generator, base: dict | None = None, residuals: dict | None = None) -> dict:
-        """Perturbed calibration data, in the form of :func:`ssclib.calibration.fit.calibration_data`.
-
-        Parameters
-        ----------
-        rng : numpy.random.Generator
-            The member's generator; the draws are made in a fixed order (rounding of the
-            targets, of the gains, then the bootstrap), so one seed gives one set of targets.
-        base : dict, optional
-            The published data (default :func:`~ssclib.calibration.fit.calibration_data`).
-        residuals : dict, optional
-            ``{group: log residuals}`` (default :func:`fit_log_residuals`).
-        """
-        from ..calibration.fit import calibration_data
-
-        if not isinstance(rng, np.random.Generator):
-            raise TypeError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}.")
-        data = _copy_data(calibration_data() if base is None else base)
-        labels = _target_labels(data)
-        half = printed_half_units()
-
-        def at(d, path):
-            return d[path[0]][path[1]] if len(path) == 2 else d[path[0]][path[1]][path[2]]
-
-        def put(d, path, v):
-            if len(path) == 2:
-                d[path[0]][path[1]] = v
-            else:
-                d[path[0]][path[1]][path[2]] = v
-
-        if self.rounding:
-            u = rng.uniform(-1.0, 1.0, len(labels))
-            for k, (_, _, path) in enumerate(labels):
-                put(data, path, at(data, path) + u[k] * at(half, path))
-        if self.gains:
-            iu = np.triu_indices(3)
-            for d in ("MFDRF", "LQDRF"):
-                du = np.zeros((3, 3))
-                du[iu] = rng.uniform(-1.0, 1.0, len(iu[0])) * half["D"][d][iu]
-                data["D"][d] = data["D"][d] + du + np.triu(du, 1).T
-        if self.bootstrap:
-            res = fit_log_residuals() if residuals is None else residuals
-            for group in dict.fromkeys(g for g, _, _ in labels):
-                paths = [p for g, _, p in labels if g == group]
-                e = np.asarray(res[group], float)
-                e = e - e.mean()
-                draw = e[rng.integers(0, e.size, len(paths))]
-                for path, eps in zip(paths, draw):
-                    put(data, path, at(data, path) * np.exp(eps))
-        return data
-
-
-def member_seed(seed: int, index: int) -> np.random.SeedSequence:
-    """The seed sequence of member ``index`` of the ensemble of ``seed``: the ``index``-th child
-    of ``numpy.random.SeedSequence(seed).spawn``, independent of the ensemble's size."""
-    for name, v in (("seed", seed), ("index", index)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
-            raise ValueError(f"{name} must be an integer >= 0, got {v!r}.")
-    return np.random.SeedSequence(int(seed), spawn_key=(int(index),))
-
-
-def member_targets(index: int, seed: int = ENSEMBLE_SEED, perturbation: Perturbation | None = None) -> dict:
-    """The perturbed calibration targets of member ``index`` (reproducible from the seed)."""
-    perturbation = Perturbation() if perturbation is None else perturbation
-    return perturbation.targets(np.random.default_rng(member_seed(seed, index)))
-
-
-# -- one member -------------------------------------------------------------------------------
-def _decimal_half_unit(v) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, decimal.Decimal)):
-        return np.nan
-    return 0.5 * 10.0 ** (v.as_tuple().exponent if isinstance(v, decimal.Decimal) else 0)
 
 
 class _PaperRounding:
@@ -357,8 +169,8 @@ class _PaperRounding:
 
 def member_entries(study: Study) -> pd.DataFrame:
     """Every result of the book that the ensemble follows, for one study: ``entry``, ``paper``,
-    ``model`` and ``paper ±`` (half a unit of the paper's last printed digit, the module
-    docstring's rounding; blank without a paper value).
+    ``model`` and ``paper ±`` (half a unit of the paper's last printed digit, the rounding
+    of :mod:`ssclib.study.ensemble_targets`; blank without a paper value).
 
     All from the study's own methods, the code of the chapters (``study.tables``, ``study.lq``,
     ``study.drf``, ``study.vlab``). Entries are named after the table, the design and the mode
@@ -487,130 +299,15 @@ def compute_member(index: int, seed: int = ENSEMBLE_SEED, perturbation: Perturba
         where = stage
         if stage == "study":  # the innermost method of the study that raised
             here = os.path.dirname(os.path.abspath(__file__))
+            # the study's modules, not this one nor those split from it (ensemble_*.py)
             names = [f.name for f in traceback.extract_tb(exc.__traceback__)
                      if os.path.dirname(os.path.abspath(f.filename)) == here
-                     and os.path.abspath(f.filename) != os.path.abspath(__file__)]
+                     and not os.path.basename(f.filename).startswith("ensemble")]
             where = f"study ({names[-1]})" if names else "study"
         row["reason"] = f"{where}: {_one_line(exc)}"
     row["seconds"] = time.perf_counter() - start
     row["cpu seconds"] = time.process_time() - cpu
     return row
-
-
-# -- the runner -------------------------------------------------------------------------------
-_MEMBER_FILE = re.compile(r"^member-(\d+)\.csv$")
-
-
-def _member_path(folder: Path, index: int) -> Path:
-    return folder / f"member-{int(index):04d}.csv"
-
-
-def _write_text(path: Path, text: str) -> None:
-    """Write ``text`` to a temporary file beside ``path``, flush it to disk, rename it into place."""
-    import secrets
-
-    from ..fileio import replace_into_place
-
-    tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-    try:
-        with open(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    replace_into_place(tmp, path)
-
-
-def _write_frame(path: Path, frame: pd.DataFrame) -> None:
-    from ..fileio import replace_into_place, write_temporary
-
-    replace_into_place(write_temporary(path, frame), path)
-
-
-def _read_members(folder: Path, seed: int) -> dict:
-    """``{index: row}`` of the member files in ``folder`` (all of the same ``seed``)."""
-    out = {}
-    if not folder.is_dir():
-        return out
-    for p in sorted(folder.iterdir()):
-        m = _MEMBER_FILE.match(p.name)
-        if not m:
-            continue
-        row = pd.read_csv(p, keep_default_na=False, na_values=[""])
-        if len(row) != 1 or "member" not in row or "seed" not in row:
-            raise ValueError(f"{p} is not a member file of an ensemble (one row with member and seed); "
-                             "move it away or give another folder.")
-        r = row.iloc[0]
-        if int(r["member"]) != int(m.group(1)):
-            raise ValueError(f"{p} holds member {int(r['member'])}, not {int(m.group(1))}; move it away.")
-        if int(r["seed"]) != int(seed):
-            raise ValueError(f"{folder} holds members of the ensemble of seed {int(r['seed'])}, not {seed}; "
-                             f"give --seed {int(r['seed'])} to resume it, or another folder.")
-        out[int(r["member"])] = r.to_dict()
-    return out
-
-
-def _sig(v, digits: int):
-    if isinstance(v, (float, np.floating)) and np.isfinite(v):
-        return float(f"{float(v):.{digits}g}")
-    return v
-
-
-def _combine(rows: list) -> pd.DataFrame:
-    """One row per member, sorted, columns in the order first seen (META, lab, entries)."""
-    cols = list(META_COLUMNS)
-    for r in rows:
-        cols += [c for c in r if c not in cols]
-    df = pd.DataFrame([{c: r.get(c, np.nan) for c in cols} for r in rows], columns=cols)
-    df = df.sort_values("member", kind="stable").reset_index(drop=True)
-    df["reason"] = df["reason"].fillna("").astype(str)
-    return df
-
-
-def _stat(members: pd.DataFrame, column: str, kind: str):
-    v = members[column].to_numpy(float)
-    if not np.isfinite(v).any():
-        return None
-    return float(np.nanmedian(v) if kind.startswith("median") else np.nanmean(v))
-
-
-def _previous_runs(out: Path) -> list:
-    """The runs recorded in ``out/ensemble.json`` by earlier calls (the folder's history)."""
-    try:
-        runs = json.loads((out / "ensemble.json").read_text(encoding="utf-8")).get("runs", [])
-    except (OSError, ValueError):
-        return []
-    return runs if isinstance(runs, list) else []
-
-
-def _git_commit() -> str | None:
-    import subprocess
-
-    here = Path(__file__).resolve().parent
-    try:
-        res = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=10)
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return res.stdout.strip() or None if res.returncode == 0 else None
-
-
-def _versions() -> dict:
-    import scipy
-
-    import ssclib
-
-    out = {"ssclib": ssclib.__version__, "python": platform.python_version(), "numpy": np.__version__,
-           "scipy": scipy.__version__, "pandas": pd.__version__}
-    try:
-        import control
-
-        out["control"] = control.__version__
-    except ImportError:  # pragma: no cover - a dependency of the package
-        pass
-    return out
 
 
 def run_ensemble(out: str | os.PathLike, n: int = ENSEMBLE_SIZE, seed: int = ENSEMBLE_SEED, n_jobs: int | None = None,
@@ -739,253 +436,6 @@ def run_ensemble(out: str | os.PathLike, n: int = ENSEMBLE_SIZE, seed: int = ENS
     return Ensemble(shipped, provenance)
 
 
-# -- the results ------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class EnsembleFraction:
-    """The answer of :meth:`Ensemble.fraction`: in how many members a condition holds.
-
-    Attributes
-    ----------
-    condition : str
-        The condition asked.
-    count, members : int
-        Members in which it holds, and members asked (those that have the quantities).
-    value : float
-        ``count / members``.
-    low, high : float
-        Clopper-Pearson 95 % interval of the fraction (how far 200 members pin it down).
-    """
-
-    condition: str
-    count: int
-    members: int
-    value: float
-    low: float
-    high: float
-
-    def __str__(self) -> str:
-        return (f"{self.count} of {self.members} members ({100 * self.value:.0f} %; 95 % interval "
-                f"{100 * self.low:.0f}-{100 * self.high:.0f} %): {self.condition}")
-
-
-_CONDITION = re.compile(r"^\s*(?P<entry>.*\S)\s*(?P<op><=|>=|<|>|==)\s*(?P<value>[-+]?[0-9.]+(?:[eE][-+]?\d+)?)\s*$")
-_OPS = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal, "==": np.equal}
-
-
-class Ensemble:
-    """The members of an ensemble of plausible models and their provenance.
-
-    Made by :func:`run_ensemble` or read by :func:`load_ensemble`. ``members`` is the wide table
-    of ``ensemble.csv`` (one row per member, :data:`META_COLUMNS`, ``lab <name>``, then one
-    column per entry of :func:`member_entries`); ``provenance`` the dict of ``ensemble.json``.
-    """
-
-    def __init__(self, members: pd.DataFrame, provenance: Mapping | None = None) -> None:
-        if not isinstance(members, pd.DataFrame):
-            raise TypeError(f"members must be a pandas DataFrame, got {type(members).__name__}.")
-        missing = [c for c in _REQUIRED if c not in members.columns]
-        if missing:
-            raise ValueError(f"members lacks the columns {missing} of an ensemble table.")
-        self.members = members.reset_index(drop=True)
-        self.provenance = dict(provenance or {})
-
-    def __repr__(self) -> str:
-        return f"Ensemble({self.size} members, {len(self.failures)} failed, seed {self.provenance.get('seed')})"
-
-    @property
-    def size(self) -> int:
-        """Number of members, failed ones included."""
-        return len(self.members)
-
-    @property
-    def ok(self) -> pd.DataFrame:
-        """The members that converged (``status == 'ok'``): the ones every statistic is over."""
-        return self.members[self.members["status"] == "ok"].reset_index(drop=True)
-
-    @property
-    def failures(self) -> pd.DataFrame:
-        """The failed members: ``member`` and ``reason`` (stage and one-line error)."""
-        f = self.members[self.members["status"] != "ok"]
-        return f[["member", "reason"]].reset_index(drop=True)
-
-    @property
-    def entries(self) -> list:
-        """The quantity columns (``lab <name>`` and the entries of :func:`member_entries`)."""
-        return [c for c in self.members.columns if c not in META_COLUMNS]
-
-    def _column(self, entry: str) -> pd.Series:
-        if entry not in self.members.columns or entry in META_COLUMNS:
-            import difflib
-
-            close = difflib.get_close_matches(entry, self.entries, n=3)
-            hint = f" (did you mean {', '.join(repr(c) for c in close)}?)" if close else ""
-            raise KeyError(f"the ensemble has no entry {entry!r}{hint}; Ensemble.entries lists them.")
-        return self.ok[entry].astype(float)
-
-    def values(self, entry: str) -> np.ndarray:
-        """The values of ``entry`` over the converged members that have it (blanks left out)."""
-        v = self._column(entry).to_numpy()
-        return v[np.isfinite(v)]
-
-    def band(self, entry: str, level: float = 0.95) -> tuple:
-        """``(median, low, high, members)`` of ``entry``: the bounds of the central ``level`` of
-        the members' values (linear interpolation between order statistics)."""
-        if not 0 < level < 1:
-            raise ValueError(f"level must lie between 0 and 1, got {level!r}.")
-        v = self.values(entry)
-        if v.size == 0:
-            return (np.nan, np.nan, np.nan, 0)
-        q = np.quantile(v, [0.5, (1 - level) / 2, (1 + level) / 2])
-        return (float(q[0]), float(q[1]), float(q[2]), int(v.size))
-
-    def reference(self) -> pd.DataFrame:
-        """The book's values stored with the ensemble when it was computed (``entry``, ``paper``,
-        ``model``, ``paper ±`` of :func:`member_entries`), and the stored fit's parameters as
-        ``lab <name>`` (paper blank)."""
-        from ..model.lab import LabParameters, lab_parameters
-
-        ref = self.provenance.get("reference") or {}
-        rows = [(e, *(np.nan if x is None else float(x) for x in (list(v) + [None] * 3)[:3])) for e, v in ref.items()]
-        stored = lab_parameters()
-        rows += [(f"lab {n}", np.nan, float(getattr(stored, n)), np.nan) for n in LabParameters.names()]
-        return pd.DataFrame(rows, columns=["entry", "paper", "model", "paper ±"])
-
-    def summary(self, reference: pd.DataFrame | None = None, level: float = 0.95) -> pd.DataFrame:
-        """Every entry's median and central band beside the paper and the book's model.
-
-        Parameters
-        ----------
-        reference : pandas.DataFrame, optional
-            ``entry``, ``paper``, ``model`` (and ``paper ±``) of the book
-            (:func:`member_entries` of ``Study()``); default the values stored in the
-            provenance (:meth:`reference`).
-        level : float
-            Central fraction of the band (0.95: from the 2.5 % to the 97.5 % quantile).
-
-        Returns
-        -------
-        pandas.DataFrame
-            ``entry``, ``paper`` (blank where the paper has none), ``model``, ``median``,
-            ``low``, ``high``, ``members`` (converged members that have a value), and
-            ``paper inside``: whether the paper's value, read as the interval its printed digits
-            allow (``paper ±`` half a unit of the last digit), meets the band; blank without a
-            paper value or a band. One row per entry, in the order of the members' columns.
-        """
-        stored = self.reference()
-        ref = stored if reference is None else reference
-        if "paper ±" not in ref:
-            ref = ref.assign(**{"paper ±": np.nan})
-        ref = pd.concat([ref, stored[~stored["entry"].isin(ref["entry"])]], ignore_index=True)
-        ref = ref.drop_duplicates("entry").set_index("entry")
-        rows = []
-        for e in self.entries:
-            med, lo, hi, n = self.band(e, level)
-            p, m, h = (float(ref[c].get(e, np.nan)) for c in ("paper", "model", "paper ±"))
-            h = 0.0 if np.isnan(h) else h
-            inside = None if (np.isnan(p) or n == 0) else bool(lo - h <= p <= hi + h)
-            rows.append((e, p, m, med, lo, hi, n, inside))
-        return pd.DataFrame(rows, columns=["entry", "paper", "model", "median", "low", "high", "members",
-                                           "paper inside"])
-
-    def fraction(self, condition: str | Callable[[pd.Series], bool]) -> EnsembleFraction:
-        """In what fraction of the converged members does ``condition`` hold?
-
-        Parameters
-        ----------
-        condition : str or callable
-            ``"<entry> <op> <number>"`` with ``op`` one of ``<``, ``<=``, ``>``, ``>=``, ``==``
-            (members without a value of the entry are left out); or a function of one member's
-            row (a :class:`pandas.Series` indexed by the entries) returning True or False,
-            asked of every converged member.
-
-        Returns
-        -------
-        EnsembleFraction
-
-        Examples
-        --------
-        In what fraction of plausible models is mode 12 unstable under the reduced LQG when
-        modes 7-19 have the damping 0.001 of Table 3?
-
-        >>> ens = load_ensemble()
-        >>> f = ens.fraction("LQG RP mode 12 (higher modes 0.001) >= 0")
-        >>> f.members == len(ens.ok)
-        True
-
-        Does the reduced LQG destabilize mode 9 and leave mode 18 stable, both at once?
-
-        >>> g = ens.fraction(lambda m: m["table4 LQG RP mode 9"] > 0 and m["table4 LQG RP mode 18"] < 0)
-        >>> 0 <= g.count <= g.members
-        True
-        """
-        ok = self.ok
-        if isinstance(condition, str):
-            m = _CONDITION.match(condition)
-            if not m:
-                raise ValueError(f"condition {condition!r} must read '<entry> <op> <number>' with op one of "
-                                 f"{', '.join(_OPS)}, or be a function of a member's row.")
-            v = self._column(m["entry"]).to_numpy()
-            has = np.isfinite(v)
-            hold = _OPS[m["op"]](v[has], float(m["value"]))
-            count, members, text = int(hold.sum()), int(has.sum()), condition.strip()
-        elif callable(condition):
-            hold = [bool(condition(r)) for _, r in ok.iterrows()]
-            count, members = int(sum(hold)), len(hold)
-            text = getattr(condition, "__name__", "condition")
-        else:
-            raise TypeError(f"condition must be a string or a function of a member's row, got "
-                            f"{type(condition).__name__}.")
-        if members == 0:
-            raise ValueError(f"no converged member has the quantities of {text!r}.")
-        from scipy.stats import binomtest
-
-        ci = binomtest(count, members).proportion_ci(0.95, method="exact")
-        return EnsembleFraction(text, count, members, count / members, float(ci.low), float(ci.high))
-
-    def unstable_fraction(self, mode: int, higher_modes: float = 0.0) -> EnsembleFraction:
-        """The fraction of members in which the reduced LQG (3 sensors) makes ``mode`` unstable.
-
-        ``higher_modes`` is the damping ratio of modes 7-19: ``0`` (the paper's analysis, the
-        roots of Table 4) or the Table 3 damping stored with the members (0.001).
-        """
-        if isinstance(mode, bool) or not isinstance(mode, (int, np.integer)) or not 1 <= mode <= 19:
-            raise ValueError(f"mode must be a mode number 1-19, got {mode!r}.")
-        if float(higher_modes) == 0.0:
-            entry = f"table4 LQG RP mode {int(mode)}"
-        else:
-            entry = f"LQG RP mode {int(mode)} (higher modes {float(higher_modes):g})"
-            if entry not in self.members.columns:
-                raise KeyError(f"the members hold the LQG roots with higher-mode damping 0 and "
-                               f"{self._stored_dampings()}, not {higher_modes!r}.")
-        return self.fraction(f"{entry} >= 0")
-
-    def _stored_dampings(self) -> str:
-        found = sorted({m.group(1) for c in self.entries if (m := re.search(r"\(higher modes (.*)\)$", c))})
-        return ", ".join(found) or "none"
-
-
-def _data_file(name: str) -> Path:
-    return Path(str(resources.files("ssclib").joinpath("data", name)))
-
-
-def load_ensemble(path: str | os.PathLike | None = None) -> Ensemble:
-    """The shipped ensemble (``ssclib/data/ensemble.csv`` and ``ensemble.json``), or the one at
-    ``path`` (a folder holding both, or the CSV file with its JSON beside it)."""
-    if path is None:
-        csv = _data_file("ensemble.csv")
-    else:
-        path = Path(path)
-        csv = path / "ensemble.csv" if path.is_dir() else path
-    if not csv.is_file():
-        raise FileNotFoundError(f"no ensemble at {csv}; compute one with "
-                                "`python -m ssclib ensemble --n 200 --out DIR`.")
-    members = pd.read_csv(csv, keep_default_na=False, na_values=[""])
-    members["reason"] = members["reason"].fillna("").astype(str)
-    prov_path = csv.with_suffix(".json")
-    provenance = json.loads(prov_path.read_text(encoding="utf-8")) if prov_path.is_file() else {}
-    return Ensemble(members, provenance)
-
-
 def ensemble_summary(study: Study | None = None, ensemble: Ensemble | None = None) -> pd.DataFrame:
     """The ``ensemble.csv`` table of ``python -m ssclib reproduce``: :meth:`Ensemble.summary` of
     the shipped ensemble with the book's values of ``study`` (default ``Study()``), recomputed
@@ -996,47 +446,3 @@ def ensemble_summary(study: Study | None = None, ensemble: Ensemble | None = Non
     ensemble = load_ensemble() if ensemble is None else ensemble
     study = Study() if study is None else study
     return ensemble.summary(reference=member_entries(study))
-
-
-#: Headings of :func:`entry_rows` for a table of the book (``{column: heading}``).
-ENTRY_HEADINGS = {"entry": "entry", "paper": "paper", "model": "book", "median": "median",
-                  "low": "2.5 %", "high": "97.5 %", "inside": "inside"}
-
-
-def entry_rows(summary: pd.DataFrame, prefix: str) -> pd.DataFrame:
-    """The rows of an :meth:`Ensemble.summary` whose entry starts with ``prefix`` and that have
-    a paper value, with ``inside`` spelled ``yes`` / ``no``: one table of chapter 7.
-
-    Parameters
-    ----------
-    summary : pandas.DataFrame
-        :meth:`Ensemble.summary`, with ``entry`` as a column or as the index.
-    prefix : str
-        Start of the entries' names, e.g. ``"table2 "``.
-
-    Returns
-    -------
-    pandas.DataFrame
-        The columns of :data:`ENTRY_HEADINGS`, one row per entry.
-
-    Raises
-    ------
-    ValueError
-        No entry starts with ``prefix``.
-
-    Examples
-    --------
-    >>> s = pd.DataFrame({"entry": ["table2 a", "table2 b", "fig5 c"], "paper": [1.0, None, 2.0],
-    ...                   "model": [1.1, 1.2, 2.1], "median": [1.0, 1.2, 2.0], "low": [0.9, 1.1, 1.9],
-    ...                   "high": [1.2, 1.3, 2.2], "paper inside": [True, None, True]})
-    >>> entry_rows(s, "table2 ")[["entry", "inside"]].to_dict("records")
-    [{'entry': 'table2 a', 'inside': 'yes'}]
-    """
-    if "entry" not in summary.columns:
-        summary = summary.reset_index()
-    rows = summary[summary["entry"].str.startswith(prefix)]
-    if rows.empty:
-        raise ValueError(f"no entry of the summary starts with {prefix!r}.")
-    rows = rows[rows["paper"].notna()].reset_index(drop=True)
-    rows = rows.assign(inside=rows["paper inside"].map({True: "yes", False: "no"}))
-    return rows[list(ENTRY_HEADINGS)]
