@@ -6,56 +6,41 @@ conditions), the LQDRF interior-penalty paths (log barrier and NEWSUMT-A's exten
 sensitivity of the stopping rule, and the DRF columns of Tables 1-5 and of the parameters table.
 Reached as ``study.drf`` (:class:`DRFDesigns`); gains in lb-s/in., indices in the design time
 unit.
+
+The interior-penalty paths and the sensitivities of the LQDRF design
+(:mod:`ssclib.study.drf_paths`) and the optimizer evidence of the designs
+(:mod:`ssclib.study.drf_evidence`) are parts of :class:`DRFDesigns` kept in modules of their own.
 """
 
 from __future__ import annotations
-
-from collections.abc import Sequence
-from dataclasses import replace
 
 import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
 
-from ..control.drf import BarrierCycle, lqdrf, mfdrf
+from ..control.drf import lqdrf, mfdrf
 from ..control.drfdesign import DRFDesign, DRFOptions
-from ..control.performance import rate_feedback_index, rate_feedback_index_and_gradient
+from ..control.performance import rate_feedback_index_and_gradient
 from ..control.ratefb import closed_loop_matrix
-from ..core._checks import (
-    as_square,
-    as_vector,
-    check_bool,
-    check_choice,
-    check_count,
-    check_finite,
-    check_nonnegative,
-    check_positive,
-)
-from ..control.sensitivity import damping_and_gradient
+from ..core._checks import as_square, check_bool, check_choice, check_nonnegative
 from ..core.statespace import TIME_UNIT_CS
 from ..core.tracking import ModeTracking
 from ..model import paper
 from ..model.lab import PAIRS
 from ..optim.sumt import SUMTOptions
 from ._rows import extra_rows, paper_rows, per_mode, with_error
+from .drf_evidence import DRFEvidence
+from .drf_paths import LQDRF_PENALTY_PATHS, DRFPaths  # noqa: F401 - LQDRF_PENALTY_PATHS: importable from here too
 from .lq import ControlWeight
 from .study import StudyPart, memo
-from .text import mode_numbers_text
 
 __all__ = ["DRF_DESIGNS", "DRFDesigns"]
 
 #: The two direct rate feedback designs of the paper.
 DRF_DESIGNS = ("MFDRF", "LQDRF")
 
-#: Penalty functions compared by :meth:`DRFDesigns.penalty_comparison`, with the grid of their drawn
-#: paths (:meth:`DRFDesigns.barrier_path`): ``(points per reduction cycle of r, cycles)``. The
-#: design's log barrier over five cycles (``r0`` to ``r0 factor^4``: enough for the standard
-#: stopping rule and the tolerances of :meth:`DRFDesigns.stopping_sensitivity`), NEWSUMT-A's
-#: extended penalty over the three cycles in which it passes the published gain.
-LQDRF_PENALTY_PATHS = {"log": (2, 5), "extended": (2, 3)}
 
-
-class DRFDesigns(StudyPart):
+class DRFDesigns(DRFPaths, DRFEvidence, StudyPart):
     """The DRF designs of chapter 3 for one :class:`~ssclib.study.Study` (``study.drf``).
 
     Settings from ``study.scenario``: ``zeta_l`` and ``n_m`` (the damping floors), ``lq_r``
@@ -201,207 +186,6 @@ class DRFDesigns(StudyPart):
                 extra.append((i + 1, d + suffix, float(ref[i + 1]) if ref is not None else np.nan, float(v)))
         return pd.concat([df, extra_rows(extra, key)], ignore_index=True)
 
-    # -- the interior-penalty paths
-    def path_r_values(self, per_cycle: int = 2, cycles: int = 5) -> tuple[float, ...]:
-        """The multipliers ``r`` of a drawn LQDRF path: the standard schedule refined.
-
-        ``r_k = r_0 factor^(k / per_cycle)`` for ``k = 0 .. per_cycle (cycles - 1)``, with
-        ``r_0`` (``0.1 / m`` for ``m`` constraints) and ``factor`` of the scenario's
-        ``lqdrf_sumt`` (:class:`ssclib.optim.sumt.SUMTOptions`): every ``per_cycle``-th point is a
-        point of the standard schedule, so the stopping rule can be read off the path
-        (:meth:`stopping_sensitivity`).
-        """
-        per_cycle = check_count(per_cycle, "per_cycle", 1)
-        cycles = check_count(cycles, "cycles", 1)
-        sc = self.scenario
-        n_con = len(self.modes) + 1 + sc.lqdrf_n_f  # damping floors, D > 0, the n_f indices
-        r0 = replace(sc.lqdrf_sumt, penalty="log", r_values=None).schedule(n_con)[0]
-        k = np.arange(per_cycle * (cycles - 1) + 1)
-        return tuple(float(r0 * sc.lqdrf_sumt.factor ** (kk / per_cycle)) for kk in k)
-
-    def barrier_path(self, penalty: str = "log", per_cycle: int | None = None,
-                     cycles: int | None = None) -> DRFDesign:
-        """The LQDRF interior-penalty path on a grid of ``r`` finer than the method's (chapter 3).
-
-        The multipliers of :meth:`path_r_values` (``per_cycle`` points per reduction cycle over
-        ``cycles`` cycles; default ``LQDRF_PENALTY_PATHS[penalty]``), each cycle started from the
-        previous minimiser, no stopping rule (:class:`ssclib.optim.sumt.SUMTOptions`
-        ``r_values``), the same strictly feasible start as the design; ``penalty`` ``'log'`` (the
-        design's) or ``'extended'`` (NEWSUMT-A's). Returns the design at the last ``r`` with its
-        ``path`` (one :class:`~ssclib.control.drf.BarrierCycle` per ``r``), without neighbourhood
-        samples.
-        """
-        check_choice(penalty, "penalty", tuple(LQDRF_PENALTY_PATHS))
-        n, k = LQDRF_PENALTY_PATHS[penalty]
-        per_cycle = n if per_cycle is None else check_count(per_cycle, "per_cycle", 1)
-        cycles = k if cycles is None else check_count(cycles, "cycles", 1)
-        return self._barrier_path(per_cycle, cycles, penalty)
-
-    @memo
-    def _barrier_path(self, per_cycle: int, cycles: int, penalty: str) -> DRFDesign:
-        opts = SUMTOptions(r_values=self.path_r_values(per_cycle, cycles), penalty=penalty)
-        return self._lqdrf(self.scenario.lqdrf_n_f, "interior-penalty", sumt=opts, local_samples=0)
-
-    def path_schedule_agreement(self) -> dict:
-        """How well the drawn log-barrier path stands for the design's own cycles.
-
-        The design ``'LQDRF'`` visits the standard schedule ``r_0 factor^j``, each cycle started
-        from the previous minimiser; :meth:`barrier_path` reaches the same ``r`` through the
-        points in between. A barrier minimiser depends on ``r`` alone, so the two agree to the
-        inner tolerance. Returns the largest differences over the design's cycles:
-        ``{'gain': lb-s/in., 'beta': relative, 'zeta': absolute}``.
-        """
-        n = LQDRF_PENALTY_PATHS["log"][0]
-        path = self.barrier_path("log").path
-        own = self.design("LQDRF").path
-        pairs = [(c, path[n * j]) for j, c in enumerate(own) if n * j < len(path)]
-        return {"gain": max(float(np.abs(a.D - b.D).max()) for a, b in pairs),
-                "beta": max(abs(a.beta - b.beta) / abs(a.beta) for a, b in pairs),
-                "zeta": max(float(np.abs(a.zeta - b.zeta).max()) for a, b in pairs)}
-
-    @memo
-    def extended_design(self) -> DRFDesign:
-        """The LQDRF design by NEWSUMT-A's quadratic extended interior penalty with the otherwise
-        unchanged standard settings (``lqdrf_sumt`` with ``penalty='extended'``)."""
-        return self._lqdrf(self.scenario.lqdrf_n_f, "interior-penalty",
-                           sumt=replace(self.scenario.lqdrf_sumt, penalty="extended"))
-
-    @staticmethod
-    def gain_distance(D: ArrayLike) -> float:
-        """Largest entry difference (lb-s/in.) of ``D`` from the published LQDRF gain of Table 1.
-
-        Examples
-        --------
-        >>> from ssclib.model import paper
-        >>> DRFDesigns.gain_distance(paper.table1("LQDRF"))
-        0.0
-        """
-        ref = paper.table1("LQDRF")
-        D = check_finite(D, "rate gain D")
-        if D.shape != ref.shape:
-            raise ValueError(f"rate gain D must be {ref.shape[0]} x {ref.shape[1]} (lb-s/in.), got shape {D.shape}.")
-        return float(np.abs(D - ref).max())
-
-    def path_closest_to_table1(self, penalty: str = "log", step: float | None = None) -> BarrierCycle:
-        """The point of the LQDRF interior-penalty path nearest the Table 1 gain.
-
-        ``step=None``: the cycle of :meth:`barrier_path` nearest it (the distance is
-        :meth:`gain_distance`), an upper bound on how close the path comes. A number: the path
-        followed again from the start, with steps of ``step`` decades of ``r`` between the two
-        grid neighbours of that cycle, and the nearest of those cycles (slower).
-        """
-        check_choice(penalty, "penalty", tuple(LQDRF_PENALTY_PATHS))
-        if step is not None:
-            return self._closest_refined(penalty, check_positive(step, "step (decades of r)"))
-        path = self.barrier_path(penalty=penalty).path
-        return path[min(range(len(path)), key=lambda i: self.gain_distance(path[i].D))]
-
-    @memo
-    def _closest_refined(self, penalty: str, step: float) -> BarrierCycle:
-        path = self.barrier_path(penalty=penalty).path
-        k = min(range(len(path)), key=lambda i: self.gain_distance(path[i].D))
-        lo, hi = np.log10(path[min(k + 1, len(path) - 1)].r), np.log10(path[max(k - 1, 0)].r)
-        fine = np.arange(hi, lo - 1e-9, -abs(step))
-        r_values = [c.r for c in path[: max(k - 1, 0)]] + [float(10.0**v) for v in fine]
-        opts = SUMTOptions(r_values=tuple(r_values), penalty=penalty)
-        walk = self._lqdrf(self.scenario.lqdrf_n_f, "interior-penalty", sumt=opts, local_samples=0).path
-        return min(walk, key=lambda c: self.gain_distance(c.D))
-
-    def penalty_comparison(self) -> pd.DataFrame:
-        """The two penalty functions on the LQDRF problem: where each path comes closest to the
-        published gain, and where the standard stopping rule ends it.
-
-        One row per penalty (``log``: the design's log barrier; ``extended``: NEWSUMT-A's
-        quadratic extended interior penalty) and point (``closest to Table 1``:
-        :meth:`path_closest_to_table1`; ``standard stop``: :meth:`design` ``('LQDRF')`` or
-        :meth:`extended_design`). Columns: ``r``, ``cycles`` (standard stop only), ``beta above
-        optimum %`` (against ``'LQDRF (exact optimum)'``), ``max |D - D_Table1|`` (lb-s/in.) and
-        ``max |zeta - zeta_Table2|`` over modes 1-6.
-        """
-        zp = paper.table(2, wide=True)["LQDRF"].to_numpy()
-        best = self.variant("LQDRF (exact optimum)").objective
-        rows = []
-        for pen in LQDRF_PENALTY_PATHS:
-            c = self.path_closest_to_table1(pen)
-            std = self.design("LQDRF") if pen == "log" else self.extended_design()
-            for point, r, n, beta, D, zeta in (
-                    ("closest to Table 1", c.r, np.nan, c.beta, c.D, c.zeta),
-                    ("standard stop", std.info["r"], len(std.path), std.objective, std.D, std.zeta)):
-                rows.append((pen, point, float(r), n, 100.0 * (beta / best - 1.0), self.gain_distance(D),
-                             float(np.abs(np.asarray(zeta) - zp).max())))
-        return pd.DataFrame(rows, columns=["penalty", "point", "r", "cycles", "beta above optimum %",
-                                           "max |D - D_Table1|", "max |zeta - zeta_Table2|"])
-
-    def stopping_sensitivity(self, tols: ArrayLike = (1e-1, 3e-2, 1e-2, 1e-3, 1e-4)) -> pd.DataFrame:
-        """Where the SUMT stopping rule ends the LQDRF path of ``lqdrf_sumt``, per tolerance.
-
-        Read off the log-barrier :meth:`barrier_path` at the points of the standard schedule
-        ``r_0 factor^j`` (see :meth:`path_schedule_agreement`): for each relative tolerance, the
-        cycle ``j + 1`` at which ``|beta_j - beta_{j-1}| <= tol beta_j`` first holds, its ``r``,
-        ``beta``, the largest distance of its gains from Table 1 (lb-s/in.) and the damping of
-        modes 1-6; blank where the rule does not stop within the path's cycles.
-        """
-        tols = as_vector(tols, "tols", allow_empty=False)
-        if not np.all(tols > 0):
-            raise ValueError(f"tols must be positive relative tolerances, got {tols.tolist()}.")
-        n_r = self.scenario.n_modelled
-        path = self.barrier_path("log").path[:: LQDRF_PENALTY_PATHS["log"][0]]
-        rows = []
-        for tol in tols:
-            k = next((k for k in range(1, len(path))
-                      if abs(path[k].beta - path[k - 1].beta) <= tol * abs(path[k].beta)), None)
-            if k is None:
-                rows.append((tol, np.nan, np.nan, np.nan, np.nan) + (np.nan,) * n_r)
-                continue
-            c = path[k]
-            rows.append((tol, k + 1, c.r, c.beta, self.gain_distance(c.D)) + tuple(c.zeta))
-        cols = ["tol", "cycle", "r", "beta", "max |D - D_Table1|"] + [f"zeta {i + 1}" for i in range(n_r)]
-        return pd.DataFrame(rows, columns=cols)
-
-    def nf_sensitivity(self, methods: Sequence[str] = ("interior penalty", "exact optimum"),
-                       n_f_values: Sequence[int] | None = None) -> pd.DataFrame:
-        """The paper's check of n_f (Sec. III): LQDRF with n_f = 3, 6, 9 initial conditions.
-
-        One row per ``n_f`` and method of ``methods``: ``'interior penalty'`` (the design's
-        method) and ``'exact optimum'`` (SLSQP: the multistart optimum for the design's ``n_f``,
-        for the checks the design's gain polished for ``n_f`` initial conditions; see
-        :meth:`variant`), for each ``n_f`` of ``n_f_values`` (default the design's ``lqdrf_n_f``
-        and the checks ``lqdrf_n_f_checks``). Columns ``n_f``, ``method``, ``beta`` (index with q
-        at its bound), the damping of modes 1-6 and the Table 3 indices (q = 1, higher modes
-        0.001) of modes 1-6.
-        """
-        known = ("interior penalty", "exact optimum")
-        if isinstance(methods, str) or not methods or any(mt not in known for mt in methods):
-            raise ValueError(f"methods must be a non-empty sequence of {known}, got {methods!r}.")
-        sc = self.scenario
-        n_r = sc.n_modelled
-        allowed = (sc.lqdrf_n_f,) + tuple(sc.lqdrf_n_f_checks)
-        n_fs = allowed if n_f_values is None else tuple(n_f_values)
-        if any(k not in allowed for k in n_fs):
-            raise ValueError(f"n_f_values must be among the scenario's {sorted(allowed)}, got {n_f_values!r}.")
-        rows = []
-        for n_f in sorted(set(n_fs)):
-            for method in methods:
-                label = "LQDRF" if method == "interior penalty" else "LQDRF (exact optimum)"
-                name = label if n_f == sc.lqdrf_n_f else (
-                    f"LQDRF (n_f = {n_f})" if method == "interior penalty" else f"LQDRF (exact optimum, n_f = {n_f})")
-                d = self.variant(name)
-                J = self.index(d.D)
-                rows.append((n_f, method, d.objective, *self.tracking(d.D).zeta[:n_r], *J))
-        cols = (["n_f", "method", "beta"] + [f"zeta {i + 1}" for i in range(n_r)]
-                + [f"J {i + 1}" for i in range(n_r)])
-        return pd.DataFrame(rows, columns=cols)
-
-    def start_summary(self) -> pd.DataFrame:
-        """Objective (gamma, lb-s/in.) each MFDRF start reached, whether it ended feasible and
-        whether it is the optimum; ``message`` says why a start failed."""
-        d = self.design("MFDRF")
-        rows = [(s_["start"], s_["objective"], bool(s_["success"]), "" if s_["success"] else s_["message"])
-                for s_ in d.starts]
-        df = pd.DataFrame(rows, columns=["start", "gamma", "feasible", "message"])
-        df["best"] = np.isclose(df["gamma"], df["gamma"].min(), rtol=1e-5, atol=0)
-        return df
-
     @property
     def entries(self) -> tuple:
         """Names of the free entries of a symmetric gain, ``('d55', 'd57', 'd59', 'd77', 'd79',
@@ -498,103 +282,6 @@ class DRFDesigns(StudyPart):
         return t[["name", "value", "unit", "source", "note"]]
 
     @staticmethod
-    def constraint_text(name: str) -> str:
-        """A constraint of a :class:`~ssclib.control.drfdesign.DRFDesign` in words
-        (``'zeta mode 2'`` -> ``'damping of mode 2 at its floor'``)."""
-        if name.startswith("zeta mode "):
-            return f"damping of mode {name.split()[-1]} at its floor"
-        if name.startswith("row w") and name.endswith(" force"):
-            return f"force bound of the actuator at grid point {name.split()[1][1:]}"
-        if name.startswith("J mode "):
-            return f"index of mode {name.split()[-1]} equal to β"
-        if name == "D > 0":
-            return "smallest eigenvalue of D at its floor"
-        if name.startswith("log10 q "):
-            return f"q at its {name.split()[2]} bound"
-        return name
-
-    def active_constraints(self, name: str) -> pd.DataFrame:
-        """Active constraints of the design or variant ``name`` with their Lagrange multipliers
-        (non-negative, scaled problem; :class:`~ssclib.control.drfdesign.DRFDesign`):
-        ``constraint`` (the solver's name), ``meaning`` (:meth:`constraint_text`),
-        ``multiplier``."""
-        d = self.variant(name)
-        return pd.DataFrame([(c, self.constraint_text(c), float(d.multipliers.get(c, np.nan))) for c in d.active],
-                            columns=["constraint", "meaning", "multiplier"])
-
-    def active_text(self, name: str) -> str:
-        """The active constraints of ``name`` as prose: ``'the damping floors of modes 2, 4 and
-        6 and the force bounds of the actuators at grid points 5 and 7'``."""
-        d = self.variant(name)
-        modes = [int(c.split()[-1]) for c in d.active if c.startswith("zeta mode ")]
-        rows = [int(c.split()[1][1:]) for c in d.active if c.startswith("row w")]
-        J = [int(c.split()[-1]) for c in d.active if c.startswith("J mode ")]
-        parts = []
-        if modes:
-            parts.append(f"the damping floor{'s' if len(modes) > 1 else ''} of mode{'s' if len(modes) > 1 else ''} "
-                         f"{mode_numbers_text(modes)}")
-        if rows:
-            parts.append(f"the force bound{'s' if len(rows) > 1 else ''} of the actuator{'s' if len(rows) > 1 else ''} "
-                         f"at grid point{'s' if len(rows) > 1 else ''} {mode_numbers_text(rows)}")
-        if J:
-            parts.append(f"the index bound of mode{'s' if len(J) > 1 else ''} {mode_numbers_text(J)}")
-        parts += [self.constraint_text(c) for c in d.active
-                  if not c.startswith(("zeta mode ", "row w", "J mode "))]
-        if not parts:
-            return "no constraint"
-        return parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1]
-
-    def evidence(self, name: str) -> pd.DataFrame:
-        """The evidence that the design or variant ``name`` solves its problem, as text for a
-        table (``check``, ``result``), with round-off-level quantities as bounds.
-
-        The damping of modes 1-6 against the floor, the smallest eigenvalue of ``D``, the largest
-        scaled violation (``below 1e-9``), the KKT residual (``below 1e-5``; for the interior
-        point, which has no active constraint, the residual of the perturbed KKT conditions and
-        the last quasi-Newton decrement instead) and the sampled neighbourhood (how many
-        samples were feasible, whether one was better by more than ``1e-6`` relative).
-        """
-        from ..notebook import below
-
-        d = self.variant(name)
-        n_r = self.scenario.n_modelled
-        rows = [("damping of modes 1-6", ", ".join(f"{z:.4f}" for z in self.tracking(d.D).zeta[:n_r])
-                 + f" (floor {d.zeta_floor:g})"),
-                ("smallest eigenvalue of D", f"{np.linalg.eigvalsh(0.5 * (d.D + d.D.T)).min():.4f} lb-s/in."),
-                ("largest constraint violation", below(d.max_violation, 1e-9))]
-        if d.method == "interior-penalty":
-            rows += [("perturbed KKT residual", below(d.info["barrier_kkt_residual"], 1e-4)),
-                     ("last quasi-Newton decrement", below(d.info["barrier_decrement"], 1e-10))]
-        else:
-            rows.append(("KKT residual", below(d.kkt_residual, 1e-5)))
-        if d.local_samples:
-            x = d.local_improvement
-            better = ("none better" if not x > 1e-6 else
-                      "better ones, by less than 0.01 %" if x < 1e-4 else f"better ones, by {100 * x:.2g} %")
-            rows.append(("sampled neighbourhood", f"{d.local_feasible} of {d.local_samples} samples feasible, "
-                         + better))
-        return pd.DataFrame(rows, columns=["check", "result"])
-
-    def start_optima(self, rtol: float = 1e-4) -> pd.DataFrame:
-        """The local optima the MFDRF starts end at, before polishing (from :meth:`start_summary`).
-
-        The feasible starts' ``gamma`` (lb-s/in.) grouped within the relative tolerance
-        ``rtol``, smallest first: ``gamma`` (the group's smallest), ``starts`` (how many) and
-        ``start numbers`` (0-based, as text). Starts that failed are not in a group; their
-        count and messages are in :meth:`start_summary`.
-        """
-        s = self.start_summary()
-        s = s[s["feasible"]].sort_values("gamma")
-        groups = []
-        for g, k in zip(s["gamma"], s["start"]):
-            if groups and np.isclose(g, groups[-1][0], rtol=rtol, atol=0):
-                groups[-1][1].append(int(k))
-            else:
-                groups.append([float(g), [int(k)]])
-        return pd.DataFrame([(g, len(ks), ", ".join(map(str, sorted(ks)))) for g, ks in groups],
-                            columns=["gamma", "starts", "start numbers"])
-
-    @staticmethod
     def paper_and_model(df: pd.DataFrame, key: str, columns: dict) -> pd.DataFrame:
         """A tidy table of paper and model values as one column per design, for reading.
 
@@ -613,72 +300,6 @@ class DRFDesigns(StudyPart):
                                f"{list(dict.fromkeys(df[key]))}.")
             out[heading] = out["mode"].map(rows.set_index("mode")[which]).astype(float)
         return out
-
-    def gradient_check(self, name: str = "LQDRF (exact optimum)", rel_step: float = 1e-6,
-                       repeat: int = 5) -> pd.DataFrame:
-        """Exact against central finite-difference gradients at the gain of the design ``name``.
-
-        For the LQDRF indices ``J_i`` of the ``n_f`` initial conditions (Eqs. 29-35, ``q`` of the
-        design; :func:`ssclib.control.performance.rate_feedback_index_and_gradient`, one extra
-        Lyapunov solve per initial condition) and the damping ratios of the constrained modes
-        (:func:`ssclib.control.sensitivity.damping_and_gradient`, left eigenvectors): the
-        gradient with respect to the six free entries of the symmetric ``D``, exactly and by
-        central differences with the step ``rel_step`` times the largest gain (two evaluations
-        per entry). Columns ``quantity``, ``exact (ms)`` and ``finite differences (ms)`` (the
-        fastest of ``repeat`` runs on this machine), ``evaluations`` (of the finite-difference
-        gradient) and ``difference`` (largest ``|exact - fd|`` over the largest ``|exact|``).
-        Not cached: it measures time.
-        """
-        import time
-
-        d = self.variant(name)
-        m = self.study.models(0.0)
-        p = m.full
-        sc = self.scenario
-        Q, R = np.eye(p.n_states), sc.lq_r * np.eye(p.B.shape[1])
-        x0 = m.x0[:, : sc.lqdrf_n_f]
-        q = d.q if d.q is not None else 1.0
-        iu = np.triu_indices(d.D.shape[0])
-        h = float(rel_step) * float(np.abs(d.D).max())
-
-        def sym(k):
-            E = np.zeros_like(d.D)
-            E[iu[0][k], iu[1][k]] = E[iu[1][k], iu[0][k]] = 1.0
-            return E
-
-        def index(D):
-            return np.asarray(rate_feedback_index(p, D, Q, R, x0, q), float).ravel()
-
-        def damping(D):
-            return damping_and_gradient(p, D, m.modes.Phi, self.modes, M=m.structure.M)[0]
-
-        def exact_index():
-            g = rate_feedback_index_and_gradient(p, d.D, Q, R, x0, q).dJ_dD
-            return np.array([[np.sum(gi * sym(k)) for k in range(iu[0].size)] for gi in g])
-
-        def exact_damping():
-            g = damping_and_gradient(p, d.D, m.modes.Phi, self.modes, M=m.structure.M)[1]
-            return np.array([[np.sum(gi * sym(k)) for k in range(iu[0].size)] for gi in g])
-
-        def fd(f):
-            return np.column_stack([(f(d.D + h * sym(k)) - f(d.D - h * sym(k))) / (2 * h) for k in range(iu[0].size)])
-
-        def fastest(fn):
-            best, out = np.inf, None
-            for _ in range(max(int(repeat), 1)):
-                t0 = time.perf_counter()
-                out = fn()
-                best = min(best, time.perf_counter() - t0)
-            return 1e3 * best, out
-
-        rows = []
-        for quantity, f, exact in ((f"indices J_i ({sc.lqdrf_n_f} initial conditions)", index, exact_index),
-                                   (f"damping ratios ({len(self.modes)} modes)", damping, exact_damping)):
-            t_ex, g_ex = fastest(exact)
-            t_fd, g_fd = fastest(lambda f=f: fd(f))
-            rows.append((quantity, t_ex, t_fd, 2 * iu[0].size, float(np.abs(g_ex - g_fd).max() / np.abs(g_ex).max())))
-        return pd.DataFrame(rows, columns=["quantity", "exact (ms)", "finite differences (ms)", "evaluations",
-                                           "difference"])
 
     # -- the tables
     def table1(self) -> pd.DataFrame:

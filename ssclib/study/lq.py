@@ -6,9 +6,9 @@ mode, their performance indices and the threshold of higher-mode damping that st
 the LQ columns of Tables 2-5 and of the parameters table. Reached as ``study.lq``
 (:class:`LQDesigns`); designs and indices are in the design time unit (cs), roots in 1/s.
 
-The readings of Table 5 (:mod:`ssclib.study.lq_table5`) and chapter 2's readings of Table 4 and
-of the filter (:mod:`ssclib.study.lq_readings`, which holds :func:`paper_beside_model` too) are parts of
-:class:`LQDesigns` kept in modules of their own.
+The readings of Table 5 (:mod:`ssclib.study.lq_table5`) and chapter 2's readings of Table 4 and of
+the filter (:mod:`ssclib.study.lq_readings`, which holds :func:`paper_beside_model` too) are parts
+of :class:`LQDesigns` kept in modules of their own.
 """
 
 from __future__ import annotations
