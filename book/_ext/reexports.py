@@ -1,40 +1,43 @@
-"""Sphinx extension of the book: cross-references to the names a subpackage re-exports.
+"""Sphinx extension of the book: cross-references to re-exported names and inherited methods.
 
 The API pages document every object once, in the module that defines it
 (``ssclib.control.drf.mfdrf``, ...), while each subpackage re-exports the public names of its
 modules and docstrings may refer to them by the subpackage's name (``ssclib.control.mfdrf``), or
-by a bare name from another module of the same subpackage. Sphinx finds no object of that name;
-this resolves such a reference to the object documented in the module whose ``__all__`` lists
-the name. Any other missing reference is left to Sphinx, so ``-n`` still reports it.
+by a bare name from another module of the same subpackage. Some modules re-export the names of
+the modules split from them (``ssclib.study.ensemble.Ensemble``, defined in
+``ssclib.study.ensemble_results``), and a class may take methods from a mixin of another module
+(``ssclib.study.drf.DRFDesigns.barrier_path``, documented as
+``ssclib.study.drf_paths.DRFPaths.barrier_path``). Sphinx finds no object of such a name; this
+resolves the reference to the object documented where it is defined. Any other missing
+reference is left to Sphinx, so ``-n`` still reports it.
 """
 
 from __future__ import annotations
 
 import functools
 import importlib
+import inspect
 import pkgutil
 
 #: Packages that re-export the ``__all__`` of their submodules, which the API pages document.
 PACKAGES = ("ssclib.core", "ssclib.model", "ssclib.optim", "ssclib.control", "ssclib.calibration",
-            "ssclib.digital", "ssclib.experiment", "ssclib.study", "ssclib.cli")
+            "ssclib.digital", "ssclib.experiment", "ssclib.study", "ssclib.cli", "ssclib.plots")
 
 
 @functools.cache
 def _owners(package: str) -> dict:
-    """Name -> the submodule of ``package`` whose ``__all__`` lists it."""
+    """Name -> the submodules of ``package`` whose ``__all__`` lists it (a re-exporting module
+    and the defining one may both list it)."""
     pkg = importlib.import_module(package)
     owners = {}
     for info in pkgutil.iter_modules(pkg.__path__, package + "."):
         for name in getattr(importlib.import_module(info.name), "__all__", ()):
-            owners.setdefault(name, info.name)
+            owners.setdefault(name, []).append(info.name)
     return owners
 
 
-def _resolve_reexport(app, env, node, contnode):
-    if node.get("refdomain") != "py":
-        return None
-    target = node["reftarget"]
-    context = node.get("py:module") or ""
+def _candidates(target: str, context: str):
+    """Fully qualified names the object of ``target`` may be documented under."""
     for package in PACKAGES:
         if target.startswith(package + "."):
             rest = target[len(package) + 1:]
@@ -42,12 +45,72 @@ def _resolve_reexport(app, env, node, contnode):
             rest = target
         else:
             continue
-        owner = _owners(package).get(rest.partition(".")[0])
-        domain = env.get_domain("py")
-        if owner is None or f"{owner}.{rest}" not in domain.objects:
-            continue
-        return domain.resolve_xref(env, node.get("refdoc", env.docname), app.builder, node["reftype"],
-                                   f"{owner}.{rest}", node, contnode)
+        first, _, tail = rest.partition(".")
+        if first in _owners(package):
+            yield from (f"{owner}.{rest}" for owner in _owners(package)[first])
+        elif tail and f"{package}.{first}" in {m for ms in _owners(package).values() for m in ms}:
+            # package.module.name where module re-exports name from another module of package
+            second = tail.partition(".")[0]
+            yield from (f"{owner}.{tail}" for owner in _owners(package).get(second, ()))
+
+
+def _defining_class(target: str) -> str | None:
+    """``module.Base.attr`` for a target ``module.Class.attr`` whose class takes ``attr`` from a
+    base class (a mixin) of another module; None for any other target."""
+    class_path, _, attr = target.rpartition(".")
+    module_name, _, class_name = class_path.rpartition(".")
+    if not module_name.startswith("ssclib"):
+        return None
+    try:
+        cls = getattr(importlib.import_module(module_name), class_name, None)
+    except ImportError:
+        return None
+    if not inspect.isclass(cls) or attr in vars(cls):
+        return None
+    for base in inspect.getmro(cls)[1:]:
+        if attr in vars(base):
+            return f"{base.__module__}.{base.__qualname__}.{attr}"
+    return None
+
+
+def _in_subclasses(module_name: str, class_name: str, attr: str) -> list:
+    """``module.Class.attr`` of the classes that take the mixin ``module_name.class_name`` as a
+    base (``ssclib.study.drf.DRFDesigns.design`` for ``design`` inside ``DRFPaths``)."""
+    try:
+        cls = getattr(importlib.import_module(module_name), class_name, None)
+    except (ImportError, ValueError):
+        return []
+    if not inspect.isclass(cls):
+        return []
+    out, todo = [], list(cls.__subclasses__())
+    while todo:
+        sub = todo.pop(0)
+        out.append(f"{sub.__module__}.{sub.__qualname__}.{attr}")
+        todo += sub.__subclasses__()
+    return out
+
+
+def _resolve_reexport(app, env, node, contnode):
+    if node.get("refdomain") != "py":
+        return None
+    target = node["reftarget"]
+    context = node.get("py:module") or ""
+    klass = node.get("py:class")
+    domain = env.get_domain("py")
+    names = list(_candidates(target, context))
+    if klass and "." not in target:
+        # a bare name inside a class: a method of one of its bases or, inside a mixin, of a class
+        # that takes the mixin as a base
+        names.append(f"{context}.{klass}.{target}")
+        names += _in_subclasses(context, klass, target)
+    for name in list(names) + [target]:
+        owner = _defining_class(name)
+        if owner is not None:
+            names.append(owner)
+    for name in names:
+        if name in domain.objects:
+            return domain.resolve_xref(env, node.get("refdoc", env.docname), app.builder, node["reftype"],
+                                       name, node, contnode)
     return None
 
 

@@ -4,13 +4,17 @@
   fitted;
 * :mod:`ssclib.study.study`: :class:`Study`, which owns the laboratory models and the cache of
   every result;
-* :mod:`ssclib.study.lq`, :mod:`ssclib.study.lq_table5` (chapter 2), :mod:`ssclib.study.drf`
-  (chapter 3), :mod:`ssclib.study.digital` (chapter 4), :mod:`ssclib.study.vlab` (chapter 5):
-  the designs of each chapter, reached as ``study.lq``, ``study.drf``, ``study.digital``,
-  ``study.vlab``;
+* :mod:`ssclib.study.lq` with :mod:`ssclib.study.lq_table5` and :mod:`ssclib.study.lq_readings`
+  (chapter 2), :mod:`ssclib.study.drf` with :mod:`ssclib.study.drf_paths` and
+  :mod:`ssclib.study.drf_evidence` (chapter 3), :mod:`ssclib.study.digital` with
+  :mod:`ssclib.study.digital_roots` and :mod:`ssclib.study.digital_tables` (chapter 4),
+  :mod:`ssclib.study.vlab` (chapter 5): the designs of each chapter, reached as ``study.lq``,
+  ``study.drf``, ``study.digital``, ``study.vlab``;
 * :mod:`ssclib.study.tables`: the tables of the reproduction contract (``study.tables``);
-* :mod:`ssclib.study.ensemble`: an ensemble of plausible laboratory models, each a study of its
-  own, and the spread of every result over it (chapter 7);
+* :mod:`ssclib.study.ensemble` with :mod:`ssclib.study.ensemble_targets`,
+  :mod:`ssclib.study.ensemble_files` and :mod:`ssclib.study.ensemble_results`: an ensemble of
+  plausible laboratory models, each a study of its own, and the spread of every result over it
+  (chapter 7);
 * :mod:`ssclib.study.text`: computed numbers as prose.
 
 Examples
