@@ -107,18 +107,18 @@ def run(args) -> int:
     """Run ``python -m ssclib ensemble`` with the parsed ``args``; return the exit code."""
     from pathlib import Path
 
-    from ..study import ensemble
+    from ..study import ensemble, ensemble_files
     from .reproduce import check_out_dir
 
     n = ensemble.ENSEMBLE_SIZE if args.n is None else args.n
     seed = ensemble.ENSEMBLE_SEED if args.seed is None else args.seed
     try:
         out = check_out_dir(args.out, argument="--out")
-        ensemble._read_members(Path(out) / "members", seed)  # another seed, a stray file: refused now
+        ensemble_files._read_members(Path(out) / "members", seed)  # another seed, a stray file: refused now
     except (TypeError, ValueError) as exc:
         return _fail(args, str(exc), 2)
     hint = "" if args.traceback else " (--traceback shows where)"
-    n_runs = len(ensemble._previous_runs(Path(out)))
+    n_runs = len(ensemble_files._previous_runs(Path(out)))
     try:
         ens = ensemble.run_ensemble(out, n=n, seed=seed, n_jobs=args.n_jobs)
     except KeyboardInterrupt:

@@ -3,7 +3,7 @@ figures of each chapter.
 
 Each function draws on a matplotlib ``Axes`` it is given (or a new one) and returns the axes;
 none sets a backend or calls ``show``. The colours, markers and figure sizes of the designs are
-those of :mod:`ssclib.style`. One module per topic, every name re-exported here
+those of ``ssclib.style``. One module per topic, every name re-exported here
 (``ssclib.plots.plot_s_plane``):
 
 * :mod:`ssclib.plots.structure`: the laboratory structure, Figs. 1-2 and its mode shapes

@@ -8,11 +8,11 @@ uncertainty, and every result of the book recomputed on it with the chapters' ow
 (:func:`member_entries`, the methods of :class:`~ssclib.study.Study`). The spread of a result
 over the members says how far it depends on the choice of the reconstruction.
 
-The uncertainty of the targets (:class:`Perturbation`)
-------------------------------------------------------
-The rounding of the published numbers (Tables 1, 2 and 4) to their last printed digit and a
-residual bootstrap of the stored fit's misfit, drawn for every member from its own seed
-(:mod:`ssclib.study.ensemble_targets`).
+Perturbed targets (:class:`Perturbation`)
+------------------------------------------
+The uncertainty of the targets: the rounding of the published numbers (Tables 1, 2 and 4) to
+their last printed digit and a residual bootstrap of the stored fit's misfit, drawn for every
+member from its own seed (:mod:`ssclib.study.ensemble_targets`).
 
 A member is *failed*, counted and reported with its reason, never dropped silently, when the
 fit raises, when it ends with a cost above ``max_cost_ratio`` times the stored fit's, or when a

@@ -40,7 +40,7 @@ from ..experiment.vlab import (
 )
 from ..model import paper
 from ..model.lab import PAIRS
-from .digital import DIGITAL_DESIGNS, _check_designs
+from .digital_roots import DIGITAL_DESIGNS, _check_designs
 from .study import StudyPart, _higher_modes, memo
 
 __all__ = ["VLAB_DESIGNS", "TheoryLoop", "VlabMeasurement", "VirtualLabStudy"]
