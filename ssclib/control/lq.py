@@ -9,6 +9,8 @@
 * :func:`reduced_lqg_matrices`: ``A_E`` and ``Q_E`` of Eqs. (21) and (24): the full plant with
   the controller designed on the reduced model, in ``[x; xhat_R]`` coordinates, for the index
   of Eqs. (22)-(23) from ``[x0; 0]`` (:func:`reduced_lqg_x0`).
+* :func:`kalman_alpha_for_ratio`: the alpha shift of the paper's rule, a filter ``ratio``
+  (three) times faster than the regulator (Sec. III).
 * :func:`select_control_weight`: the scalar ``r`` of ``R = r I`` that just achieves a damping
   ratio in the tracked modes (the paper's rule for ``R``).
 
@@ -42,6 +44,7 @@ from ..core._checks import (
     check_positive,
     check_positive_definite,
     check_positive_semidefinite,
+    check_real,
     readonly,
 )
 from ..core.closedloop import Controller, feedback, system_matrices
@@ -52,6 +55,7 @@ __all__ = [
     "KalmanResult",
     "lqr",
     "kalman_alpha_shift",
+    "kalman_alpha_for_ratio",
     "lqg_full_matrices",
     "lqg_full_x0",
     "observer_controller",
@@ -275,6 +279,64 @@ def kalman_alpha_shift(plant: SystemLike, W: ArrayLike, V: ArrayLike, alpha: flo
             f"Kalman filter: a pole at real part {worst:.4g} is not left of -alpha = {-alpha:.4g}."
         )
     return KalmanResult(K, Pe, poles, alpha)
+
+
+def kalman_alpha_for_ratio(plant: SystemLike, W: ArrayLike, V: ArrayLike, regulator_fastest: float,
+                           ratio: float = 3.0, *, slowest: Callable[[np.ndarray], float] | None = None,
+                           bracket: tuple[float, float] = (1e-3, 1.0)) -> float:
+    """The alpha shift of the paper's rule: the filter ``ratio`` times faster than the regulator.
+
+    Sec. III: the real parts of the filter poles about three times those of the regulator. Solved
+    by ``scipy.optimize.brentq`` for ``alpha`` such that the slowest real part of the filter
+    ``A - K(alpha) C`` (:func:`kalman_alpha_shift`) is ``ratio`` times ``regulator_fastest``.
+
+    Parameters
+    ----------
+    plant : Plant, control.StateSpace or tuple (A, B, C)
+    W, V : ndarray
+        Noise intensities, as :func:`kalman_alpha_shift`.
+    regulator_fastest : float
+        The fastest (most negative) real part of the regulator's poles, < 0, per time unit.
+    ratio : float
+        The factor, > 0.
+    slowest : callable, optional
+        ``slowest(A_f)``: the real part that counts of the filter matrix ``A_f`` (for example
+        that of the tracked structural roots); default its largest eigenvalue real part.
+    bracket : (float, float)
+        Interval of ``alpha`` (per time unit) searched.
+
+    Raises
+    ------
+    ValueError
+        No ``alpha`` in ``bracket`` meets the ratio; ``regulator_fastest`` not < 0; bad input of
+        :func:`kalman_alpha_shift`.
+
+    Examples
+    --------
+    One undamped mode measured in velocity: the filter's real part follows ``alpha``.
+
+    >>> A = np.array([[0.0, -1.0], [1.0, 0.0]]); C = np.array([[1.0, 0.0]])
+    >>> a = kalman_alpha_for_ratio((A, np.zeros((2, 1)), C), np.eye(2), np.eye(1), -0.1, 3.0)
+    >>> K = kalman_alpha_shift((A, np.zeros((2, 1)), C), np.eye(2), np.eye(1), a).K
+    >>> round(float(np.linalg.eigvals(A - K @ C).real.max()), 9)
+    -0.3
+    """
+    fastest = check_real(regulator_fastest, "regulator_fastest")
+    if not fastest < 0:
+        raise ValueError(f"regulator_fastest must be a real part < 0, got {regulator_fastest!r}.")
+    ratio = check_positive(ratio, "ratio")
+    lo, hi = check_interval(bracket, "bracket (alpha per time unit)", 0.0)
+    A, _, C = _plant(plant)
+    slowest = check_callable(slowest, "slowest", optional=True)
+    rp = slowest if slowest is not None else (lambda A_f: float(np.linalg.eigvals(A_f).real.max()))
+
+    def excess(alpha):
+        K = kalman_alpha_shift(plant, W, V, alpha).K
+        return float(rp(A - K @ C)) / fastest - ratio
+
+    if not (excess(lo) < 0 < excess(hi)):
+        raise ValueError(f"no alpha shift in [{lo}, {hi}] gives a filter {ratio:g} times faster than the regulator.")
+    return float(brentq(excess, lo, hi, xtol=1e-12, rtol=4 * np.finfo(float).eps))
 
 
 def lqg_full_matrices(plant: SystemLike, F: ArrayLike, K: ArrayLike, Q: ArrayLike,

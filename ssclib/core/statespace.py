@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike
 if TYPE_CHECKING:
     import control
 
-from ._checks import as_matrix, as_square, check_finite, check_labels, check_positive, readonly
+from ._checks import as_matrix, as_square, check_choice, check_finite, check_labels, check_positive, readonly
 from .reduction import ReducedModel
 from .structure import Structure
 
@@ -98,6 +98,12 @@ class Plant:
         The physical DOF of ``q`` (the state has twice as many entries).
     actuators, sensors : tuple of str
         DOF labels where forces act and where velocities are measured.
+    coordinates : {'physical', 'modal'}
+        What ``q`` is. ``'physical'`` (the default): the DOF of the structure, and the
+        actuators and sensors are among ``dof_labels``. ``'modal'``: generalized (modal)
+        coordinates such as ``'mode 1'``, ``'residual 1'`` (:func:`ssclib.control.modal.modal_plant`);
+        the actuators and sensors then name the physical DOF of the structure where the forces
+        act and the velocities are measured, which are not coordinates of the plant.
 
     ``A``, ``B`` and ``C`` are stored as read-only copies: a plant handed out (and cached) by
     one function cannot be changed in place by another. Built by :func:`plant` and
@@ -108,11 +114,12 @@ class Plant:
     ValueError
         A matrix is not finite or of the wrong shape (``A`` square of order ``2 n_dof``,
         ``B`` with one column per actuator, ``C`` with one row per sensor), ``time_unit`` is
-        not finite and > 0, or labels are empty or repeated.
+        not finite and > 0, labels are empty or repeated, or ``coordinates`` is not
+        ``'physical'`` or ``'modal'``.
     TypeError
         ``time_unit`` is not a number, or a label is not a string.
     KeyError
-        An actuator or sensor is not one of ``dof_labels``.
+        An actuator or sensor is not one of ``dof_labels`` (physical coordinates).
     """
 
     A: np.ndarray
@@ -122,6 +129,7 @@ class Plant:
     dof_labels: tuple
     actuators: tuple
     sensors: tuple
+    coordinates: str = "physical"
 
     def __post_init__(self) -> None:
         A = as_square(self.A, "plant matrix A")
@@ -132,8 +140,10 @@ class Plant:
         labels = check_labels(self.dof_labels, "plant DOF labels dof_labels")
         if 2 * len(labels) != N:
             raise ValueError(f"a plant of {N} states has {N // 2} DOF (x = [q'; q]); got {len(labels)} DOF labels.")
-        acts = check_labels(self.actuators, "plant actuators", labels, allow_empty=True)
-        sens = check_labels(self.sensors, "plant sensors", labels, allow_empty=True)
+        check_choice(self.coordinates, "plant coordinates", ("physical", "modal"))
+        known = labels if self.coordinates == "physical" else None
+        acts = check_labels(self.actuators, "plant actuators", known, allow_empty=True)
+        sens = check_labels(self.sensors, "plant sensors", known, allow_empty=True)
         if len(acts) != B.shape[1]:
             raise ValueError(f"{len(acts)} actuator labels for {B.shape[1]} inputs (columns of B).")
         if len(sens) != C.shape[0]:
@@ -182,7 +192,7 @@ class Plant:
         A = r * (s[:, None] * self.A / s[None, :])
         B = r * (s[:, None] * self.B)
         C = self.C / s[None, :] * r  # outputs are velocities in the new unit: y' = r y
-        return Plant(A, B, C, tu_new, self.dof_labels, self.actuators, self.sensors)
+        return Plant(A, B, C, tu_new, self.dof_labels, self.actuators, self.sensors, self.coordinates)
 
     def rate_gain(self, D: ArrayLike) -> np.ndarray:
         """A rate-feedback gain given in lb-s/in. expressed in this plant's units (``D / tu``).

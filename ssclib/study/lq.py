@@ -21,6 +21,7 @@ from ..control.lq import (
     KalmanResult,
     LQRResult,
     WeightSelection,
+    kalman_alpha_for_ratio,
     kalman_alpha_shift,
     lqg_full_matrices,
     lqg_full_x0,
@@ -311,16 +312,17 @@ class LQDesigns(LQTable5, StudyPart):
             return float(sc.kalman_alpha)
         m = self.study.models(0.0)
         fastest = float(self.regulator_tracking(0.0).roots.real.min())
-
-        def excess(alpha):
-            K = self._filter(m.full, alpha).K
-            return float(m.track(m.full.A - K @ m.full.C).roots.real.max()) / fastest - sc.kalman_ratio
-
+        p = m.full
         lo, hi = 1e-3, 1.0
-        if not (excess(lo) < 0 < excess(hi)):
+        try:
+            return kalman_alpha_for_ratio(p, sc.kalman_w * np.eye(p.A.shape[0]), sc.kalman_v * np.eye(p.C.shape[0]),
+                                          fastest, sc.kalman_ratio, bracket=(lo, hi),
+                                          slowest=lambda A_f: float(m.track(A_f).roots.real.max()))
+        except ValueError as exc:
+            if "no alpha shift" not in str(exc):
+                raise
             raise ValueError(f"no alpha shift in [{lo}, {hi}] per cs gives a filter {sc.kalman_ratio:g} times "
-                             "faster than the regulator; give scenario.kalman_alpha explicitly.")
-        return float(brentq(excess, lo, hi, xtol=1e-12, rtol=4 * np.finfo(float).eps))
+                             "faster than the regulator; give scenario.kalman_alpha explicitly.") from None
 
     @memo
     def kalman(self, model: str = "full", higher_modes: float = 0.0) -> KalmanResult:

@@ -1,0 +1,650 @@
+"""The modal path for large structures: a truncated modal plant with a static residual correction.
+
+The paper's controllers act on a structure that has "far more degrees of freedom than any
+controller can carry" (Sec. I). Its equations of motion (Eq. 1) are written here in the
+coordinates ``q = W eta`` of a small basis ``W`` (the modal form of Eqs. 6-8, modal masses one):
+
+* ``W = [Phi, R]``: the ``k`` lowest mass-normalized modes ``Phi`` the caller computed (for
+  example by :func:`scipy.sparse.linalg.eigsh`), and, with ``residual=True``, the static residual
+  shapes of the modes left out (modal truncation augmentation),
+  ``psi = (K + s M)^-1 U - Phi (Omega^2 + s I)^-1 Phi^T U`` with one column per actuator and
+  the shift ``s = 0`` unless ``K`` is singular. ``psi`` is ``M``-orthogonal to ``Phi`` in exact
+  arithmetic; it is orthogonalized again (twice) and ``M``-orthonormalized, directions already
+  represented by ``Phi`` are dropped, and the Rayleigh-Ritz problem of ``[Phi, psi]`` is solved.
+  Since ``Phi^T K psi = Omega^2 Phi^T M psi = 0`` that problem splits: the retained modes stay
+  as given, and the residual block gives pseudo-modes ``R`` with Ritz frequencies. The span of
+  ``W`` holds ``(K + s M)^-1 U``, so the static response to the actuator forces is exact
+  (for ``s = 0``).
+* Damping: modal, ``2 zeta_i omega_i`` per retained mode (Eq. 1's assumption that ``c`` does not
+  couple the modes), and the stated ``residual_zeta`` for every pseudo-mode.
+* State ``x = [eta'; eta]`` (Eq. 5), inputs the actuator forces (lb), outputs the sensor
+  velocities: ``B`` and ``C`` are the rows of ``W`` at the actuator and sensor DOF. The result is
+  an ordinary :class:`ssclib.core.statespace.Plant` with ``coordinates='modal'``, so the designs
+  of :mod:`ssclib.control.drf` (MFDRF, Eqs. 27-28; LQDRF, Eqs. 33-35) run on it unchanged with
+  ``Phi = M = I`` of its size.
+
+Every step costs ``O(nnz(K) + n k r)`` after one sparse factorization (``scipy.sparse.linalg.splu``)
+for ``n`` DOF, ``k`` modes and ``r`` actuators: linear in ``n``. The dense ``2 n`` closed loop is
+never formed. :func:`modal_convergence` doubles the basis and reports the change of the
+closed-loop roots; :func:`modal_damping_and_gradient` is one evaluation of the constrained damping
+ratios with their gradient on the modal plant, the counterpart of
+:func:`ssclib.control.sensitivity.damping_and_gradient` on the dense plant of
+:func:`dense_counterpart`.
+
+Units: inches, pounds, seconds at the boundary (frequencies rad/s, roots 1/s); the plant is in
+``time_unit`` seconds per unit (``TIME_UNIT_CS`` for the paper's designs).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import ArrayLike
+
+from ..core._checks import (
+    as_vector,
+    check_finite,
+    check_in_range,
+    check_labels,
+    check_nonnegative,
+    check_positive,
+    check_bool,
+    check_count,
+    readonly,
+)
+from ..core.statespace import Plant, first_order, plant as dense_plant
+from ..core.structure import Modes, Structure, modal_damping_matrix
+from ..core.tracking import ModeTracking
+from ._validate import check_indices
+from .sensitivity import damping_and_gradient, tracked_roots
+
+__all__ = [
+    "ModalPlant",
+    "ModalConvergence",
+    "modal_plant",
+    "modal_roots",
+    "modal_damping_and_gradient",
+    "modal_convergence",
+    "dense_counterpart",
+]
+
+#: Relative size (M-norm, against the static solution) below which a residual direction is
+#: taken as already represented by the retained modes and dropped.
+_RESIDUAL_DROP = 1e-10
+
+
+@dataclass(frozen=True)
+class ModalPlant:
+    """A modal plant of :func:`modal_plant`: the small :class:`~ssclib.core.statespace.Plant` and
+    the basis it was built from.
+
+    Attributes
+    ----------
+    plant : Plant
+        State ``[eta'; eta]`` of ``m = k + r`` modal coordinates (``'mode 1'`` .. ``'mode k'``,
+        ``'residual 1'`` .. ``'residual r'``), ``coordinates='modal'``; its actuators and sensors
+        are the physical DOF labels of the structure.
+    modes : Modes
+        The ``k`` retained modes as given (frequencies rad/s, mass-normalized shapes).
+    residual_shapes : ndarray, shape (n, r)
+        The pseudo-modes: Ritz vectors of the static residual shapes, ``M``-orthonormal and
+        ``M``-orthogonal to the retained modes (``r = 0`` without residual).
+    residual_omega : ndarray, shape (r,)
+        Their Ritz frequencies (rad/s), ascending.
+    zeta : ndarray, shape (m,)
+        Modal damping ratio of every coordinate (retained modes, then pseudo-modes).
+    shift : float
+        The shift ``s`` ((rad/s)^2) of the factorization ``K + s M`` (0: the static residual).
+
+    Arrays are read-only. ``Phi = M = I`` of size :attr:`size` are the modal matrix and the mass
+    matrix of the plant's own coordinates (what :func:`ssclib.control.mfdrf` takes).
+
+    Raises
+    ------
+    TypeError
+        ``plant`` is not a Plant in modal coordinates or ``modes`` not a Modes.
+    ValueError
+        Inconsistent sizes.
+    """
+
+    plant: Plant
+    modes: Modes
+    residual_shapes: np.ndarray
+    residual_omega: np.ndarray
+    zeta: np.ndarray
+    shift: float
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.plant, Plant) or self.plant.coordinates != "modal":
+            raise TypeError("plant must be an ssclib Plant in modal coordinates.")
+        if not isinstance(self.modes, Modes):
+            raise TypeError(f"modes must be an ssclib Modes, got {type(self.modes).__name__}.")
+        R = check_finite(self.residual_shapes, "residual shapes")
+        w = as_vector(self.residual_omega, "residual frequencies")
+        z = as_vector(self.zeta, "modal damping ratios zeta")
+        k = self.modes.omega.size
+        if R.ndim != 2 or R.shape != (self.modes.Phi.shape[0], w.size) or z.size != k + w.size \
+                or self.plant.n_dof != k + w.size:
+            raise ValueError("the residual shapes, their frequencies, zeta and the plant do not fit the modes.")
+        R, w, z = readonly(R, w, z)
+        object.__setattr__(self, "residual_shapes", R)
+        object.__setattr__(self, "residual_omega", w)
+        object.__setattr__(self, "zeta", z)
+        object.__setattr__(self, "shift", check_nonnegative(self.shift, "shift"))
+
+    @property
+    def n_retained(self) -> int:
+        """Number ``k`` of retained modes."""
+        return self.modes.omega.size
+
+    @property
+    def n_residual(self) -> int:
+        """Number ``r`` of pseudo-modes of the residual correction."""
+        return self.residual_omega.size
+
+    @property
+    def size(self) -> int:
+        """Number ``m = k + r`` of modal coordinates (the plant has ``2 m`` states)."""
+        return self.n_retained + self.n_residual
+
+    @property
+    def n_dof(self) -> int:
+        """Number ``n`` of physical DOF of the structure."""
+        return self.modes.Phi.shape[0]
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Frequencies (rad/s) of the ``m`` coordinates: the retained modes, then the Ritz
+        frequencies of the pseudo-modes."""
+        return np.concatenate([self.modes.omega, self.residual_omega])
+
+    @property
+    def is_residual(self) -> np.ndarray:
+        """Which of the ``m`` coordinates are pseudo-modes (bool array)."""
+        return np.arange(self.size) >= self.n_retained
+
+    def basis(self) -> np.ndarray:
+        """The basis ``W = [Phi, R]`` (n x m) with ``q = W eta``."""
+        return np.hstack([self.modes.Phi, self.residual_shapes])
+
+    def modal_state(self, x: ArrayLike, M: Any) -> np.ndarray:
+        """Modal state ``[W^T M q'; W^T M q]`` of physical states ``x = [q'; q]`` (columns).
+
+        Exact for states in the span of the basis (mode-shape initial conditions of retained
+        modes); otherwise their ``M``-orthogonal projection.
+
+        Parameters
+        ----------
+        x : array_like, shape (2n,) or (2n, p)
+        M : ndarray or scipy.sparse matrix, shape (n, n)
+            The structure's mass matrix.
+
+        Raises
+        ------
+        ValueError
+            ``x`` not finite or not of ``2 n`` rows; ``M`` not ``n x n``.
+        """
+        n = self.n_dof
+        x = check_finite(x, "physical state x")
+        one = x.ndim == 1
+        X = x[:, None] if one else x
+        if X.ndim != 2 or X.shape[0] != 2 * n:
+            raise ValueError(f"physical states x must have 2 n = {2 * n} rows, got shape {x.shape}.")
+        M = _matrix(M, "mass matrix M", n)
+        MW = np.asarray(M @ self.basis())
+        Z = np.vstack([MW.T @ X[:n], MW.T @ X[n:]])
+        return Z[:, 0] if one else Z
+
+    def modal_weight(self, Q: Any) -> np.ndarray:
+        """State weight ``T^T Q T`` in modal coordinates, ``T = diag(W, W)`` (so that
+        ``x^T Q x = z^T (T^T Q T) z`` for ``x = T z``).
+
+        Parameters
+        ----------
+        Q : ndarray or scipy.sparse matrix, shape (2n, 2n)
+            Weight of the physical state ``x = [q'; q]`` (a sparse one keeps the cost linear).
+
+        Raises
+        ------
+        ValueError
+            ``Q`` not ``2n x 2n`` or not finite.
+        """
+        n = self.n_dof
+        Q = _matrix(Q, "state weight Q", 2 * n)
+        W = self.basis()
+        T = sp.block_diag([sp.csr_array(W), sp.csr_array(W)]) if sp.issparse(Q) else sla.block_diag(W, W)
+        out = T.T @ (Q @ T)
+        out = out.toarray() if sp.issparse(out) else np.asarray(out)
+        return 0.5 * (out + out.T)
+
+
+def _matrix(a: Any, name: str, n: int | None = None) -> Any:
+    """A finite square dense array or a scipy.sparse CSR matrix (of order ``n`` if given)."""
+    if sp.issparse(a):
+        a = sp.csr_array(a, dtype=float)
+        if not np.all(np.isfinite(a.data)):
+            raise ValueError(f"{name} contains NaN or inf.")
+    else:
+        a = check_finite(a, name)
+    if a.ndim != 2 or a.shape[0] != a.shape[1] or (n is not None and a.shape[0] != n):
+        want = f"{n} x {n}" if n is not None else "square"
+        raise ValueError(f"{name} must be {want}, got shape {a.shape}.")
+    return a
+
+
+def _symmetric(a: Any, name: str) -> Any:
+    asym = abs(a - a.T).max()
+    scale = max(abs(a).max(), np.finfo(float).tiny)
+    if asym > 1e-10 * scale:
+        raise ValueError(f"{name} must be symmetric; its largest asymmetry is {asym / scale:.2e} of its largest entry.")
+    return a
+
+
+def _check_structure(structure: Any) -> tuple:
+    for attr in ("M", "K", "dof_labels", "index"):
+        if not hasattr(structure, attr):
+            raise TypeError(f"structure must have M, K, dof_labels and index() (a Structure or a sparse "
+                            f"structure); {type(structure).__name__} has no {attr!r}.")
+    M = _symmetric(_matrix(structure.M, "mass matrix M"), "mass matrix M")
+    n = M.shape[0]
+    K = _symmetric(_matrix(structure.K, "stiffness matrix K", n), "stiffness matrix K")
+    if len(structure.dof_labels) != n:
+        raise ValueError(f"{len(structure.dof_labels)} DOF labels for {n} degrees of freedom.")
+    return M, K, n
+
+
+def _check_modes(modes: Any, n: int, k: int | None = None) -> Modes:
+    if not isinstance(modes, Modes):
+        raise TypeError(f"modes must be an ssclib Modes (omega, mass-normalized Phi), got {type(modes).__name__}.")
+    if modes.Phi.shape[0] != n:
+        raise ValueError(f"the mode shapes Phi must have one row per DOF ({n}), got {modes.Phi.shape[0]}.")
+    if modes.omega.size == 0:
+        raise ValueError("at least one mode is needed.")
+    if k is not None:
+        if k > modes.omega.size:
+            raise ValueError(f"{k} modes asked for, but only {modes.omega.size} given.")
+        return Modes(modes.omega[:k], modes.Phi[:, :k])
+    return modes
+
+
+def _check_zeta(zeta: ArrayLike, k: int) -> np.ndarray:
+    z = as_vector(zeta, "modal damping ratios zeta")
+    if z.size == 1:
+        z = np.full(k, z[0])
+    if z.size < k:
+        raise ValueError(f"zeta must be one damping ratio or one per retained mode ({k}), got {z.size}.")
+    z = z[:k]
+    if np.any(z < 0) or np.any(z >= 1):
+        raise ValueError("modal damping ratios zeta must lie in [0, 1).")
+    return z
+
+
+def _factorized(K: Any, M: Any, shift: float):
+    """A solver of ``(K + shift M) X = B`` (one factorization)."""
+    A = K + shift * M if shift else K
+    if sp.issparse(A):
+        try:
+            lu = spla.splu(sp.csc_matrix(A))
+        except RuntimeError as exc:
+            raise ValueError(f"K + {shift:g} M is singular ({exc}); pass a shift > 0 for a structure "
+                             "with rigid-body modes.") from None
+        return lambda B: lu.solve(np.asarray(B, float))
+    try:
+        c = sla.cho_factor(A)
+    except np.linalg.LinAlgError:
+        raise ValueError(f"K + {shift:g} M is not positive definite; pass a shift > 0 for a structure "
+                         "with rigid-body modes.") from None
+    return lambda B: sla.cho_solve(c, B)
+
+
+def _residual(M: Any, K: Any, Phi: np.ndarray, omega: np.ndarray, idx: list, shift: float) -> tuple:
+    """Ritz pseudo-modes of the static residual shapes of the actuator loads (module docstring)."""
+    n = Phi.shape[0]
+    if not idx or Phi.shape[1] >= n:
+        return np.zeros((n, 0)), np.zeros(0)
+    U = np.zeros((n, len(idx)))
+    U[idx, range(len(idx))] = 1.0
+    X = _factorized(K, M, shift)(U)
+    psi = X - Phi @ ((Phi[idx, :].T) / (omega[:, None] ** 2 + shift))
+    for _ in range(2):  # M-orthogonal to the retained modes, to rounding
+        psi -= Phi @ (Phi.T @ np.asarray(M @ psi))
+    G = psi.T @ np.asarray(M @ psi)
+    g, Vg = np.linalg.eigh(0.5 * (G + G.T))
+    ref = float(np.max(np.einsum("ij,ij->j", X, np.asarray(M @ X))))
+    keep = g > (_RESIDUAL_DROP**2) * ref
+    keep &= np.cumsum(keep[::-1])[::-1] <= n - Phi.shape[1]  # never more than the left-out modes
+    if not np.any(keep):
+        return np.zeros((n, 0)), np.zeros(0)
+    psi = psi @ (Vg[:, keep] / np.sqrt(g[keep]))
+    psi -= Phi @ (Phi.T @ np.asarray(M @ psi))
+    # Rayleigh-Ritz on the residual block (the retained block is already diagonal)
+    Mr = psi.T @ np.asarray(M @ psi)
+    Kr = psi.T @ np.asarray(K @ psi)
+    lam, Y = sla.eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))
+    R = psi @ Y
+    return R, np.sqrt(np.clip(lam, 0.0, None))
+
+
+def modal_plant(structure: Any, modes: Modes, actuators: str | Iterable[str], sensors: str | Iterable[str],
+                zeta: ArrayLike, *, residual: bool = True, residual_zeta: float = 0.0, shift: float | None = None,
+                time_unit: float = 1.0) -> ModalPlant:
+    """The plant of Eqs. (2)-(5) in a truncated modal basis with a static residual correction.
+
+    Parameters
+    ----------
+    structure : Structure or structure-like
+        Anything with ``M``, ``K`` (dense ndarray or scipy.sparse; lb-s^2/in., lb/in.),
+        ``dof_labels`` and ``index(labels)``. Its damping matrix, if any, is not used: the
+        damping is ``zeta``.
+    modes : Modes
+        The ``k`` lowest mass-normalized modes of ``(K, M)`` (rad/s), computed by the caller
+        (``Structure.modes()``, or :func:`scipy.sparse.linalg.eigsh` with a shift).
+    actuators, sensors : str or sequence of str
+        DOF labels of the force actuators (lb) and velocity sensors.
+    zeta : float or array_like
+        Modal damping ratio in ``[0, 1)``: one for all retained modes, or one per mode (extra
+        entries are ignored, so the ratios of every mode of a structure may be given).
+    residual : bool
+        Add the static residual correction (one pseudo-mode per actuator whose residual shape
+        is not already in the span of the retained modes).
+    residual_zeta : float
+        Damping ratio of the pseudo-modes, in ``[0, 1)`` (default 0: undamped, as the paper's
+        unmodelled modes).
+    shift : float, optional
+        ``s`` ((rad/s)^2) of the factorization of ``K + s M``. Default: 0, or the largest
+        retained ``omega^2`` when the modes include a rigid-body mode (``omega`` below
+        ``1e-6`` times the largest), for which ``K`` is singular.
+    time_unit : float
+        Seconds per time unit of the plant (``TIME_UNIT_CS`` for the paper's designs).
+
+    Returns
+    -------
+    ModalPlant
+
+    Raises
+    ------
+    TypeError
+        ``structure`` lacks ``M``, ``K``, ``dof_labels`` or ``index``; ``modes`` is not a
+        :class:`~ssclib.core.structure.Modes`; a label is not a string; a flag is not a bool.
+    ValueError
+        Matrices not finite, square, symmetric or of one order; ``modes`` not of ``n`` rows;
+        damping ratios outside ``[0, 1)``; ``K + s M`` singular.
+    KeyError
+        An actuator or sensor is not a DOF of the structure.
+
+    Examples
+    --------
+    Two unit masses, the first grounded by 1 lb/in., joined by 3 lb/in.; one mode kept and the
+    residual of an actuator at ``w2``: the static flexibility at ``w2`` is exact (``4/3`` in./lb).
+
+    >>> import numpy as np
+    >>> from ssclib.core import Structure
+    >>> s = Structure(np.eye(2), [[4.0, -3.0], [-3.0, 3.0]], ("w1", "w2"))
+    >>> m = s.modes()
+    >>> mp = modal_plant(s, Modes(m.omega[:1], m.Phi[:, :1]), ["w2"], ["w2"], 0.02)
+    >>> mp.plant.dof_labels, mp.n_residual
+    (('mode 1', 'residual 1'), 1)
+    >>> W = mp.basis()
+    >>> round(float(W[1] @ (W[1] / mp.omega**2)), 12), round(float(np.linalg.inv(s.K)[1, 1]), 12)
+    (1.333333333333, 1.333333333333)
+    """
+    M, K, n = _check_structure(structure)
+    modes = _check_modes(modes, n)
+    k = modes.omega.size
+    z = _check_zeta(zeta, k)
+    residual = check_bool(residual, "residual")
+    rz = check_in_range(residual_zeta, "residual_zeta", 0.0, 1.0, high_open=True)
+    tu = check_positive(time_unit, "time_unit")
+    acts = check_labels(actuators, "actuator labels", allow_empty=True)
+    sens = check_labels(sensors, "sensor labels", allow_empty=True)
+    ia = list(structure.index(list(acts)))
+    isn = list(structure.index(list(sens)))
+    om = modes.omega
+    if shift is None:
+        s = float(om[-1] ** 2) if om[0] <= 1e-6 * max(om[-1], np.finfo(float).tiny) else 0.0
+    else:
+        s = check_nonnegative(shift, "shift ((rad/s)^2)")
+    Phi = np.asarray(modes.Phi)
+    if residual:
+        R, wr = _residual(M, K, Phi, om, ia, s)
+    else:
+        R, wr = np.zeros((n, 0)), np.zeros(0)
+    w = np.concatenate([om, wr])
+    zall = np.concatenate([z, np.full(wr.size, rz)])
+    Wa = np.hstack([Phi[ia, :], R[ia, :]])  # rows of the basis at the actuators: W^T U = Wa^T
+    Ws = np.hstack([Phi[isn, :], R[isn, :]])
+    A, B = first_order(np.diag(2.0 * zall * w), np.diag(w**2), Wa.T)
+    C = np.hstack([Ws, np.zeros_like(Ws)])
+    labels = tuple(f"mode {i + 1}" for i in range(k)) + tuple(f"residual {i + 1}" for i in range(wr.size))
+    p = Plant(A, B, C, 1.0, labels, acts, sens, coordinates="modal")
+    p = p if tu == 1.0 else p.in_time_unit(tu)
+    return ModalPlant(p, modes, R, wr, zall, s)
+
+
+def _check_modal(modal: Any) -> ModalPlant:
+    if not isinstance(modal, ModalPlant):
+        raise TypeError(f"modal must be a ModalPlant (from modal_plant), got {type(modal).__name__}.")
+    return modal
+
+
+def modal_roots(modal: ModalPlant, D: ArrayLike) -> ModeTracking:
+    """Closed-loop roots under the rate feedback ``u = -D y`` (Eq. 31) of every coordinate of a
+    modal plant, each associated with its open-loop mode by eigenvector content.
+
+    Parameters
+    ----------
+    modal : ModalPlant
+    D : array_like, shape (n_c, n_s)
+        Rate gain, lb-s/in.
+
+    Returns
+    -------
+    ssclib.core.tracking.ModeTracking
+        In the plant's time unit (convert with ``modal.plant.per_second``); ``roots[i]`` is the
+        root of coordinate ``i`` (retained modes first).
+
+    Raises
+    ------
+    TypeError
+        ``modal`` is not a :class:`ModalPlant`.
+    ValueError
+        ``D`` of the wrong shape or not finite.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ssclib.core import Structure
+    >>> s = Structure(np.eye(1), np.eye(1), ("a",))
+    >>> mp = modal_plant(s, s.modes(), ["a"], ["a"], 0.0)
+    >>> round(float(modal_roots(mp, [[0.2]]).zeta[0]), 12)
+    0.1
+    """
+    modal = _check_modal(modal)
+    eye = np.eye(modal.size)
+    return tracked_roots(modal.plant, D, eye, M=eye)
+
+
+def modal_damping_and_gradient(modal: ModalPlant, D: ArrayLike, modes: Sequence[int] = range(6)
+                               ) -> tuple[np.ndarray, np.ndarray]:
+    """One evaluation of the constrained damping ratios and their gradient in ``D`` on the modal
+    plant (:func:`ssclib.control.sensitivity.damping_and_gradient` with ``Phi = M = I``).
+
+    Parameters
+    ----------
+    modal : ModalPlant
+    D : array_like, shape (n_c, n_s)
+        Rate gain, lb-s/in.
+    modes : sequence of int
+        0-based retained modes.
+
+    Returns
+    -------
+    zeta : ndarray, shape (n_m,)
+    dzeta_dD : ndarray, shape (n_m, n_c, n_s)
+        Per lb-s/in.
+
+    Raises
+    ------
+    TypeError
+        ``modal`` is not a :class:`ModalPlant`; ``modes`` not a sequence of integers.
+    ValueError
+        ``D`` of the wrong shape; ``modes`` out of ``0 .. k - 1`` or repeated.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ssclib.core import Structure
+    >>> s = Structure(np.eye(1), np.eye(1), ("a",))
+    >>> z, dz = modal_damping_and_gradient(modal_plant(s, s.modes(), ["a"], ["a"], 0.0), [[0.1]], [0])
+    >>> np.round(z, 12).tolist(), np.round(dz, 12).ravel().tolist()
+    ([0.05], [0.5])
+    """
+    modal = _check_modal(modal)
+    modes = check_indices(modes, "modes (0-based retained modes)", modal.n_retained)
+    eye = np.eye(modal.size)
+    return damping_and_gradient(modal.plant, D, eye, modes, M=eye)
+
+
+def dense_counterpart(structure: Any, modal: ModalPlant) -> Plant:
+    """The full-order (dense ``2 n``) plant with the damping of a modal plant: ``C`` gives the
+    retained modes their ``zeta`` (:func:`ssclib.core.structure.modal_damping_matrix`), the
+    other modes none. The reference of the dense path; it needs dense ``n x n`` matrices and an
+    ``O(n^3)`` eigen-decomposition per evaluation, so it is for ``n`` up to a few thousand.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`modal_plant`; ``modal.residual_zeta`` not zero (the dense plant could not
+        match it).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ssclib.core import Structure
+    >>> s = Structure(np.eye(2), [[2.0, -1.0], [-1.0, 2.0]], ("a", "b"))
+    >>> mp = modal_plant(s, s.modes(), ["b"], ["b"], 0.05)
+    >>> dense_counterpart(s, mp).A.shape
+    (4, 4)
+    """
+    modal = _check_modal(modal)
+    M, K, n = _check_structure(structure)
+    if modal.n_dof != n:
+        raise ValueError(f"the modal plant is of a structure of {modal.n_dof} DOF, not {n}.")
+    if np.any(modal.zeta[modal.n_retained:] != 0):
+        raise ValueError("the pseudo-modes are damped; the dense plant gives the left-out modes no damping.")
+    Md = M.toarray() if sp.issparse(M) else M
+    Kd = K.toarray() if sp.issparse(K) else K
+    C = modal_damping_matrix(Md, modal.modes.Phi, modal.modes.omega, modal.zeta[: modal.n_retained])
+    s = Structure(Md, Kd, tuple(structure.dof_labels), C)
+    p = modal.plant
+    return dense_plant(s, p.actuators, p.sensors, p.time_unit)
+
+
+@dataclass(frozen=True)
+class ModalConvergence:
+    """The change of the closed-loop roots when the modal basis is doubled (:func:`modal_convergence`).
+
+    Attributes
+    ----------
+    k : int
+        Retained modes of the smaller basis (the larger has ``2 k``).
+    modes : ndarray of int
+        The checked modes (0-based).
+    roots_k, roots_2k : ndarray of complex
+        Their closed-loop roots (1/s) with ``k`` and ``2 k`` retained modes.
+    zeta_k, zeta_2k : ndarray
+        Their damping ratios.
+    root_change : float
+        ``max |roots_k - roots_2k| / |roots_2k|``.
+    zeta_change : float
+        ``max |zeta_k - zeta_2k| / max(|zeta_2k|, 1e-12)``.
+
+    Arrays are read-only.
+    """
+
+    k: int
+    modes: np.ndarray
+    roots_k: np.ndarray
+    roots_2k: np.ndarray
+    zeta_k: np.ndarray
+    zeta_2k: np.ndarray
+    root_change: float
+    zeta_change: float
+
+    def __post_init__(self) -> None:
+        for name in ("modes", "roots_k", "roots_2k", "zeta_k", "zeta_2k"):
+            object.__setattr__(self, name, readonly(getattr(self, name)))
+
+    @property
+    def change(self) -> float:
+        """The larger of :attr:`root_change` and :attr:`zeta_change`."""
+        return max(self.root_change, self.zeta_change)
+
+    def converged(self, tol: float = 1e-6) -> bool:
+        """True when :attr:`change` is at most ``tol`` (> 0)."""
+        return self.change <= check_positive(tol, "tol")
+
+
+def modal_convergence(structure: Any, modes: Modes, actuators: str | Iterable[str], sensors: str | Iterable[str],
+                      zeta: ArrayLike, D: ArrayLike, checked: Sequence[int] = range(6), *, k: int | None = None,
+                      residual: bool = True, residual_zeta: float = 0.0, time_unit: float = 1.0) -> ModalConvergence:
+    """Convergence check of the modal path: the closed-loop roots of the checked modes under the
+    rate gain ``D`` with ``k`` and with ``2 k`` retained modes, and their change.
+
+    Parameters
+    ----------
+    structure, actuators, sensors, zeta, residual, residual_zeta, time_unit
+        As :func:`modal_plant`.
+    modes : Modes
+        At least ``2 k`` lowest modes.
+    D : array_like, shape (n_c, n_s)
+        Rate gain, lb-s/in.
+    checked : sequence of int
+        0-based modes whose roots are compared (below ``k``).
+    k : int, optional
+        Retained modes of the smaller basis; default half the modes given.
+
+    Returns
+    -------
+    ModalConvergence
+
+    Raises
+    ------
+    TypeError, ValueError, KeyError
+        As :func:`modal_plant`; ``k`` not an integer >= 1 with ``2 k`` modes given; ``checked``
+        out of ``0 .. k - 1``.
+
+    Examples
+    --------
+    A chain of four unit masses: two modes plus residual against all four.
+
+    >>> import numpy as np
+    >>> from ssclib.core import Structure
+    >>> K = 2 * np.eye(4) - np.eye(4, k=1) - np.eye(4, k=-1)
+    >>> s = Structure(np.eye(4), K, ("a", "b", "c", "d"))
+    >>> c = modal_convergence(s, s.modes(), ["d"], ["d"], 0.01, [[0.1]], [0])
+    >>> c.k, bool(c.change < 1e-2)
+    (2, True)
+    """
+    M, K, n = _check_structure(structure)
+    modes = _check_modes(modes, n)
+    kk = modes.omega.size // 2 if k is None else check_count(k, "k (retained modes)", 1)
+    if kk < 1 or 2 * kk > modes.omega.size:
+        raise ValueError(f"the check needs 2 k = {2 * kk} modes, {modes.omega.size} given (k >= 1).")
+    checked = check_indices(checked, "checked modes (0-based)", kk)
+    out = []
+    for kb in (kk, 2 * kk):
+        mp = modal_plant(structure, _check_modes(modes, n, kb), actuators, sensors, zeta, residual=residual,
+                         residual_zeta=residual_zeta, time_unit=time_unit)
+        tr = modal_roots(mp, D)
+        out.append((mp.plant.per_second(tr.roots[checked]), tr.zeta[checked]))
+    (r1, z1), (r2, z2) = out
+    rc = float(np.max(np.abs(r1 - r2) / np.maximum(np.abs(r2), np.finfo(float).tiny)))
+    zc = float(np.max(np.abs(z1 - z2) / np.maximum(np.abs(z2), 1e-12)))
+    return ModalConvergence(kk, checked, r1, r2, z1, z2, rc, zc)

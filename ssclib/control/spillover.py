@@ -1,0 +1,280 @@
+"""The spillover scan: closed-loop roots of the lowest modes of a large structure (Sec. II-III).
+
+A controller designed on a few modes acts on every mode it observes and excites ("spillover",
+the paper's Table 4 and its unstable modes 7-19 of the reduced LQG). This module connects a
+controller to a large modal plant (:func:`ssclib.control.modal.modal_plant`: ``k >= 200``
+retained modes plus the static residual) by :func:`ssclib.core.closedloop.feedback` and reports
+the closed-loop root of each open-loop mode, associated by eigenvector content
+(:func:`ssclib.core.tracking.track_modes`), its damping and which are unstable:
+
+* a rate gain ``D`` (Eqs. 25-26, 31): with colocated pairs and a positive definite symmetric part
+  of ``D`` every mode stays stable whatever the model leaves out (Eq. 31's guarantee); the scan
+  reports the guarantee's conditions beside the computed roots;
+* the reduced-model LQG (Eqs. 20-24) of :func:`reduced_modal_lqg`: the LQR (Eqs. 9-13) and the
+  alpha-shift Kalman filter (Eq. 11) designed on the first ``n_R`` modes with the paper's rule
+  for alpha (filter three times faster than the regulator,
+  :func:`ssclib.control.lq.kalman_alpha_for_ratio`), as an observer-controller
+  (:func:`ssclib.control.lq.observer_controller`).
+
+The loop has ``2 m + n_c`` states for ``m`` modal coordinates: its cost does not depend on the
+number of physical DOF. Frequencies in rad/s, roots in 1/s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.linalg as sla
+from numpy.typing import ArrayLike
+
+from ..core._checks import as_matrix, as_square, check_count, check_positive, readonly
+from ..core.closedloop import Controller, feedback
+from ..core.statespace import Plant
+from ..core.tracking import track_modes
+from .lq import kalman_alpha_for_ratio, kalman_alpha_shift, lqr, observer_controller
+from .modal import ModalPlant, _check_modal
+from .ratefb import check_gain_shape, is_colocated
+
+__all__ = ["SpilloverScan", "spillover_scan", "ReducedLQG", "reduced_modal_lqg"]
+
+
+@dataclass(frozen=True)
+class SpilloverScan:
+    """Closed-loop roots of the lowest modes of a structure under one controller.
+
+    Attributes
+    ----------
+    controller : str
+        ``'rate feedback'`` or ``'dynamic'`` (an observer-controller such as the reduced LQG).
+    omega : ndarray, shape (n_scan,)
+        Open-loop natural frequencies of the scanned modes (rad/s).
+    roots : ndarray of complex, shape (n_scan,)
+        Their closed-loop roots (1/s, ``Im >= 0``).
+    zeta : ndarray, shape (n_scan,)
+        Their damping ratios.
+    content : ndarray, shape (n_scan,)
+        Modal content of each assigned root (near 1: a clear association).
+    unstable_modes : tuple of int
+        1-based numbers of the scanned modes with a root in the right half-plane.
+    max_real_part : float
+        Largest real part (1/s) of every root of the loop (scanned modes, the rest of the model,
+        the controller).
+    guaranteed : bool or None
+        Rate feedback: True when the pairs are colocated and ``sym(D)`` is positive definite (the
+        guarantee of Eq. 31: every mode stable); None for a dynamic controller.
+
+    Arrays are read-only.
+    """
+
+    controller: str
+    omega: np.ndarray
+    roots: np.ndarray
+    zeta: np.ndarray
+    content: np.ndarray
+    unstable_modes: tuple
+    max_real_part: float
+    guaranteed: bool | None
+
+    def __post_init__(self) -> None:
+        for name in ("omega", "roots", "zeta", "content"):
+            object.__setattr__(self, name, readonly(getattr(self, name)))
+        object.__setattr__(self, "unstable_modes", tuple(int(i) for i in self.unstable_modes))
+
+    @property
+    def n_modes(self) -> int:
+        """Number of scanned modes."""
+        return self.omega.size
+
+    @property
+    def is_stable(self) -> bool:
+        """True when every root of the loop has a negative real part."""
+        return self.max_real_part < 0
+
+    def summary(self) -> str:
+        """One line: how many of the scanned modes are unstable, and the guarantee."""
+        n_u = len(self.unstable_modes)
+        head = f"{self.controller}: {n_u} of the lowest {self.n_modes} modes unstable"
+        if n_u:
+            shown = ", ".join(str(i) for i in self.unstable_modes[:12]) + (" ..." if n_u > 12 else "")
+            head += f" (modes {shown})"
+        head += f"; least damped scanned mode zeta = {float(self.zeta.min()):.3g}"
+        if self.guaranteed is not None:
+            head += "; guarantee (colocated, sym(D) > 0) " + ("holds" if self.guaranteed else "does not hold")
+        return head + "."
+
+
+def spillover_scan(modal: ModalPlant, controller: ArrayLike | Controller | Any, n_modes: int = 200) -> SpilloverScan:
+    """Closed-loop roots of the lowest ``n_modes`` modes of a modal plant under a controller.
+
+    Parameters
+    ----------
+    modal : ModalPlant
+        The large model (``k >= n_modes`` retained modes, usually with the residual correction).
+    controller : array_like or system
+        A rate gain ``D`` (n_c x n_s, lb-s/in.; ``u = -D y``) or a dynamic controller with
+        ``A``, ``B``, ``C``, ``D`` in the plant's time unit, in negative feedback (a
+        :class:`ssclib.core.closedloop.Controller`, e.g. :attr:`ReducedLQG.controller`).
+    n_modes : int
+        Number of lowest modes reported, between 1 and ``modal.n_retained``.
+
+    Returns
+    -------
+    SpilloverScan
+
+    Raises
+    ------
+    TypeError
+        ``modal`` is not a ModalPlant; ``n_modes`` not an integer.
+    ValueError
+        ``n_modes`` out of range; a gain or controller whose shapes do not fit the plant.
+
+    Examples
+    --------
+    A rate gain at the end of a chain of three unit masses: the guarantee holds, all stable.
+
+    >>> import numpy as np
+    >>> from ssclib.core import Structure
+    >>> from ssclib.control.modal import modal_plant
+    >>> K = 2 * np.eye(3) - np.eye(3, k=1) - np.eye(3, k=-1)
+    >>> s = Structure(np.eye(3), K, ("a", "b", "c"))
+    >>> scan = spillover_scan(modal_plant(s, s.modes(), ["c"], ["c"], 0.0), [[0.3]], n_modes=3)
+    >>> scan.unstable_modes, scan.guaranteed, scan.is_stable
+    ((), True, True)
+    """
+    modal = _check_modal(modal)
+    n_modes = check_count(n_modes, "n_modes (modes scanned)", 1, modal.n_retained)
+    p = modal.plant
+    dynamic = all(hasattr(controller, a) for a in "ABCD")
+    if dynamic:
+        A_cl = feedback(p, controller).A
+        guaranteed = None
+    else:
+        D = check_gain_shape(p, controller)
+        A_cl = feedback(p, p.rate_gain(D)).A
+        sym = 0.5 * (D + D.T) if D.shape[0] == D.shape[1] else None
+        guaranteed = bool(is_colocated(p) and sym is not None and np.linalg.eigvalsh(sym).min() > 0)
+    eye = np.eye(modal.size)
+    tr = track_modes(A_cl, eye, modal.size, M=eye, omega_open=modal.omega * p.time_unit)
+    roots = p.per_second(tr.roots[:n_modes])
+    zeta = tr.zeta[:n_modes]
+    unstable = tuple(int(i) + 1 for i in np.flatnonzero(roots.real > 0))
+    return SpilloverScan("dynamic" if dynamic else "rate feedback", modal.omega[:n_modes].copy(), roots, zeta,
+                         tr.content[:n_modes], unstable, float(tr.eigenvalues.real.max() / p.time_unit), guaranteed)
+
+
+@dataclass(frozen=True)
+class ReducedLQG:
+    """A reduced-model LQG of :func:`reduced_modal_lqg`.
+
+    Attributes
+    ----------
+    reduced_plant : Plant
+        The model of the first ``n_R`` modes it was designed on (modal coordinates).
+    F, K : ndarray
+        Regulator gain (Eq. 13) and Kalman gain (Eq. 11) on that model.
+    alpha : float
+        The alpha shift, per time unit of the plant.
+    controller : Controller
+        The observer-controller (Eqs. 11-12), input the sensor velocities, output the forces;
+        :func:`spillover_scan` connects it to the large model.
+
+    Arrays are read-only.
+    """
+
+    reduced_plant: Plant
+    F: np.ndarray
+    K: np.ndarray
+    alpha: float
+    controller: Controller
+
+    def __post_init__(self) -> None:
+        F, K = readonly(self.F, self.K)
+        object.__setattr__(self, "F", F)
+        object.__setattr__(self, "K", K)
+
+    @property
+    def n_reduced(self) -> int:
+        """Number ``n_R`` of modes of the design model."""
+        return self.reduced_plant.n_dof
+
+
+def _first_modes(p: Plant, n_r: int) -> Plant:
+    """The plant of the first ``n_r`` modal coordinates (uncoupled modes: a selection of rows)."""
+    n = p.n_dof
+    idx = np.r_[np.arange(n_r), n + np.arange(n_r)]
+    return Plant(p.A[np.ix_(idx, idx)], p.B[idx], p.C[:, idx], p.time_unit, p.dof_labels[:n_r], p.actuators,
+                 p.sensors, coordinates="modal")
+
+
+def reduced_modal_lqg(modal: ModalPlant, n_reduced: int, Q: ArrayLike, R: ArrayLike, W: ArrayLike, V: ArrayLike,
+                      *, alpha: float | None = None, ratio: float = 3.0,
+                      bracket: tuple[float, float] = (1e-3, 1.0)) -> ReducedLQG:
+    """The paper's reduced-model LQG designed on the first ``n_R`` modes of a modal plant.
+
+    LQR (:func:`ssclib.control.lq.lqr`) with ``Q``, ``R`` and the alpha-shift Kalman filter
+    (:func:`ssclib.control.lq.kalman_alpha_shift`) with ``W``, ``V`` on the plant of the first
+    ``n_R`` modes (no residual). ``alpha`` by the paper's rule unless given: the slowest real
+    part of the filter ``ratio`` times the fastest of the regulator, both on the design model
+    (:func:`ssclib.control.lq.kalman_alpha_for_ratio`).
+
+    Parameters
+    ----------
+    modal : ModalPlant
+        In the design time unit (``TIME_UNIT_CS`` for the paper's weights).
+    n_reduced : int
+        ``n_R``, between 1 and ``modal.n_retained`` (the paper: 6).
+    Q : array_like, shape (2 n_R, 2 n_R)
+        State weight of ``[eta'; eta]`` of the design model.
+    R : array_like, shape (n_c, n_c)
+    W : array_like, shape (2 n_R, 2 n_R)
+    V : array_like, shape (n_s, n_s)
+    alpha : float, optional
+        The alpha shift per time unit (default: the rule).
+    ratio : float
+        Filter-to-regulator speed of the rule (the paper's three).
+    bracket : (float, float)
+        Search interval of alpha for the rule.
+
+    Returns
+    -------
+    ReducedLQG
+
+    Raises
+    ------
+    TypeError
+        ``modal`` not a ModalPlant; ``n_reduced`` not an integer.
+    ValueError
+        ``n_reduced`` out of range; bad weights (shapes, not symmetric/definite); no alpha meets
+        the rule.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ssclib.core import Structure
+    >>> from ssclib.control.modal import modal_plant
+    >>> K = 2 * np.eye(3) - np.eye(3, k=1) - np.eye(3, k=-1)
+    >>> s = Structure(np.eye(3), K, ("a", "b", "c"))
+    >>> mp = modal_plant(s, s.modes(), ["c"], ["c"], 0.01)
+    >>> lqg = reduced_modal_lqg(mp, 2, np.eye(4), np.eye(1), np.eye(4), np.eye(1), alpha=0.1)
+    >>> lqg.n_reduced, lqg.controller.A.shape
+    (2, (4, 4))
+    """
+    modal = _check_modal(modal)
+    n_r = check_count(n_reduced, "n_reduced (modes of the design model)", 1, modal.n_retained)
+    pr = _first_modes(modal.plant, n_r)
+    N = pr.n_states
+    Q = as_square(Q, "state weight Q", N)
+    R = as_square(R, "control weight R", pr.B.shape[1])
+    W = as_square(W, "process noise W", N)
+    V = as_square(V, "measurement noise V", pr.C.shape[0])
+    reg = lqr(pr, Q, R)
+    if alpha is None:
+        fastest = float(sla.eigvals(pr.A - pr.B @ reg.F).real.min())
+        a = kalman_alpha_for_ratio(pr, W, V, fastest, ratio, bracket=bracket)
+    else:
+        a = check_positive(alpha, "alpha (per time unit)")
+    kf = kalman_alpha_shift(pr, W, V, a)
+    F = as_matrix(reg.F, "regulator gain")
+    return ReducedLQG(pr, F, kf.K, a, observer_controller(pr, F, kf.K))
