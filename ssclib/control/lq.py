@@ -313,11 +313,12 @@ def kalman_alpha_for_ratio(plant: SystemLike, W: ArrayLike, V: ArrayLike, regula
 
     Examples
     --------
-    One undamped mode measured in velocity: the filter's real part follows ``alpha``.
+    One undamped mode measured in velocity, little process noise: the filter's real parts sit
+    near ``-2 alpha``, so a regulator at ``-0.1`` asks for ``alpha`` of about 0.15.
 
-    >>> A = np.array([[0.0, -1.0], [1.0, 0.0]]); C = np.array([[1.0, 0.0]])
-    >>> a = kalman_alpha_for_ratio((A, np.zeros((2, 1)), C), np.eye(2), np.eye(1), -0.1, 3.0)
-    >>> K = kalman_alpha_shift((A, np.zeros((2, 1)), C), np.eye(2), np.eye(1), a).K
+    >>> A = np.array([[0.0, -1.0], [1.0, 0.0]]); C = np.array([[1.0, 0.0]]); W = 1e-6 * np.eye(2)
+    >>> a = kalman_alpha_for_ratio((A, np.zeros((2, 1)), C), W, np.eye(1), -0.1, 3.0)
+    >>> K = kalman_alpha_shift((A, np.zeros((2, 1)), C), W, np.eye(1), a).K
     >>> round(float(np.linalg.eigvals(A - K @ C).real.max()), 9)
     -0.3
     """

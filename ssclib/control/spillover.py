@@ -39,6 +39,9 @@ from .ratefb import check_gain_shape, is_colocated
 
 __all__ = ["SpilloverScan", "spillover_scan", "ReducedLQG", "reduced_modal_lqg"]
 
+#: Relative real part ``|Re| / |lambda|`` below which a root counts as on the axis (rounding).
+_ROUNDING = 1e-10
+
 
 @dataclass(frozen=True)
 class SpilloverScan:
@@ -57,7 +60,13 @@ class SpilloverScan:
     content : ndarray, shape (n_scan,)
         Modal content of each assigned root (near 1: a clear association).
     unstable_modes : tuple of int
-        1-based numbers of the scanned modes with a root in the right half-plane.
+        1-based numbers of the scanned modes with a root in the right half-plane (real part
+        above ``1e-10 |lambda|``, so that rounding does not count).
+    neutral_modes : tuple of int
+        1-based numbers of the scanned modes left undamped to rounding (``|Re| <= 1e-10
+        |lambda|``: modes with no motion at the actuators and sensors, or not damped at all).
+    n_unstable_roots : int
+        Number of roots of the whole loop (``Im >= 0``) in the right half-plane by the same test.
     max_real_part : float
         Largest real part (1/s) of every root of the loop (scanned modes, the rest of the model,
         the controller).
@@ -74,6 +83,8 @@ class SpilloverScan:
     zeta: np.ndarray
     content: np.ndarray
     unstable_modes: tuple
+    neutral_modes: tuple
+    n_unstable_roots: int
     max_real_part: float
     guaranteed: bool | None
 
@@ -81,6 +92,7 @@ class SpilloverScan:
         for name in ("omega", "roots", "zeta", "content"):
             object.__setattr__(self, name, readonly(getattr(self, name)))
         object.__setattr__(self, "unstable_modes", tuple(int(i) for i in self.unstable_modes))
+        object.__setattr__(self, "neutral_modes", tuple(int(i) for i in self.neutral_modes))
 
     @property
     def n_modes(self) -> int:
@@ -89,8 +101,9 @@ class SpilloverScan:
 
     @property
     def is_stable(self) -> bool:
-        """True when every root of the loop has a negative real part."""
-        return self.max_real_part < 0
+        """True when no root of the loop is in the right half-plane (rounding aside, see
+        :attr:`unstable_modes`); neutral modes are not unstable."""
+        return self.n_unstable_roots == 0
 
     def summary(self) -> str:
         """One line: how many of the scanned modes are unstable, and the guarantee."""
@@ -99,6 +112,8 @@ class SpilloverScan:
         if n_u:
             shown = ", ".join(str(i) for i in self.unstable_modes[:12]) + (" ..." if n_u > 12 else "")
             head += f" (modes {shown})"
+        if self.neutral_modes:
+            head += f"; {len(self.neutral_modes)} undamped"
         head += f"; least damped scanned mode zeta = {float(self.zeta.min()):.3g}"
         if self.guaranteed is not None:
             head += "; guarantee (colocated, sym(D) > 0) " + ("holds" if self.guaranteed else "does not hold")
@@ -159,9 +174,14 @@ def spillover_scan(modal: ModalPlant, controller: ArrayLike | Controller | Any, 
     tr = track_modes(A_cl, eye, modal.size, M=eye, omega_open=modal.omega * p.time_unit)
     roots = p.per_second(tr.roots[:n_modes])
     zeta = tr.zeta[:n_modes]
-    unstable = tuple(int(i) + 1 for i in np.flatnonzero(roots.real > 0))
+    tol = _ROUNDING * np.abs(roots)
+    unstable = tuple(int(i) + 1 for i in np.flatnonzero(roots.real > tol))
+    neutral = tuple(int(i) + 1 for i in np.flatnonzero(np.abs(roots.real) <= tol))
+    lam = tr.eigenvalues
+    n_bad = int(np.count_nonzero((lam.imag >= 0) & (lam.real > _ROUNDING * np.abs(lam))))
     return SpilloverScan("dynamic" if dynamic else "rate feedback", modal.omega[:n_modes].copy(), roots, zeta,
-                         tr.content[:n_modes], unstable, float(tr.eigenvalues.real.max() / p.time_unit), guaranteed)
+                         tr.content[:n_modes], unstable, neutral, n_bad, float(lam.real.max() / p.time_unit),
+                         guaranteed)
 
 
 @dataclass(frozen=True)
