@@ -5,7 +5,7 @@ controller can carry" (Sec. I). Its equations of motion (Eq. 1) are written here
 coordinates ``q = W eta`` of a small basis ``W`` (the modal form of Eqs. 6-8, modal masses one):
 
 * ``W = [Phi, R]``: the ``k`` lowest mass-normalized modes ``Phi`` the caller computed (for
-  example by :func:`scipy.sparse.linalg.eigsh`), and, with ``residual=True``, the static residual
+  example by ``scipy.sparse.linalg.eigsh``), and, with ``residual=True``, the static residual
   shapes of the modes left out (modal truncation augmentation),
   ``psi = (K + s M)^-1 U - Phi (Omega^2 + s I)^-1 Phi^T U`` with one column per actuator and
   the shift ``s = 0`` unless ``K`` is singular. ``psi`` is ``M``-orthogonal to ``Phi`` in exact
@@ -102,8 +102,8 @@ class ModalPlant:
     shift : float
         The shift ``s`` ((rad/s)^2) of the factorization ``K + s M`` (0: the static residual).
 
-    Arrays are read-only. ``Phi = M = I`` of size :attr:`size` are the modal matrix and the mass
-    matrix of the plant's own coordinates (what :func:`ssclib.control.mfdrf` takes).
+    Arrays are read-only. ``Phi = M = I`` of size ``size`` are the modal matrix and the mass
+    matrix of the plant's own coordinates (what :func:`ssclib.control.drf.mfdrf` takes).
 
     Raises
     ------
@@ -344,7 +344,7 @@ def modal_plant(structure: Any, modes: Modes, actuators: str | Iterable[str], se
         damping is ``zeta``.
     modes : Modes
         The ``k`` lowest mass-normalized modes of ``(K, M)`` (rad/s), computed by the caller
-        (``Structure.modes()``, or :func:`scipy.sparse.linalg.eigsh` with a shift).
+        (``Structure.modes()``, or ``scipy.sparse.linalg.eigsh`` with a shift).
     actuators, sensors : str or sequence of str
         DOF labels of the force actuators (lb) and velocity sensors.
     zeta : float or array_like
@@ -583,11 +583,11 @@ class ModalConvergence:
 
     @property
     def change(self) -> float:
-        """The larger of :attr:`root_change` and :attr:`zeta_change`."""
+        """The larger of ``root_change`` and ``zeta_change``."""
         return max(self.root_change, self.zeta_change)
 
     def converged(self, tol: float = 1e-6) -> bool:
-        """True when :attr:`change` is at most ``tol`` (> 0)."""
+        """True when ``change`` is at most ``tol`` (> 0)."""
         return self.change <= check_positive(tol, "tol")
 
 

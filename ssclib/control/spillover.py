@@ -102,7 +102,7 @@ class SpilloverScan:
     @property
     def is_stable(self) -> bool:
         """True when no root of the loop is in the right half-plane (rounding aside, see
-        :attr:`unstable_modes`); neutral modes are not unstable."""
+        ``unstable_modes``); neutral modes are not unstable."""
         return self.n_unstable_roots == 0
 
     def summary(self) -> str:
@@ -130,7 +130,7 @@ def spillover_scan(modal: ModalPlant, controller: ArrayLike | Controller | Any, 
     controller : array_like or system
         A rate gain ``D`` (n_c x n_s, lb-s/in.; ``u = -D y``) or a dynamic controller with
         ``A``, ``B``, ``C``, ``D`` in the plant's time unit, in negative feedback (a
-        :class:`ssclib.core.closedloop.Controller`, e.g. :attr:`ReducedLQG.controller`).
+        :class:`ssclib.core.closedloop.Controller`, e.g. the ``controller`` of :class:`ReducedLQG`).
     n_modes : int
         Number of lowest modes reported, between 1 and ``modal.n_retained``.
 
