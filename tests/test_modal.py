@@ -307,8 +307,11 @@ def test_chain_2000_dof_agrees_with_dense():
     dense = dense_counterpart(c, mp)
     zm, _ = modal_damping_and_gradient(mp, D_CHAIN, range(6))
     zd, _ = damping_and_gradient(dense, D_CHAIN, dmodes.Phi[:, :200], range(6), M=c.M.toarray())
-    assert np.max(np.abs(zm - zd) / zd) < 1e-6
+    # at this mesh ||A|| of the dense 4000-state loop is ~1e11 (rad/s)^2, so its eig carries
+    # ~1e-5 relative error in the lowest roots (eigsh and eigh frequencies differ by 8e-6 too):
+    # the tolerance is that of the dense reference, not of the modal path (1.5e-8 at 400 DOF)
+    assert np.max(np.abs(zm - zd) / zd) < 2e-5
     scan = spillover_scan(mp, D_CHAIN, n_modes=200)
     A_cl = dense.A - dense.B @ dense.rate_gain(D_CHAIN) @ dense.C
     ref = track_modes(A_cl, dmodes.Phi[:, :200], M=c.M.toarray(), omega_open=dmodes.omega[:200]).roots
-    assert np.max(np.abs(scan.roots[:100] - ref[:100]) / np.abs(ref[:100])) < 1e-6
+    assert np.max(np.abs(scan.roots[:100] - ref[:100]) / np.abs(ref[:100])) < 2e-5
