@@ -9,6 +9,18 @@ Units are the caller's, consistently; the laboratory structure uses inches, poun
 * :func:`hermite_shape`: the beam's cubic shape functions, to attach lumped masses and springs
   between nodes (the crosspiece clamp).
 
+and, for structures beyond the laboratory (large lattices of members, the paper's motivating
+"large space structure"):
+
+* :func:`frame_element`: the planar frame member, axial (bar) plus Euler-Bernoulli bending, with
+  DOF ``u, w, theta`` per node at any angle in the plane;
+* :func:`grillage_element`: the member of a flat grid loaded out of its plane, bending plus
+  St-Venant torsion, with DOF ``w, theta_x, theta_y`` per node at any angle in the grid's plane.
+
+Both are the standard displacement-method members (for example Przemieniecki, *Theory of Matrix
+Structural Analysis*, 1968, chapters 5 and 11; Weaver and Johnston, *Structural Dynamics by
+Finite Elements*, 1987), with consistent mass matrices.
+
 They are assembled over named degrees of freedom by :class:`ssclib.core.assembly.Assembler`.
 """
 
@@ -22,6 +34,8 @@ __all__ = [
     "beam_element",
     "string_element",
     "hermite_shape",
+    "frame_element",
+    "grillage_element",
 ]
 
 
@@ -183,3 +197,156 @@ def hermite_shape(xi: float, length: float) -> np.ndarray:
             L * (-(xi**2) + xi**3),
         ]
     )
+
+
+def _rotate(k: np.ndarray, m: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``T^T k T`` and ``T^T m T`` for ``T = blockdiag(R, R)`` (local = ``T`` @ global), exactly
+    symmetric."""
+    T = np.zeros((6, 6))
+    T[:3, :3] = R
+    T[3:, 3:] = R
+    kg, mg = T.T @ k @ T, T.T @ m @ T
+    return 0.5 * (kg + kg.T), 0.5 * (mg + mg.T)
+
+
+def frame_element(length: float, angle: float, EA: float, EI: float,
+                  mass_per_length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Stiffness and consistent mass of a 2-node planar frame member at any angle in its plane.
+
+    Degrees of freedom are ``[u1, w1, theta1, u2, w2, theta2]`` in global axes ``x, z``: ``u``
+    along ``x``, ``w`` along ``z``, ``theta`` the rotation of the cross section, positive from
+    ``x`` towards ``z`` (``theta = dw/dx`` for a member along ``x``). The member runs from node 1
+    at the angle ``angle`` to the ``x`` axis. In its own axes it is a bar (``EA``, linear shape
+    functions, mass ``rho L / 6 [[2, 1], [1, 2]]``) and an Euler-Bernoulli beam (``EI``,
+    Hermite cubics, the mass of :func:`beam_element`); rotary inertia and shear are neglected.
+
+    Parameters
+    ----------
+    length : float
+        Member length (in), > 0.
+    angle : float
+        Angle of the member from the ``x`` axis towards ``z`` (rad), finite.
+    EA : float
+        Axial stiffness (lb), > 0.
+    EI : float
+        Bending stiffness (lb-in^2), > 0.
+    mass_per_length : float
+        Mass per unit length (lb-s^2/in^2), > 0.
+
+    Returns
+    -------
+    k, m : ndarray, shape (6, 6)
+        Element stiffness and consistent mass in global axes (symmetric).
+
+    Raises
+    ------
+    TypeError
+        An argument is not a real number.
+    ValueError
+        ``length``, ``EA``, ``EI`` or ``mass_per_length`` is not finite and > 0, or ``angle``
+        is not finite.
+
+    Examples
+    --------
+    Along ``x`` the axial stiffness is ``EA / L``; turned by 90 degrees it acts along ``z``:
+
+    >>> k, m = frame_element(10.0, 0.0, 3.0e7, 9440.0, 1.83e-4)
+    >>> float(k[0, 0]), round(float(k[1, 1]), 2)
+    (3000000.0, 113.28)
+    >>> k90, _ = frame_element(10.0, np.pi / 2, 3.0e7, 9440.0, 1.83e-4)
+    >>> round(float(k90[1, 1])), round(float(k90[0, 0]), 2)
+    (3000000, 113.28)
+    """
+    L = check_positive(length, "frame member length")
+    a = check_real(angle, "frame member angle")
+    EA = check_positive(EA, "frame axial stiffness EA")
+    EI = check_positive(EI, "frame bending stiffness EI")
+    rho = check_positive(mass_per_length, "frame mass per length")
+    kb, mb = beam_element(L, EI, rho)
+    k = np.zeros((6, 6))
+    m = np.zeros((6, 6))
+    ax, bd = [0, 3], [1, 2, 4, 5]
+    k[np.ix_(ax, ax)] = EA / L * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    m[np.ix_(ax, ax)] = rho * L / 6.0 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    k[np.ix_(bd, bd)] = kb
+    m[np.ix_(bd, bd)] = mb
+    c, s = np.cos(a), np.sin(a)
+    R = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+    return _rotate(k, m, R)
+
+
+def grillage_element(length: float, angle: float, EI: float, GJ: float, mass_per_length: float,
+                     polar_inertia_per_length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Stiffness and consistent mass of a 2-node grillage member (a flat grid loaded out of plane).
+
+    Degrees of freedom are ``[w1, theta_x1, theta_y1, w2, theta_x2, theta_y2]``: ``w`` the
+    displacement normal to the grid's ``x, y`` plane (along ``z``), ``theta_x`` and
+    ``theta_y`` the rotations about the ``x`` and ``y`` axes (right-hand rule, so a member
+    along ``x`` has ``theta_y = -dw/dx`` and twists by ``theta_x``). The member runs from node
+    1 at the angle ``angle`` to the ``x`` axis, in the grid's plane. In its own axes it is an
+    Euler-Bernoulli beam bending out of the plane (``EI``, Hermite cubics, consistent mass) and a
+    shaft in St-Venant torsion (``GJ``, linear twist, consistent polar inertia
+    ``I_p L / 6 [[2, 1], [1, 2]]``); rotary inertia in bending and shear are neglected.
+
+    Parameters
+    ----------
+    length : float
+        Member length (in), > 0.
+    angle : float
+        Angle of the member from the ``x`` axis towards ``y`` (rad), finite.
+    EI : float
+        Bending stiffness out of the plane (lb-in^2), > 0.
+    GJ : float
+        Torsional stiffness (lb-in^2), > 0.
+    mass_per_length : float
+        Mass per unit length (lb-s^2/in^2), > 0.
+    polar_inertia_per_length : float
+        Mass polar moment of inertia per unit length about the member's axis (lb-s^2, that is
+        lb-s^2/in^2 times in^2), >= 0: the density times the polar moment of area of the
+        section.
+
+    Returns
+    -------
+    k, m : ndarray, shape (6, 6)
+        Element stiffness and consistent mass in the grid's axes (symmetric).
+
+    Raises
+    ------
+    TypeError
+        An argument is not a real number.
+    ValueError
+        ``length``, ``EI``, ``GJ`` or ``mass_per_length`` is not finite and > 0, ``angle`` is
+        not finite, or ``polar_inertia_per_length`` is negative or not finite.
+
+    Examples
+    --------
+    Along ``x``, the torsional stiffness ``GJ / L`` sits on ``theta_x``; along ``y`` (90
+    degrees) it sits on ``theta_y``, and the bending ``4 EI / L`` moves to ``theta_x``:
+
+    >>> k, m = grillage_element(100.0, 0.0, 2.0e6, 1.5e6, 1.0e-4, 1.0e-4)
+    >>> float(k[1, 1]), float(k[2, 2])
+    (15000.0, 80000.0)
+    >>> k90, _ = grillage_element(100.0, np.pi / 2, 2.0e6, 1.5e6, 1.0e-4, 1.0e-4)
+    >>> round(float(k90[1, 1])), round(float(k90[2, 2]))
+    (80000, 15000)
+    """
+    L = check_positive(length, "grillage member length")
+    a = check_real(angle, "grillage member angle")
+    EI = check_positive(EI, "grillage bending stiffness EI")
+    GJ = check_positive(GJ, "grillage torsional stiffness GJ")
+    rho = check_positive(mass_per_length, "grillage mass per length")
+    Ip = check_nonnegative(polar_inertia_per_length, "grillage polar inertia per length")
+    kb, mb = beam_element(L, EI, rho)
+    S = np.diag([1.0, -1.0, 1.0, -1.0])  # [w, dw/dx] -> [w, theta_y] per node: theta_y = -dw/dx
+    kb, mb = S @ kb @ S, S @ mb @ S
+    k = np.zeros((6, 6))
+    m = np.zeros((6, 6))
+    tor, bd = [1, 4], [0, 2, 3, 5]
+    k[np.ix_(tor, tor)] = GJ / L * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    m[np.ix_(tor, tor)] = Ip * L / 6.0 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    k[np.ix_(bd, bd)] = kb
+    m[np.ix_(bd, bd)] = mb
+    c, s = np.cos(a), np.sin(a)
+    # local [w, theta_x', theta_y'] from global [w, theta_x, theta_y]: the rotation vector turns
+    R = np.array([[1.0, 0.0, 0.0], [0.0, c, s], [0.0, -s, c]])
+    return _rotate(k, m, R)
