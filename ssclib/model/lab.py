@@ -29,6 +29,7 @@ from numpy.typing import ArrayLike
 
 from ..core._checks import (
     as_vector,
+    check_bool,
     check_count,
     check_labels,
     check_nonnegative,
@@ -37,6 +38,7 @@ from ..core._checks import (
 )
 from ..core.assembly import Assembler
 from ..core.elements import beam_element, hermite_shape, string_element
+from ..core.sparse import DENSE_LIMIT, SparseStructure
 from ..core.structure import Structure
 from . import paper
 
@@ -50,6 +52,7 @@ __all__ = [
     "REDUCED_DOF",
     "N_R",
     "LabParameters",
+    "node_labels",
     "build_lab_structure",
     "lab_parameters",
     "lab_structure",
@@ -258,30 +261,90 @@ def _cable_mass_per_length() -> float:
     return g["steel_weight_density"] * area / G
 
 
-def build_lab_structure(p: LabParameters) -> Structure:
-    """Assemble the 19-DOF model of the laboratory structure for parameters ``p``.
+def node_labels(n_sub: int = 1) -> tuple[tuple[str, str], ...]:
+    """The ``(translation, rotation)`` labels of the beam's nodes, top to bottom, for ``n_sub``
+    elements per 10-in. bay.
 
-    DOF: ``w1..w9`` (translations, in.), ``t1..t9`` (rotations, rad), ``crosspiece`` (in.).
+    Grid point ``g`` keeps ``('w<g>', 't<g>')``; the ``n_sub - 1`` nodes between grid points
+    ``g`` and ``g + 1`` are ``('w<g>_<j>', 't<g>_<j>')``, ``j = 1 .. n_sub - 1``.
+
+    Raises
+    ------
+    TypeError
+        ``n_sub`` is not an integer.
+    ValueError
+        ``n_sub < 1``.
+
+    Examples
+    --------
+    >>> node_labels(2)[:3]
+    (('w1', 't1'), ('w1_1', 't1_1'), ('w2', 't2'))
+    """
+    n_sub = check_count(n_sub, "n_sub (elements per 10-in. bay)", minimum=1)
+    out = []
+    for g in range(1, GEOMETRY["n_elements"] + 1):
+        out.append((f"w{g}", f"t{g}"))
+        out += [(f"w{g}_{j}", f"t{g}_{j}") for j in range(1, n_sub)]
+    g = GEOMETRY["n_elements"] + 1
+    out.append((f"w{g}", f"t{g}"))
+    return tuple(out)
+
+
+def build_lab_structure(p: LabParameters, n_sub: int = 1, *, sparse: bool = False) -> Structure | SparseStructure:
+    """Assemble the model of the laboratory structure for parameters ``p``.
+
+    With ``n_sub = 1`` this is the paper's 19-DOF model: DOF ``w1..w9`` (translations, in.),
+    ``t1..t9`` (rotations, rad), ``crosspiece`` (in.). With ``n_sub > 1`` each of the eight 10-in.
+    beam elements is refined into ``n_sub`` elements; the grid points, the lumped masses, the
+    crosspiece and the cables are unchanged and keep their names, the new interior nodes are
+    named by :func:`node_labels`, so actuators, sensors and the reduced model's retained DOF
+    (:data:`PAIRS`, :data:`EXTRA_SENSORS`, :data:`REDUCED_DOF`) apply unchanged. The model has
+    ``2 (8 n_sub + 1) + 1`` DOF.
+
     The beam's axial force in each element is the bottom cable tension plus the weight of all
     below the element (averaged over the element), so the geometric stiffness is consistent with
     the cable tensions and the weight the beam carries; the top cables carry the bottom tension
     plus the total weight.
 
+    Parameters
+    ----------
+    p : LabParameters
+        The structure's parameters.
+    n_sub : int, optional
+        Beam elements per 10-in. bay, >= 1.
+    sparse : bool, optional
+        Return a :class:`~ssclib.core.sparse.SparseStructure` (any size) instead of a dense
+        :class:`~ssclib.core.structure.Structure` (at most
+        :data:`~ssclib.core.sparse.DENSE_LIMIT` DOF).
+
     Raises
     ------
     TypeError
-        ``p`` is not a :class:`LabParameters`.
+        ``p`` is not a :class:`LabParameters`, ``n_sub`` not an integer, ``sparse`` not a bool.
+    ValueError
+        ``n_sub < 1``, or a dense model would have more than
+        :data:`~ssclib.core.sparse.DENSE_LIMIT` DOF.
 
     Examples
     --------
     >>> s = build_lab_structure(lab_parameters())
     >>> s.n, s.dof_labels[:3], s.dof_labels[-1]
     (19, ('w1', 't1', 'w2'), 'crosspiece')
+    >>> fine = build_lab_structure(lab_parameters(), n_sub=4)
+    >>> fine.n, fine.dof_labels[:4], fine.index("w5")
+    (67, ('w1', 't1', 'w1_1', 't1_1'), 32)
     """
     if not isinstance(p, LabParameters):
         raise TypeError(f"p must be LabParameters, got {type(p).__name__}.")
+    nodes = node_labels(n_sub)
+    sparse = check_bool(sparse, "sparse")
     g = GEOMETRY
-    ne = g["n_elements"]
+    n_dof = 2 * len(nodes) + 1
+    if not sparse and n_dof > DENSE_LIMIT:
+        raise ValueError(f"n_sub = {n_sub} gives {n_dof} DOF, more than a dense Structure takes "
+                         f"({DENSE_LIMIT}); pass sparse=True.")
+    n_bays = g["n_elements"]
+    ne = n_bays * n_sub
     Le = g["beam_length"] / ne
     x_nodes = np.arange(ne + 1) * Le
     EI, rho = _beam_properties(p.E_steel)
@@ -299,14 +362,15 @@ def build_lab_structure(p: LabParameters) -> Structure:
     arm_mass = 2 * g["aluminium_weight_density"] * g["crosspiece_width"] * g["crosspiece_thickness"] * (
         g["crosspiece_length"] / 2
     ) / G
-    lumps = [(x_nodes[4], p.coil_mass), (x_nodes[6], p.coil_mass), (x_nodes[8], p.coil_mass),
-             (x_nodes[0], p.cable_clamp_mass), (x_nodes[8], p.cable_clamp_mass),
+    grid = [x_nodes[i * n_sub] for i in range(n_bays + 1)]  # grid points 1..9
+    lumps = [(grid[4], p.coil_mass), (grid[6], p.coil_mass), (grid[8], p.coil_mass),
+             (grid[0], p.cable_clamp_mass), (grid[8], p.cable_clamp_mass),
              (xc, p.crosspiece_clamp_mass + p.crosspiece_mass + (1 - 33 / 140) * arm_mass)]
 
     asm = Assembler()
-    for i in range(ne + 1):
-        asm.add_dof(f"w{i + 1}")
-        asm.add_dof(f"t{i + 1}")
+    for w, t in nodes:
+        asm.add_dof(w)
+        asm.add_dof(t)
     asm.add_dof("crosspiece")
 
     w_beam = rho * G  # beam weight per inch
@@ -319,7 +383,7 @@ def build_lab_structure(p: LabParameters) -> Structure:
             elif x_j > xa:
                 N += m_j * G * (x_j - xa) / Le
         k, m = beam_element(Le, EI, rho, axial_force=N)
-        asm.add([f"w{e + 1}", f"t{e + 1}", f"w{e + 2}", f"t{e + 2}"], k, m)
+        asm.add([*nodes[e], *nodes[e + 1]], k, m)
 
     total_weight = w_beam * g["beam_length"] + sum(m_j * G for _, m_j in lumps)
     tension_top = p.tension_bottom + total_weight
@@ -333,7 +397,7 @@ def build_lab_structure(p: LabParameters) -> Structure:
     asm.add_mass("w1", p.cable_clamp_mass)
     asm.add_mass("w9", p.cable_clamp_mass)
 
-    elem = [f"w{e_c + 1}", f"t{e_c + 1}", f"w{e_c + 2}", f"t{e_c + 2}"]
+    elem = [*nodes[e_c], *nodes[e_c + 1]]
     Nc = hermite_shape(xi_c, Le)
     asm.add_mass(elem, p.crosspiece_clamp_mass, shape=Nc)
     if p.crosspiece_clamp_inertia > 0:
@@ -342,6 +406,11 @@ def build_lab_structure(p: LabParameters) -> Structure:
     asm.add_spring(elem, "crosspiece", p.crosspiece_stiffness, shape_a=Nc)
 
     info = {"parameters": asdict(p), "tension_top": tension_top, "total_weight": total_weight}
+    if n_sub > 1:
+        info["n_sub"] = n_sub
+    if sparse:
+        M, K = asm.sparse_matrices()
+        return SparseStructure(M, K, tuple(asm.labels), info=info)
     return Structure(asm.M, asm.K, tuple(asm.labels), info=info)
 
 
