@@ -99,6 +99,10 @@ class Scenario:
         "source": "fitted", "unit": "in, lb, s",
         "note": "the unknown parameters of the laboratory structure, fitted to the published "
                 "frequencies and rate-feedback roots (chapter 1, data/lab_parameters.json)"})
+    beam_elements_per_bay: int = _choice(
+        1, "elements per 10-in. bay",
+        "1: the paper's model, eight 10-in. beam elements (Sec. III); more refine the beam "
+        "(chapter 6) with the grid points, masses, crosspiece and cables unchanged")
     n_modelled: int = _from_paper("n_R", convert=int)
     # -- chapter 2: LQR, Kalman filter, LQG
     lq_r: float = _from_paper("LQR R")
@@ -193,6 +197,7 @@ class Scenario:
             if isinstance(getattr(self, f.name), (list, dict, set, np.ndarray)):
                 raise TypeError(f"{name(f.name)} must be immutable (a tuple), got {_describe(getattr(self, f.name))}.")
         n_modes = len(GRID_LABELS) * 2 + 1  # the DOF (and modes) of the laboratory structure
+        check_count(self.beam_elements_per_bay, name("beam_elements_per_bay"), 1)
         if check_count(self.n_modelled, name("n_modelled"), 1) != len(REDUCED_DOF):
             raise ValueError(f"{name('n_modelled')} must be {len(REDUCED_DOF)}, the number of DOF of the reduced "
                              f"model ({', '.join(REDUCED_DOF)}), got {self.n_modelled}.")

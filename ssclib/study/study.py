@@ -251,7 +251,8 @@ class Study:
         modes 7-19 ``higher_modes``, a damping ratio in ``[0, 1)``)."""
         if higher_modes is not None:
             higher_modes = _higher_modes(higher_modes)
-        s = self._remember(("structure",), lambda: build_lab_structure(self._scenario.lab))
+        sc = self._scenario
+        s = self._remember(("structure",), lambda: build_lab_structure(sc.lab, sc.beam_elements_per_bay))
         if higher_modes is None:
             return s
         return s.with_modal_damping(lab_damping_ratios(higher_modes, s.n))

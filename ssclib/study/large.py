@@ -1,0 +1,388 @@
+"""Chapter 6: the paper's methods beyond the laboratory (Secs. I-III at 10^2 to 10^5 DOF).
+
+The paper expects the advantage of direct rate feedback to be "more dramatic for real-life
+systems for which the ratio of the numbers of modeled to unmodeled modes is much smaller"
+(Sec. III). Two ways to get there:
+
+* :func:`refinement`: the lab beam of Sec. III refined from its eight 10-in. elements to several
+  hundred (the scenario's ``beam_elements_per_bay``), the controllers designed as in chapters 2-3
+  on each refined model: the frequencies, the reduced LQG's unstable modes (Eqs. 20-24) and the
+  MFDRF optimum (Eqs. 27-28) as the model approaches the continuum;
+* :func:`large_designs`: the paper's three designs (reduced-model LQG, MFDRF, LQDRF) on any
+  structure with colocated force actuators and velocity sensors, dense or sparse (a
+  :class:`ssclib.core.sparse.SparseStructure` of 10^4-10^5 DOF), by the modal path of
+  :mod:`ssclib.control.modal` (the lowest modes by shift-invert Lanczos, a static residual
+  correction for the rest) and the spillover scan of :mod:`ssclib.control.spillover`.
+
+Units: inches, pounds, seconds; frequencies in Hz or rad/s as named, roots in 1/s. The designs
+run in the time unit of :class:`LargeSettings` (an explicit conversion, as the paper's cs).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..control.drf import lqdrf, mfdrf
+from ..control.drfdesign import DRFDesign, DRFOptions
+from ..control.lq import lqr, select_control_weight
+from ..control.modal import ModalPlant, modal_plant, modal_roots
+from ..control.spillover import ReducedLQG, SpilloverScan, reduced_modal_lqg, spillover_scan
+from ..optim.multistart import OptimizationError
+from ..core._checks import check_count, check_in_range, check_labels, check_positive, readonly
+from ..core.statespace import TIME_UNIT_CS
+from ..core.structure import Modes
+from ..model.lab import PAIRS, lab_damping_ratios
+from .study import Study
+
+__all__ = ["LARGE_DESIGNS", "LargeSettings", "LargeDesigns", "large_designs", "refined_study",
+           "lab_modal_plant", "refinement"]
+
+#: The designs of :func:`large_designs`, in the order of the book's tables.
+LARGE_DESIGNS = ("LQG", "MFDRF", "LQDRF")
+
+
+def _lowest(modes: Modes, k: int) -> Modes:
+    return Modes(modes.omega[:k], modes.Phi[:, :k])
+
+
+def _modes_of(structure: Any, k: int) -> Modes:
+    """The lowest ``k`` modes: by shift-invert Lanczos for a sparse structure, ``eigh`` for a
+    dense one."""
+    if hasattr(structure, "lowest_modes"):
+        return structure.lowest_modes(k)
+    return _lowest(structure.modes(), k)
+
+
+# -- (a) the lab beam refined -------------------------------------------------------------------
+def refined_study(study: Study, n_sub: int) -> Study:
+    """``study`` with the lab beam refined into ``n_sub`` elements per 10-in. bay.
+
+    The controller's settings are held at the book's: the alpha shift of the Kalman filters is
+    the one the paper's rule gives on the 19-DOF model (``study.lq.kalman_alpha()``), so that
+    only the structure changes with ``n_sub``.
+
+    Raises
+    ------
+    TypeError, ValueError
+        ``n_sub`` is not an integer >= 1.
+    """
+    n_sub = check_count(n_sub, "n_sub", 1)
+    return study.with_changes(beam_elements_per_bay=n_sub, kalman_alpha=study.lq.kalman_alpha())
+
+
+def lab_modal_plant(study: Study, k: int | None = None, higher_modes: float = 0.0) -> ModalPlant:
+    """The modal plant (cs units) of the lowest ``k`` modes of the study's lab structure, with the
+    static residual of the rest when ``k`` is below the number of DOF; pairs at grid points 5, 7,
+    9; modal damping of :func:`ssclib.model.lab.lab_damping_ratios` (``higher_modes`` beyond
+    mode 6)."""
+    m = study.models(higher_modes)
+    n = m.structure.n
+    k = n if k is None else min(check_count(k, "k", 1), n)
+    zeta = lab_damping_ratios(higher_modes, n)[:k]
+    return modal_plant(m.structure, _lowest(m.modes, k), PAIRS, PAIRS, zeta, residual=k < n,
+                       time_unit=TIME_UNIT_CS)
+
+
+def refinement(study: Study, n_subs: Sequence[int] = (1, 2, 4, 8, 16, 32), n_scan: int = 200,
+               k_design: int = 24, progress: bool = False) -> pd.DataFrame:
+    """The lab beam refined: frequencies, the reduced LQG's spillover and the MFDRF optimum.
+
+    For each ``n_sub`` the reduced model (Eqs. 6-8), its LQG controller (chapter 2: ``Q = I``,
+    ``R = 0.22 I``, the alpha shift held at the book's) and the MFDRF design (Eqs. 27-28: modes
+    1-6 at least ``zeta_l``) are made on the refined model, and both are scanned on its lowest
+    ``n_scan`` modes (all of them when fewer) by :func:`ssclib.control.spillover.spillover_scan`,
+    with no damping beyond mode 6 (the paper's model).
+
+    Parameters
+    ----------
+    study : Study
+    n_subs : sequence of int
+        Beam elements per 10-in. bay (1: the paper's eight elements).
+    n_scan : int
+        Modes scanned.
+    k_design : int
+        Modes (plus the static residual) of the MFDRF design model.
+
+    The first model's MFDRF design has the scenario's ``mfdrf_starts``; each refined model
+    starts from the optimum of the one before (a continuation in ``n_sub``: the refined models
+    differ little, and a fresh multistart can end in another of the close local optima), and
+    falls back to the full multistart when that start fails (``MFDRF start`` says which).
+    progress : bool
+        Print one line per model as it is done.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per ``n_sub``: ``n_sub``, ``elements``, ``dof``, ``f1``-``f6`` (Hz), ``modes
+        scanned``, ``LQG unstable`` (count), ``LQG unstable modes`` (tuple), ``LQG max real part``
+        (1/s), ``LQG least zeta`` (the most negative closed-loop damping ratio: to first order the
+        inherent damping the unstable modes would need), ``MFDRF gamma`` (lb), ``MFDRF D``
+        (3 x 3, lb-s/in.), ``MFDRF start``, ``MFDRF unstable`` (count), ``seconds``.
+    """
+    n_scan = check_count(n_scan, "n_scan", 1)
+    k_design = check_count(k_design, "k_design", 6)
+    rows, D_prev = [], None
+    for s in n_subs:
+        t0 = time.perf_counter()
+        st = refined_study(study, s)
+        m = st.models(0.0)
+        n = m.structure.n
+        scan_model = lab_modal_plant(st, n_scan)
+        lqg = spillover_scan(scan_model, st.digital.lqg_controller().controller, min(n_scan, n))
+        design_model = lab_modal_plant(st, k_design)
+        eye = np.eye(design_model.size)
+        mf, how = None, "multistart"
+        if D_prev is not None:
+            try:
+                mf = mfdrf(design_model.plant, eye, st.scenario.zeta_l, st.drf.modes, M=eye,
+                           options=DRFOptions(n_starts=1, start=D_prev))
+                how = "continuation"
+            except OptimizationError:
+                mf = None
+        if mf is None:
+            mf = mfdrf(design_model.plant, eye, st.scenario.zeta_l, st.drf.modes, M=eye,
+                       options=DRFOptions(n_starts=st.scenario.mfdrf_starts))
+        D_prev = mf.D
+        mf_scan = spillover_scan(scan_model, mf.D, min(n_scan, n))
+        row = {"n_sub": int(s), "elements": 8 * int(s), "dof": n}
+        row.update({f"f{i + 1}": float(m.modes.hz[i]) for i in range(6)})
+        row.update({"modes scanned": lqg.n_modes, "LQG unstable": len(lqg.unstable_modes),
+                    "LQG unstable modes": lqg.unstable_modes, "LQG max real part": lqg.max_real_part,
+                    "LQG least zeta": float(lqg.zeta.min()), "MFDRF gamma": float(mf.objective),
+                    "MFDRF D": mf.D, "MFDRF start": how, "MFDRF unstable": len(mf_scan.unstable_modes),
+                    "seconds": time.perf_counter() - t0})
+        rows.append(row)
+        if progress:
+            print(f"n_sub {s}: {n} DOF, LQG {len(lqg.unstable_modes)} of {lqg.n_modes} modes unstable, "
+                  f"{row['seconds']:.1f} s", flush=True)
+    return pd.DataFrame(rows)
+
+
+# -- (b) any structure: the three designs by the modal path --------------------------------------
+@dataclass(frozen=True)
+class LargeSettings:
+    """How :func:`large_designs` designs and scans (the paper's choices where it has them).
+
+    Attributes
+    ----------
+    n_controlled : int
+        Modes the designs control: the LQG's reduced model, the DRF damping floors (paper: 6).
+    zeta_floor : float
+        Damping floor of the controlled modes for MFDRF and LQDRF, and the LQG's target for its
+        control weight (paper: 0.03).
+    zeta : float
+        Inherent damping ratio of every mode (the structure's; a choice for a model).
+    k_design : int
+        Modes (plus the static residual) of the DRF design model.
+    n_scan : int
+        Modes scanned for spillover (the plant has these plus the static residual).
+    time_unit : float
+        Seconds per design time unit (the paper's cs is 0.01 s; choose it so that velocities and
+        displacements of the controlled modes are of one size, about ``1 / omega_1``).
+    lq_r : float or None
+        ``R = r I`` of the LQG and LQDRF in the design unit; None: the paper's rule, the largest
+        ``r`` that gives the controlled modes ``zeta_floor`` (:func:`ssclib.control.lq.select_control_weight`).
+    kalman_ratio, kalman_w, kalman_v : float
+        The Kalman filter: three times faster than the regulator (the paper's rule), noise
+        intensities on every state and sensor.
+    n_starts : int
+        Starts of the MFDRF multistart.
+    """
+
+    n_controlled: int = 6
+    zeta_floor: float = 0.03
+    zeta: float = 0.005
+    k_design: int = 40
+    n_scan: int = 200
+    time_unit: float = 1.0
+    lq_r: float | None = None
+    kalman_ratio: float = 3.0
+    kalman_w: float = 1e-4
+    kalman_v: float = 1.0
+    n_starts: int = 4
+
+    def __post_init__(self) -> None:
+        check_count(self.n_controlled, "n_controlled", 1)
+        check_in_range(self.zeta_floor, "zeta_floor", 0.0, 1.0, closed=False)
+        check_in_range(self.zeta, "zeta", 0.0, 1.0)
+        if check_count(self.k_design, "k_design", 1) < self.n_controlled:
+            raise ValueError(f"k_design ({self.k_design}) must be at least n_controlled ({self.n_controlled}).")
+        if check_count(self.n_scan, "n_scan", 1) < self.n_controlled:
+            raise ValueError(f"n_scan ({self.n_scan}) must be at least n_controlled ({self.n_controlled}).")
+        check_positive(self.time_unit, "time_unit (seconds)")
+        if self.lq_r is not None:
+            check_positive(self.lq_r, "lq_r")
+        check_positive(self.kalman_ratio, "kalman_ratio")
+        check_positive(self.kalman_w, "kalman_w")
+        check_positive(self.kalman_v, "kalman_v")
+        check_count(self.n_starts, "n_starts", 1)
+
+
+@dataclass(frozen=True)
+class LargeDesigns:
+    """The three designs of :func:`large_designs` on one structure, with their scans.
+
+    Attributes
+    ----------
+    n_dof : int
+        Degrees of freedom of the structure.
+    actuators : tuple of str
+        The colocated pairs.
+    settings : LargeSettings
+    omega : ndarray
+        The scanned modes' frequencies (rad/s).
+    lqg : ReducedLQG
+    mfdrf, lqdrf : DRFDesign
+    scans : dict
+        :class:`ssclib.control.spillover.SpilloverScan` per design (``LARGE_DESIGNS``) and
+        ``'open loop'``.
+    seconds : dict
+        Wall time per stage: ``modes``, ``plants``, and each design (s).
+    """
+
+    n_dof: int
+    actuators: tuple
+    settings: LargeSettings
+    omega: np.ndarray
+    lqg: ReducedLQG
+    mfdrf: DRFDesign
+    lqdrf: DRFDesign
+    lq_r: float
+    scans: dict = field(repr=False)
+    seconds: dict = field(repr=False)
+
+    def gain(self, design: str) -> np.ndarray:
+        """The rate gain ``D`` (lb-s/in.) of ``'MFDRF'`` or ``'LQDRF'``."""
+        if design not in ("MFDRF", "LQDRF"):
+            raise KeyError(f"rate gains are those of 'MFDRF' and 'LQDRF', got {design!r}.")
+        return (self.mfdrf if design == "MFDRF" else self.lqdrf).D
+
+    def table(self) -> pd.DataFrame:
+        """One row per design: the least damping of the controlled modes, the unstable modes among
+        the scanned ones, the largest real part of the loop, the rate-feedback guarantee and the
+        design time."""
+        n_c = self.settings.n_controlled
+        rows = []
+        for d in ("open loop",) + LARGE_DESIGNS:
+            s = self.scans[d]
+            rows.append({"design": d, "controlled zeta min": float(s.zeta[:n_c].min()),
+                         "unstable": len(s.unstable_modes), "scanned": s.n_modes,
+                         "max real part": s.max_real_part,
+                         "guarantee": "-" if d in ("open loop", "LQG") else ("yes" if s.guaranteed else "no"),
+                         "seconds": self.seconds.get(d, np.nan)})
+        return pd.DataFrame(rows)
+
+
+def _open_loop_scan(modal: ModalPlant, n: int) -> SpilloverScan:
+    return spillover_scan(modal, np.zeros((len(modal.plant.actuators), len(modal.plant.sensors))), n)
+
+
+def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSettings | None = None,
+                  progress: bool = False) -> LargeDesigns:
+    """The paper's three designs on a structure of any size, by the modal path, and their scans.
+
+    1. The lowest ``n_scan`` modes (shift-invert Lanczos for a sparse structure, ``eigh`` for a
+       dense one); modal plants (:func:`ssclib.control.modal.modal_plant`) in the design time
+       unit: one of ``k_design`` modes for the DRF designs, one of ``n_scan`` modes for the
+       scans, both with the static residual of the modes left out.
+    2. LQG (Eqs. 9-24): LQR with ``Q = I`` on the first ``n_controlled`` modes and ``R = r I``
+       (the paper's rule for ``r`` unless given), the alpha-shift Kalman filter three times
+       faster (:func:`ssclib.control.spillover.reduced_modal_lqg`).
+    3. MFDRF (Eqs. 27-28) and LQDRF (Eqs. 33-35: ``Q`` twice the energy, ``diag(I, Omega^2)``
+       in modal coordinates, the same ``R``, the ``n_controlled`` mode-shape initial conditions),
+       floors ``zeta_floor`` on the controlled modes.
+    4. Each design scanned on the ``n_scan`` lowest modes
+       (:func:`ssclib.control.spillover.spillover_scan`).
+
+    Parameters
+    ----------
+    structure : Structure or SparseStructure
+        Mass and stiffness (in., lb, s) with named DOF.
+    actuators : sequence of str
+        DOF of the colocated force actuators and velocity sensors.
+    settings : LargeSettings, optional
+    progress : bool
+        Print one line per stage as it ends.
+
+    Returns
+    -------
+    LargeDesigns
+
+    Raises
+    ------
+    KeyError
+        An actuator is not a DOF of ``structure``.
+    ValueError
+        Fewer DOF than scanned modes; a design failed (its error says why).
+    """
+    st = LargeSettings() if settings is None else settings
+    if not isinstance(st, LargeSettings):
+        raise TypeError(f"settings must be a LargeSettings, got {type(st).__name__}.")
+    acts = check_labels(tuple(actuators), "actuators", tuple(structure.dof_labels))
+    n = int(structure.M.shape[0])
+    if n <= st.n_scan:
+        raise ValueError(f"the structure has {n} DOF; scan fewer modes than that (n_scan={st.n_scan}).")
+    seconds = {}
+
+    def lap(name, t0):
+        seconds[name] = time.perf_counter() - t0
+        if progress:
+            print(f"{name}: {seconds[name]:.1f} s", flush=True)
+
+    t0 = time.perf_counter()
+    modes = _modes_of(structure, st.n_scan)
+    lap("modes", t0)
+    t0 = time.perf_counter()
+    scan_model = modal_plant(structure, modes, acts, acts, st.zeta, residual=True, residual_zeta=st.zeta,
+                             time_unit=st.time_unit)
+    design_model = modal_plant(structure, _lowest(modes, st.k_design), acts, acts, st.zeta, residual=True,
+                               residual_zeta=st.zeta, time_unit=st.time_unit)
+    lap("plants", t0)
+    nc, n_in = st.n_controlled, len(acts)
+    Q_lqg, W = np.eye(2 * nc), st.kalman_w * np.eye(2 * nc)
+    V = st.kalman_v * np.eye(n_in)
+
+    def lqg_of(r):
+        return reduced_modal_lqg(design_model, nc, Q_lqg, r * np.eye(n_in), W, V, ratio=st.kalman_ratio)
+
+    t0 = time.perf_counter()
+    if st.lq_r is None:
+        red = modal_plant(structure, _lowest(modes, nc), acts, acts, st.zeta, residual=False,
+                          time_unit=st.time_unit).plant
+
+        def zeta_of(r):  # the regulator's damping of the controlled modes
+            lam = np.linalg.eigvals(red.A - red.B @ lqr(red, Q_lqg, r * np.eye(n_in)).F)
+            lam = lam[lam.imag > 0]
+            return -lam.real / np.abs(lam)
+        r = select_control_weight(zeta_of, st.zeta_floor).r
+    else:
+        r = float(st.lq_r)
+    lqg = lqg_of(r)
+    lap("LQG", t0)
+    k = design_model.size
+    eye = np.eye(k)
+    controlled = range(nc)
+    t0 = time.perf_counter()
+    mf = mfdrf(design_model.plant, eye, st.zeta_floor, controlled, M=eye, options=DRFOptions(n_starts=st.n_starts))
+    lap("MFDRF", t0)
+    t0 = time.perf_counter()
+    omega_tu = design_model.omega * st.time_unit
+    Q = np.diag(np.concatenate([np.ones(k), omega_tu ** 2]))
+    lq = lqdrf(design_model.plant, eye, st.zeta_floor, Q, r * np.eye(n_in), controlled, x0=nc, M=eye,
+               options=DRFOptions(n_starts=st.n_starts))
+    lap("LQDRF", t0)
+    t0 = time.perf_counter()
+    scans = {"open loop": _open_loop_scan(scan_model, st.n_scan),
+             "LQG": spillover_scan(scan_model, lqg.controller, st.n_scan),
+             "MFDRF": spillover_scan(scan_model, mf.D, st.n_scan),
+             "LQDRF": spillover_scan(scan_model, lq.D, st.n_scan)}
+    lap("scans", t0)
+    return LargeDesigns(n_dof=n, actuators=acts, settings=st, omega=readonly(np.array(scans["LQG"].omega)),
+                        lqg=lqg, mfdrf=mf, lqdrf=lq, lq_r=r, scans=scans, seconds=seconds)
+
