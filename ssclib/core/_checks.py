@@ -343,8 +343,11 @@ def check_labels(
         raise ValueError(f"{name} must be non-empty strings, got {list(out)!r}.")
     if not out and not allow_empty:
         raise ValueError(f"{name} must name at least one label, got none.")
-    if unique:
-        repeated = sorted({lab for lab in out if out.count(lab) > 1}, key=out.index)
+    if unique and len(set(out)) != len(out):  # the set first: O(n) for the models of 10^5 DOF
+        seen: dict = {}
+        for lab in out:
+            seen[lab] = seen.get(lab, 0) + 1
+        repeated = [lab for lab, c in seen.items() if c > 1]
         if repeated:
             raise ValueError(f"{name} must be unique; repeated: {', '.join(repeated)}.")
     if known is not None:
