@@ -252,8 +252,8 @@ class SparseStructure:
             shift.
         rtol : float, optional
             The largest relative residual ``||K phi - omega^2 M phi|| / ||K phi||`` (to first
-            order a bound on the relative error of ``omega^2``; the denominator is
-            ``||K phi|| + omega^2 ||M phi||``, so that a rigid-body mode is measured too) and the
+            order a bound on the relative error of ``omega^2``; with a shift ``s`` the
+            denominator is ``||(K - s M) phi||``, so that a rigid-body mode is measured too) and the
             largest deviation of ``Phi^T M Phi`` from the identity accepted. The residual of a
             correct mode is a few times the rounding error of ``K phi``, about ``1e-16`` times
             the ratio of the largest eigenvalue of the model to ``omega^2``. Measured: 1e-7 for
@@ -296,7 +296,7 @@ class SparseStructure:
                     "K is not positive semidefinite, or the solver failed."
                 )
         Phi = Phi / np.sqrt(np.einsum("ij,ij->j", Phi, self.M @ Phi))
-        _check_modes(self.K, self.M, lam, Phi, rtol)
+        _check_modes(self.K, self.M, lam, Phi, s, rtol)
         if sturm_check and extra is not None:
             _check_sturm(self.K, self.M, lam, extra)
         Phi = _sign_modes(Phi, self.dof_labels)
@@ -343,11 +343,12 @@ class SparseStructure:
             A file is not Matrix Market, or the matrices fail the checks of
             :class:`SparseStructure`.
         """
-        mats = []
-        for name, path in (("M_file", M_file), ("K_file", K_file)):
-            path = os.fspath(path)
+        files = (("M_file", os.fspath(M_file)), ("K_file", os.fspath(K_file)))
+        for name, path in files:
             if not os.path.isfile(path):
                 raise FileNotFoundError(f"{name}: no such file {path!r}.")
+        mats = []
+        for name, path in files:
             try:
                 mats.append(scipy.io.mmread(path))
             except Exception as exc:  # the reader's own errors vary by format problem
@@ -420,11 +421,16 @@ def _lanczos(K: sp.csr_array, M: sp.csr_array, k: int, s: float) -> tuple[np.nda
     return lam[:k], np.array(Phi[:, :k]), float(lam[k])
 
 
-def _check_modes(K: sp.csr_array, M: sp.csr_array, lam: np.ndarray, Phi: np.ndarray, rtol: float) -> None:
-    """Refuse modes whose residuals or M-orthonormality exceed ``rtol``."""
+def _check_modes(K: sp.csr_array, M: sp.csr_array, lam: np.ndarray, Phi: np.ndarray, s: float, rtol: float) -> None:
+    """Refuse modes whose residuals or M-orthonormality exceed ``rtol``.
+
+    The residual is that of the shifted problem the solver works on,
+    ``||(K - s M) phi - (omega^2 - s) M phi|| / ||(K - s M) phi||``, which is
+    ``||K phi - omega^2 M phi|| / ||K phi||`` for the default ``s = 0`` and stays meaningful for
+    a rigid-body mode (``K phi = 0``) under a negative shift."""
     KP, MP = K @ Phi, M @ Phi
     res = np.linalg.norm(KP - MP * lam, axis=0)
-    scale = np.linalg.norm(KP, axis=0) + np.abs(lam) * np.linalg.norm(MP, axis=0)
+    scale = np.linalg.norm(KP - s * MP, axis=0)
     rel = res / np.maximum(scale, np.finfo(float).tiny)
     if rel.max() > rtol:
         j = int(np.argmax(rel))
