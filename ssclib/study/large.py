@@ -178,6 +178,9 @@ class LargeSettings:
         control weight (paper: 0.03).
     zeta : float
         Inherent damping ratio of every mode (the structure's; a choice for a model).
+    zeta_unmodelled : float or None
+        Inherent damping of the modes beyond ``n_controlled`` (and of the residual), if not
+        ``zeta``: 0 is the paper's analysis, which gave the higher modes none (Sec. III).
     k_design : int
         Modes (plus the static residual) of the DRF design model.
     n_scan : int
@@ -198,6 +201,7 @@ class LargeSettings:
     n_controlled: int = 6
     zeta_floor: float = 0.03
     zeta: float = 0.005
+    zeta_unmodelled: float | None = None
     k_design: int = 40
     n_scan: int = 200
     time_unit: float = 1.0
@@ -209,8 +213,10 @@ class LargeSettings:
 
     def __post_init__(self) -> None:
         check_count(self.n_controlled, "n_controlled", 1)
-        check_in_range(self.zeta_floor, "zeta_floor", 0.0, 1.0, closed=False)
-        check_in_range(self.zeta, "zeta", 0.0, 1.0)
+        check_in_range(self.zeta_floor, "zeta_floor", 0.0, 1.0, low_open=True, high_open=True)
+        check_in_range(self.zeta, "zeta", 0.0, 1.0, high_open=True)
+        if self.zeta_unmodelled is not None:
+            check_in_range(self.zeta_unmodelled, "zeta_unmodelled", 0.0, 1.0, high_open=True)
         if check_count(self.k_design, "k_design", 1) < self.n_controlled:
             raise ValueError(f"k_design ({self.k_design}) must be at least n_controlled ({self.n_controlled}).")
         if check_count(self.n_scan, "n_scan", 1) < self.n_controlled:
@@ -222,6 +228,18 @@ class LargeSettings:
         check_positive(self.kalman_w, "kalman_w")
         check_positive(self.kalman_v, "kalman_v")
         check_count(self.n_starts, "n_starts", 1)
+
+    def damping(self, k: int) -> np.ndarray:
+        """Modal damping ratios of the lowest ``k`` modes."""
+        z = np.full(k, float(self.zeta))
+        if self.zeta_unmodelled is not None:
+            z[self.n_controlled:] = self.zeta_unmodelled
+        return z
+
+    @property
+    def residual_damping(self) -> float:
+        """Damping ratio of the residual pseudo-modes (those of the unmodelled modes)."""
+        return float(self.zeta if self.zeta_unmodelled is None else self.zeta_unmodelled)
 
 
 @dataclass(frozen=True)
@@ -237,6 +255,8 @@ class LargeDesigns:
     settings : LargeSettings
     omega : ndarray
         The scanned modes' frequencies (rad/s).
+    modes : Modes
+        The lowest ``n_scan`` modes of the structure.
     lqg : ReducedLQG
     mfdrf, lqdrf : DRFDesign
     scans : dict
@@ -250,6 +270,7 @@ class LargeDesigns:
     actuators: tuple
     settings: LargeSettings
     omega: np.ndarray
+    modes: Modes = field(repr=False)
     lqg: ReducedLQG
     mfdrf: DRFDesign
     lqdrf: DRFDesign
@@ -263,15 +284,37 @@ class LargeDesigns:
             raise KeyError(f"rate gains are those of 'MFDRF' and 'LQDRF', got {design!r}.")
         return (self.mfdrf if design == "MFDRF" else self.lqdrf).D
 
-    def table(self) -> pd.DataFrame:
-        """One row per design: the least damping of the controlled modes, the unstable modes among
-        the scanned ones, the largest real part of the loop, the rate-feedback guarantee and the
-        design time."""
+    def rescan(self, structure: Any, zeta_unmodelled: float) -> dict:
+        """The scans again with another damping of the unmodelled modes (the designs unchanged).
+
+        Parameters
+        ----------
+        structure : Structure or SparseStructure
+            The structure the designs were made on.
+        zeta_unmodelled : float
+            Damping ratio of the modes beyond ``n_controlled`` and of the residual.
+
+        Returns
+        -------
+        dict
+            :class:`ssclib.control.spillover.SpilloverScan` per design and ``'open loop'``.
+        """
+        st = replace(self.settings, zeta_unmodelled=zeta_unmodelled)
+        model = modal_plant(structure, self.modes, self.actuators, self.actuators, st.damping(st.n_scan),
+                            residual=True, residual_zeta=st.residual_damping, time_unit=st.time_unit)
+        return _scans(model, st.n_scan, self.lqg, self.mfdrf.D, self.lqdrf.D)
+
+    def table(self, scans: dict | None = None) -> pd.DataFrame:
+        """One row per design: the least damping of the controlled modes and of the other scanned
+        ones, the unstable modes among the scanned ones, the largest real part of the loop, the rate-feedback guarantee and the
+        design time; ``scans`` of :meth:`rescan` instead of the design's own."""
         n_c = self.settings.n_controlled
+        scans = self.scans if scans is None else scans
         rows = []
         for d in ("open loop",) + LARGE_DESIGNS:
-            s = self.scans[d]
+            s = scans[d]
             rows.append({"design": d, "controlled zeta min": float(s.zeta[:n_c].min()),
+                         "unmodelled zeta min": float(s.zeta[n_c:].min()),
                          "unstable": len(s.unstable_modes), "scanned": s.n_modes,
                          "max real part": s.max_real_part,
                          "guarantee": "-" if d in ("open loop", "LQG") else ("yes" if s.guaranteed else "no"),
@@ -279,8 +322,10 @@ class LargeDesigns:
         return pd.DataFrame(rows)
 
 
-def _open_loop_scan(modal: ModalPlant, n: int) -> SpilloverScan:
-    return spillover_scan(modal, np.zeros((len(modal.plant.actuators), len(modal.plant.sensors))), n)
+def _scans(model: ModalPlant, n: int, lqg: ReducedLQG, D_mf: np.ndarray, D_lq: np.ndarray) -> dict:
+    zero = np.zeros((len(model.plant.actuators), len(model.plant.sensors)))
+    return {"open loop": spillover_scan(model, zero, n), "LQG": spillover_scan(model, lqg.controller, n),
+            "MFDRF": spillover_scan(model, D_mf, n), "LQDRF": spillover_scan(model, D_lq, n)}
 
 
 def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSettings | None = None,
@@ -339,10 +384,10 @@ def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSetti
     modes = _modes_of(structure, st.n_scan)
     lap("modes", t0)
     t0 = time.perf_counter()
-    scan_model = modal_plant(structure, modes, acts, acts, st.zeta, residual=True, residual_zeta=st.zeta,
-                             time_unit=st.time_unit)
-    design_model = modal_plant(structure, _lowest(modes, st.k_design), acts, acts, st.zeta, residual=True,
-                               residual_zeta=st.zeta, time_unit=st.time_unit)
+    scan_model = modal_plant(structure, modes, acts, acts, st.damping(st.n_scan), residual=True,
+                             residual_zeta=st.residual_damping, time_unit=st.time_unit)
+    design_model = modal_plant(structure, _lowest(modes, st.k_design), acts, acts, st.damping(st.k_design),
+                               residual=True, residual_zeta=st.residual_damping, time_unit=st.time_unit)
     lap("plants", t0)
     nc, n_in = st.n_controlled, len(acts)
     Q_lqg, W = np.eye(2 * nc), st.kalman_w * np.eye(2 * nc)
@@ -353,7 +398,7 @@ def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSetti
 
     t0 = time.perf_counter()
     if st.lq_r is None:
-        red = modal_plant(structure, _lowest(modes, nc), acts, acts, st.zeta, residual=False,
+        red = modal_plant(structure, _lowest(modes, nc), acts, acts, st.damping(nc), residual=False,
                           time_unit=st.time_unit).plant
 
         def zeta_of(r):  # the regulator's damping of the controlled modes
@@ -378,11 +423,8 @@ def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSetti
                options=DRFOptions(n_starts=st.n_starts))
     lap("LQDRF", t0)
     t0 = time.perf_counter()
-    scans = {"open loop": _open_loop_scan(scan_model, st.n_scan),
-             "LQG": spillover_scan(scan_model, lqg.controller, st.n_scan),
-             "MFDRF": spillover_scan(scan_model, mf.D, st.n_scan),
-             "LQDRF": spillover_scan(scan_model, lq.D, st.n_scan)}
+    scans = _scans(scan_model, st.n_scan, lqg, mf.D, lq.D)
     lap("scans", t0)
-    return LargeDesigns(n_dof=n, actuators=acts, settings=st, omega=readonly(np.array(scans["LQG"].omega)),
+    return LargeDesigns(n_dof=n, actuators=acts, settings=st, omega=readonly(np.array(scans["LQG"].omega)), modes=modes,
                         lqg=lqg, mfdrf=mf, lqdrf=lq, lq_r=r, scans=scans, seconds=seconds)
 
