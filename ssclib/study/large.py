@@ -40,8 +40,8 @@ from ..core.structure import Modes
 from ..model.lab import PAIRS, lab_damping_ratios
 from .study import Study
 
-__all__ = ["LARGE_DESIGNS", "LargeSettings", "LargeDesigns", "large_designs", "refined_study",
-           "lab_modal_plant", "refinement"]
+__all__ = ["LARGE_DESIGNS", "LargeSettings", "LargeDesigns", "large_designs", "large_modal_plant",
+           "large_lqg", "large_mfdrf", "large_lqdrf", "refined_study", "lab_modal_plant", "refinement"]
 
 #: The designs of :func:`large_designs`, in the order of the book's tables.
 LARGE_DESIGNS = ("LQG", "MFDRF", "LQDRF")
@@ -328,6 +328,210 @@ def _scans(model: ModalPlant, n: int, lqg: ReducedLQG, D_mf: np.ndarray, D_lq: n
             "MFDRF": spillover_scan(model, D_mf, n), "LQDRF": spillover_scan(model, D_lq, n)}
 
 
+def _settings(settings: LargeSettings | None) -> LargeSettings:
+    st = LargeSettings() if settings is None else settings
+    if not isinstance(st, LargeSettings):
+        raise TypeError(f"settings must be a LargeSettings, got {type(st).__name__}.")
+    return st
+
+
+def large_modal_plant(structure: Any, modes: Modes, actuators: Sequence[str],
+                      settings: LargeSettings | None = None, k: int | None = None) -> ModalPlant:
+    """The modal plant of :func:`large_designs` (step 1): the lowest ``k`` of ``modes`` with
+    the static residual of the rest, the damping and the time unit of ``settings``.
+
+    Parameters
+    ----------
+    structure : Structure or SparseStructure
+        Mass and stiffness (in., lb, s) with named DOF.
+    modes : Modes
+        The lowest modes of ``structure`` (rad/s), at least ``k``.
+    actuators : sequence of str
+        DOF of the colocated force actuators and velocity sensors.
+    settings : LargeSettings, optional
+    k : int, optional
+        Modes retained, between 1 and the number of ``modes`` (default all of them):
+        ``settings.k_design`` for the DRF design model, ``settings.n_scan`` for the scans.
+
+    Returns
+    -------
+    ssclib.control.modal.ModalPlant
+        In ``settings.time_unit`` seconds per unit.
+
+    Raises
+    ------
+    TypeError
+        ``settings`` is not a :class:`LargeSettings`; ``k`` not an integer.
+    ValueError
+        ``k`` out of range; as :func:`ssclib.control.modal.modal_plant`.
+    KeyError
+        An actuator is not a DOF of ``structure``.
+
+    Examples
+    --------
+    >>> from ssclib.model.grid import space_grid
+    >>> s = space_grid(6)
+    >>> mp = large_modal_plant(s, s.lowest_modes(12), list(s.info["ports"].values()), k=8)
+    >>> mp.n_retained, mp.n_residual
+    (8, 6)
+    """
+    st = _settings(settings)
+    k = modes.omega.size if k is None else check_count(k, "k (modes retained)", 1, modes.omega.size)
+    acts = tuple(actuators)
+    return modal_plant(structure, _lowest(modes, k), acts, acts, st.damping(k), residual=True,
+                       residual_zeta=st.residual_damping, time_unit=st.time_unit)
+
+
+def large_lqg(structure: Any, modes: Modes, actuators: Sequence[str], design_model: ModalPlant,
+              settings: LargeSettings | None = None) -> tuple[ReducedLQG, float]:
+    """The reduced-model LQG of :func:`large_designs` (step 2, Eqs. 9-24) and its control weight.
+
+    LQR with ``Q = I`` on the first ``n_controlled`` modes and ``R = r I``, ``r`` by the paper's
+    rule (the largest that gives the controlled modes ``zeta_floor``,
+    :func:`ssclib.control.lq.select_control_weight`) unless ``settings.lq_r`` is given; the
+    alpha-shift Kalman filter ``kalman_ratio`` times faster
+    (:func:`ssclib.control.spillover.reduced_modal_lqg` on ``design_model``).
+
+    Parameters
+    ----------
+    structure : Structure or SparseStructure
+    modes : Modes
+        The lowest modes of ``structure``, at least ``n_controlled``.
+    actuators : sequence of str
+    design_model : ssclib.control.modal.ModalPlant
+        Of :func:`large_modal_plant` (its first ``n_controlled`` modes are the LQG's model).
+    settings : LargeSettings, optional
+
+    Returns
+    -------
+    lqg : ssclib.control.spillover.ReducedLQG
+    r : float
+        The control weight, in the design time unit.
+
+    Raises
+    ------
+    TypeError
+        ``settings`` is not a :class:`LargeSettings`.
+    ValueError
+        No weight meets the rule, or no alpha the filter's (their errors say why).
+
+    Examples
+    --------
+    >>> from ssclib.model.grid import space_grid
+    >>> s = space_grid(6)
+    >>> ports, m = list(s.info["ports"].values()), s.lowest_modes(12)
+    >>> lqg, r = large_lqg(s, m, ports, large_modal_plant(s, m, ports))
+    >>> lqg.n_reduced, r > 0
+    (6, True)
+    """
+    st = _settings(settings)
+    acts = tuple(actuators)
+    nc, n_in = st.n_controlled, len(acts)
+    Q_lqg, W = np.eye(2 * nc), st.kalman_w * np.eye(2 * nc)
+    V = st.kalman_v * np.eye(n_in)
+    if st.lq_r is None:
+        red = modal_plant(structure, _lowest(modes, nc), acts, acts, st.damping(nc), residual=False,
+                          time_unit=st.time_unit).plant
+
+        def zeta_of(r):  # the regulator's damping of the controlled modes
+            lam = np.linalg.eigvals(red.A - red.B @ lqr(red, Q_lqg, r * np.eye(n_in)).F)
+            lam = lam[lam.imag > 0]
+            return -lam.real / np.abs(lam)
+        r = select_control_weight(zeta_of, st.zeta_floor).r
+    else:
+        r = float(st.lq_r)
+    lqg = reduced_modal_lqg(design_model, nc, Q_lqg, r * np.eye(n_in), W, V, ratio=st.kalman_ratio)
+    return lqg, r
+
+
+def large_mfdrf(design_model: ModalPlant, settings: LargeSettings | None = None) -> DRFDesign:
+    """The MFDRF design of :func:`large_designs` (step 3, Eqs. 27-28) on its design model.
+
+    Floors ``zeta_floor`` on the first ``n_controlled`` modes, ``n_starts`` starts, ``Phi = M = I``
+    of the modal plant's size.
+
+    Parameters
+    ----------
+    design_model : ssclib.control.modal.ModalPlant
+        Of :func:`large_modal_plant` (``k = settings.k_design``).
+    settings : LargeSettings, optional
+
+    Returns
+    -------
+    ssclib.control.drfdesign.DRFDesign
+        ``D`` in lb-s/in.
+
+    Raises
+    ------
+    TypeError
+        ``settings`` is not a :class:`LargeSettings`.
+    ssclib.optim.multistart.OptimizationError
+        No start reached a feasible optimum.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ssclib.model.grid import space_grid
+    >>> s = space_grid(4)
+    >>> st = LargeSettings(n_controlled=2, k_design=6, n_scan=6, n_starts=1)
+    >>> d = large_mfdrf(large_modal_plant(s, s.lowest_modes(6), list(s.info["ports"].values()), st), st)
+    >>> bool(np.all(d.zeta >= 0.03 - 1e-6))
+    True
+    """
+    st = _settings(settings)
+    eye = np.eye(design_model.size)
+    return mfdrf(design_model.plant, eye, st.zeta_floor, range(st.n_controlled), M=eye,
+                 options=DRFOptions(n_starts=st.n_starts))
+
+
+def large_lqdrf(design_model: ModalPlant, r: float, settings: LargeSettings | None = None) -> DRFDesign:
+    """The LQDRF design of :func:`large_designs` (step 3, Eqs. 33-35) on its design model.
+
+    ``Q`` twice the energy (``diag(I, Omega^2)`` in modal coordinates, design time unit), ``R =
+    r I``, the ``n_controlled`` mode-shape initial conditions, floors ``zeta_floor``.
+
+    Parameters
+    ----------
+    design_model : ssclib.control.modal.ModalPlant
+        Of :func:`large_modal_plant` (``k = settings.k_design``).
+    r : float
+        The control weight (the LQG's, from :func:`large_lqg`), > 0.
+    settings : LargeSettings, optional
+
+    Returns
+    -------
+    ssclib.control.drfdesign.DRFDesign
+
+    Raises
+    ------
+    TypeError
+        ``settings`` is not a :class:`LargeSettings`; ``r`` not a real number.
+    ValueError
+        ``r`` not finite and > 0.
+    ssclib.optim.multistart.OptimizationError
+        No start reached a feasible optimum.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ssclib.model.grid import space_grid
+    >>> s = space_grid(4)
+    >>> st = LargeSettings(n_controlled=2, k_design=6, n_scan=6, n_starts=1)
+    >>> d = large_lqdrf(large_modal_plant(s, s.lowest_modes(6), list(s.info["ports"].values()), st), 1.0, st)
+    >>> bool(np.all(d.zeta >= 0.03 - 1e-6))
+    True
+    """
+    st = _settings(settings)
+    r = check_positive(r, "r (control weight)")
+    k = design_model.size
+    eye = np.eye(k)
+    n_in = len(design_model.plant.actuators)
+    omega_tu = design_model.omega * st.time_unit
+    Q = np.diag(np.concatenate([np.ones(k), omega_tu ** 2]))
+    return lqdrf(design_model.plant, eye, st.zeta_floor, Q, r * np.eye(n_in), range(st.n_controlled),
+                 x0=st.n_controlled, M=eye, options=DRFOptions(n_starts=st.n_starts))
+
+
 def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSettings | None = None,
                   progress: bool = False) -> LargeDesigns:
     """The paper's three designs on a structure of any size, by the modal path, and their scans.
@@ -366,9 +570,7 @@ def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSetti
     ValueError
         Fewer DOF than scanned modes; a design failed (its error says why).
     """
-    st = LargeSettings() if settings is None else settings
-    if not isinstance(st, LargeSettings):
-        raise TypeError(f"settings must be a LargeSettings, got {type(st).__name__}.")
+    st = _settings(settings)
     acts = check_labels(tuple(actuators), "actuators", tuple(structure.dof_labels))
     n = int(structure.M.shape[0])
     if n <= st.n_scan:
@@ -384,43 +586,17 @@ def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSetti
     modes = _modes_of(structure, st.n_scan)
     lap("modes", t0)
     t0 = time.perf_counter()
-    scan_model = modal_plant(structure, modes, acts, acts, st.damping(st.n_scan), residual=True,
-                             residual_zeta=st.residual_damping, time_unit=st.time_unit)
-    design_model = modal_plant(structure, _lowest(modes, st.k_design), acts, acts, st.damping(st.k_design),
-                               residual=True, residual_zeta=st.residual_damping, time_unit=st.time_unit)
+    scan_model = large_modal_plant(structure, modes, acts, st, st.n_scan)
+    design_model = large_modal_plant(structure, modes, acts, st, st.k_design)
     lap("plants", t0)
-    nc, n_in = st.n_controlled, len(acts)
-    Q_lqg, W = np.eye(2 * nc), st.kalman_w * np.eye(2 * nc)
-    V = st.kalman_v * np.eye(n_in)
-
-    def lqg_of(r):
-        return reduced_modal_lqg(design_model, nc, Q_lqg, r * np.eye(n_in), W, V, ratio=st.kalman_ratio)
-
     t0 = time.perf_counter()
-    if st.lq_r is None:
-        red = modal_plant(structure, _lowest(modes, nc), acts, acts, st.damping(nc), residual=False,
-                          time_unit=st.time_unit).plant
-
-        def zeta_of(r):  # the regulator's damping of the controlled modes
-            lam = np.linalg.eigvals(red.A - red.B @ lqr(red, Q_lqg, r * np.eye(n_in)).F)
-            lam = lam[lam.imag > 0]
-            return -lam.real / np.abs(lam)
-        r = select_control_weight(zeta_of, st.zeta_floor).r
-    else:
-        r = float(st.lq_r)
-    lqg = lqg_of(r)
+    lqg, r = large_lqg(structure, modes, acts, design_model, st)
     lap("LQG", t0)
-    k = design_model.size
-    eye = np.eye(k)
-    controlled = range(nc)
     t0 = time.perf_counter()
-    mf = mfdrf(design_model.plant, eye, st.zeta_floor, controlled, M=eye, options=DRFOptions(n_starts=st.n_starts))
+    mf = large_mfdrf(design_model, st)
     lap("MFDRF", t0)
     t0 = time.perf_counter()
-    omega_tu = design_model.omega * st.time_unit
-    Q = np.diag(np.concatenate([np.ones(k), omega_tu ** 2]))
-    lq = lqdrf(design_model.plant, eye, st.zeta_floor, Q, r * np.eye(n_in), controlled, x0=nc, M=eye,
-               options=DRFOptions(n_starts=st.n_starts))
+    lq = large_lqdrf(design_model, r, st)
     lap("LQDRF", t0)
     t0 = time.perf_counter()
     scans = _scans(scan_model, st.n_scan, lqg, mf.D, lq.D)
