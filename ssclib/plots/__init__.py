@@ -13,7 +13,9 @@ those of ``ssclib.style``. One module per topic, every name re-exported here
 * :mod:`ssclib.plots.drf`: the LQDRF path and the Table 1 gains of chapter 3 (Eqs. 27-35);
 * :mod:`ssclib.plots.digital`: the series exponential and the sampled loops of chapter 4
   (Eqs. 37-42);
-* :mod:`ssclib.plots.vlab`: Fig. 5 and the stability sweep of chapter 5.
+* :mod:`ssclib.plots.vlab`: Fig. 5 and the stability sweep of chapter 5;
+* :mod:`ssclib.plots.large`: spillover over hundreds of modes, the refined beam and the cost
+  against the DOF (chapter 6).
 
 Examples
 --------
@@ -26,6 +28,7 @@ Examples
 """
 
 from .digital import plot_damping_needed, plot_decay_panels, plot_series_error, plot_series_terms
+from .large import plot_refinement, plot_scaling, plot_spillover_damping
 from .drf import plot_barrier_path, plot_drf_gains, plot_path_objective
 from .lq import plot_damping_sweep, plot_filter_real_parts
 from .roots import plot_root_migration, plot_s_plane, plot_s_plane_spillover, plot_stability_margins
@@ -50,4 +53,7 @@ __all__ = [
     "plot_series_terms",
     "plot_decay_panels",
     "plot_damping_needed",
+    "plot_spillover_damping",
+    "plot_refinement",
+    "plot_scaling",
 ]

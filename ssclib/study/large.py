@@ -41,7 +41,7 @@ from ..model.lab import PAIRS, lab_damping_ratios
 from .study import Study
 
 __all__ = ["LARGE_DESIGNS", "LargeSettings", "LargeDesigns", "large_designs", "refined_study",
-           "lab_modal_plant", "refinement"]
+           "lab_modal_plant", "refinement", "stored_benchmark", "benchmark_facts"]
 
 #: The designs of :func:`large_designs`, in the order of the book's tables.
 LARGE_DESIGNS = ("LQG", "MFDRF", "LQDRF")
@@ -428,3 +428,34 @@ def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSetti
     return LargeDesigns(n_dof=n, actuators=acts, settings=st, omega=readonly(np.array(scans["LQG"].omega)), modes=modes,
                         lqg=lqg, mfdrf=mf, lqdrf=lq, lq_r=r, scans=scans, seconds=seconds)
 
+
+
+# -- the stored benchmark -----------------------------------------------------------------------
+def stored_benchmark() -> pd.DataFrame:
+    """The run of ``benchmarks/bench_scale.py`` that ships with the package
+    (``ssclib/data/bench_scale.csv``: ``dof``, ``stage``, ``seconds``, ``peak_mib``; its machine
+    and command in ``benchmarks/results/README.md``)."""
+    from importlib import resources
+
+    with resources.files("ssclib").joinpath("data", "bench_scale.csv").open() as f:
+        return pd.read_csv(f, comment="#")
+
+
+def _at(bench: pd.DataFrame, stage: str, dof: float) -> pd.Series:
+    rows = bench[bench["stage"] == stage]
+    if rows.empty:
+        raise KeyError(f"the benchmark has no stage {stage!r}; it has {sorted(set(bench['stage']))}.")
+    return rows.iloc[int(np.argmin(np.abs(np.log(rows["dof"].to_numpy(float) / dof))))]
+
+
+def benchmark_facts(bench: pd.DataFrame) -> dict:
+    """The numbers chapter 6 quotes from a benchmark table: one evaluation by each path near
+    2,000 DOF (s), the MFDRF design near 10,000 and at the largest size (s), its growth between
+    them, and the peak memory at the largest size (MiB)."""
+    top = float(bench["dof"].max())
+    mf10, mf_top = _at(bench, "mfdrf", 1e4), _at(bench, "mfdrf", top)
+    return {"eval_modal": float(_at(bench, "eval_modal", 2e3)["seconds"]),
+            "eval_dense": float(_at(bench, "eval_dense", 2e3)["seconds"]),
+            "mf10k": float(mf10["seconds"]), "mf100k": float(mf_top["seconds"]),
+            "growth": float(mf_top["seconds"] / mf10["seconds"]),
+            "peak100k": float(bench.loc[bench["dof"] == top, "peak_mib"].max())}
