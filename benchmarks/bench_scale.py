@@ -282,7 +282,8 @@ def _child(target: int, args: argparse.Namespace, env: dict) -> tuple[list[dict]
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "rows.json"
         cmd = [sys.executable, str(Path(__file__).resolve()), "--one-size", str(target), "--rows-out", str(out),
-               "--dense-max", str(args.dense_max), "--n-starts", str(args.n_starts)]
+               "--dense-max", str(args.dense_max), "--n-starts", str(args.n_starts), "--n-scan", str(args.n_scan),
+               "--k-design", str(args.k_design)]
         if args.tracemalloc:
             cmd.append("--tracemalloc")
         subprocess.run(cmd, check=True, env=env, cwd=ROOT)
@@ -328,6 +329,8 @@ def _parser() -> argparse.ArgumentParser:
                     help="modal vs dense agreement (default <csv stem>_agreement.csv)")
     ap.add_argument("--dense-max", type=int, default=DENSE_MAX, help="largest DOF of eval_dense")
     ap.add_argument("--n-starts", type=int, default=4, help="starts of the MFDRF multistart")
+    ap.add_argument("--n-scan", type=int, default=N_SCAN, help="modes scanned (capped at DOF // 2)")
+    ap.add_argument("--k-design", type=int, default=K_DESIGN, help="modes of the DRF design model (capped as --n-scan)")
     ap.add_argument("--threads", type=int, default=None,
                     help="OPENBLAS_NUM_THREADS and OMP_NUM_THREADS of the per-size processes")
     ap.add_argument("--in-process", action="store_true", help="run every size in this process")
@@ -342,7 +345,8 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> tuple[list[dict], list[dict]]:
     a = _parser().parse_args(argv)
     if a.one_size is not None:  # a per-size process
-        rows, agreement = run_size(a.one_size, dense_max=a.dense_max, n_starts=a.n_starts, trace=a.tracemalloc)
+        rows, agreement = run_size(a.one_size, dense_max=a.dense_max, n_starts=a.n_starts, n_scan=a.n_scan,
+                                   k_design=a.k_design, trace=a.tracemalloc)
         if a.rows_out is not None:
             a.rows_out.write_text(json.dumps({"rows": rows, "agreement": agreement}))
         return rows, []
@@ -363,8 +367,8 @@ def main(argv: Sequence[str] | None = None) -> tuple[list[dict], list[dict]]:
     rows, agree = [], []
     for target in (s for s in a.sizes if s <= a.max_dof):
         if a.in_process:
-            r, ag = run_size(target, dense_max=a.dense_max, n_starts=a.n_starts, trace=a.tracemalloc,
-                             progress=lambda m: print(m, flush=True))
+            r, ag = run_size(target, dense_max=a.dense_max, n_starts=a.n_starts, n_scan=a.n_scan,
+                             k_design=a.k_design, trace=a.tracemalloc, progress=lambda m: print(m, flush=True))
         else:
             r, ag = _child(target, a, env)
         rows += r
