@@ -11,6 +11,7 @@ parts:
       - file: book/03-direct-rate-feedback
       - file: book/04-digital-implementation
       - file: book/05-experiment
+      - file: book/06-beyond-the-laboratory
       - file: book/07-ensemble
   - caption: Reference
     chapters:
