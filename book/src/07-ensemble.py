@@ -182,7 +182,7 @@ counts = (pub[pub["table"].isin(["frequency", "table2", "table3", "table4", "tab
           .groupby(["table", "design"], sort=False)["paper inside"]
           .agg(inside=lambda x: int(x.sum()), entries="size").reset_index())
 no_value = summary[summary["paper"].notna() & (summary["members"] == 0)]
-inside_all = {t: (int(g["paper inside"].sum()), len(g)) for t, g in pub.groupby("table")}
+inside_all = ensemble.inside_counts(summary)
 glue_all({f"in_{t}": f"{a} of {b}" for t, (a, b) in inside_all.items()})
 glue_all({"no_value": ", ".join(sorted({" ".join(e.split()[:2]) for e in no_value.index})) or "none",
           "z3": study.scenario.higher_mode_damping_table3})

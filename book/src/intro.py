@@ -107,8 +107,34 @@ glue("missed", "; ".join(f"{r.result} (paper: {r.paper}; model: {r.model})"
 # rebuilt structure destabilizes more high modes than the paper's, by tiny margins, which is why
 # the paper's 0.001 of higher-mode damping does not stabilize it (Chapter 2); the large mode-6 loss
 # of Table 5 arises only near the reduced LQG's stability boundary, where the paper's unpublished
-# model and ours differ most (Chapter 2). Chapter 7 asks how far each conclusion depends on the
-# reconstruction, over an ensemble of plausible laboratory models.
+# model and ours differ most (Chapter 2).
+#
+# How far do these conclusions depend on the one reconstruction? Chapter 7 recomputes every
+# result over an ensemble of plausible laboratory models, each refitted to the published
+# targets perturbed within their printed digits and the fit's misfit:
+
+# %% tags=["remove-input"]
+from ssclib.study import ensemble
+
+ens = ensemble.load_ensemble()
+inside = ensemble.inside_counts(ens.summary(reference=ensemble.member_entries(study)))
+always = [k for k in range(7, 20) if ens.unstable_fraction(k).value >= 0.995]
+ratio = ens.values("table5 LQG mode 6") / ens.values("table5 LQR mode 6")
+glue("ens_n", int(len(ens.ok)))
+names = {"frequency": "frequencies", "fig5": "Fig. 5", "parameter": "the parameters table"} | {f"table{i}": f"Table {i}" for i in range(1, 6)}
+glue("ens_inside", "; ".join(f"{names.get(t, t)} {a} of {b}" for t, (a, b) in inside.items()))
+glue("ens_always", ", ".join(str(k) for k in always) or "none")
+glue("ens_ratio", f"{ratio.min():.2f} to {ratio.max():.2f}")
+
+# %% [markdown]
+# over {glue:text}`ens_n` converged members, the paper's value lies inside the 95 % band of the
+# plausible models for this many of its entries: {glue:text}`ens_inside`. The reduced LQG destabilizes
+# modes {glue:text}`ens_always` in every member, so spillover does not hinge on the
+# reconstruction; the Table 5 mode-6 loss stays between {glue:text}`ens_ratio` times in every
+# member, far from the paper's, and the published LQDRF gains lie outside every band.
+# Chapter 6 takes the methods beyond the laboratory: the lab beam refined to hundreds of
+# elements, and a lattice platform of ten thousand degrees of freedom, where direct rate
+# feedback again damps the modes the reduced LQG leaves without margin.
 #
 # ## Reading and re-running the book
 #

@@ -97,6 +97,7 @@ from .ensemble_results import (
     EnsembleFraction,
     _data_file,  # noqa: F401 - the shipped files, reached by this module's name too
     entry_rows,
+    inside_counts,
     load_ensemble,
 )
 from .ensemble_targets import (
@@ -131,6 +132,7 @@ __all__ = [
     "ensemble_summary",
     "ENTRY_HEADINGS",
     "entry_rows",
+    "inside_counts",
 ]
 
 #: Number of members of the book's ensemble.

@@ -40,6 +40,7 @@ __all__ = [
     "load_ensemble",
     "ENTRY_HEADINGS",
     "entry_rows",
+    "inside_counts",
 ]
 
 #: The columns of a member's row before its quantities: its number, seed, status (``ok`` or
@@ -338,3 +339,33 @@ def entry_rows(summary: pd.DataFrame, prefix: str) -> pd.DataFrame:
     rows = rows[rows["paper"].notna()].reset_index(drop=True)
     rows = rows.assign(inside=rows["paper inside"].map({True: "yes", False: "no"}))
     return rows[list(ENTRY_HEADINGS)]
+
+
+def inside_counts(summary: pd.DataFrame) -> dict[str, tuple[int, int]]:
+    """For each published table (``frequency``, ``table2`` ... ``fig5``): how many of the paper's
+    entries that the members give lie inside the ensemble's band, and of how many.
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        :meth:`Ensemble.summary`, with ``entry`` as a column or as the index.
+
+    Returns
+    -------
+    dict
+        ``{table: (inside, entries)}``, in the order the tables first appear.
+
+    Examples
+    --------
+    >>> s = pd.DataFrame({"entry": ["table2 a", "table2 b", "fig5 c", "table3 d"],
+    ...                   "paper": [1.0, 2.0, 3.0, None], "members": [200, 200, 200, 200],
+    ...                   "paper inside": [True, False, True, None]})
+    >>> inside_counts(s)
+    {'table2': (1, 2), 'fig5': (1, 1)}
+    """
+    if "entry" not in summary.columns:
+        summary = summary.reset_index()
+    pub = summary[summary["paper"].notna() & (summary["members"] > 0)]
+    tables = pub["entry"].str.split().str[0]
+    return {t: (int(pub.loc[tables == t, "paper inside"].astype(bool).sum()), int((tables == t).sum()))
+            for t in dict.fromkeys(tables)}
