@@ -1,13 +1,15 @@
 # %% [markdown]
 # # Beyond the laboratory
 #
-# The paper's structure has 19 degrees of freedom; the structures it stands in for have
-# thousands. Its closing argument is about them: the advantage of direct rate feedback over
-# the reduced-model LQG "is likely to be more dramatic for real-life systems for which the
-# ratio of the numbers of modeled to unmodeled modes is much smaller". The paper could not test
-# that claim. This chapter does, in two ways. It refines the laboratory beam from 8 to 512
-# elements, and it designs the paper's three controllers for a lattice platform of
-# {glue:text}`grid_dof` degrees of freedom.
+# The paper's structure has 19 degrees of freedom ({term}`DOF`); the structures it stands in
+# for have thousands. Its closing argument is about them: the advantage of direct rate feedback
+# ({term}`DRF`) over the reduced-model linear-quadratic-Gaussian controller ({term}`LQG`) is
+# "an advantage likely to be more dramatic for real-life systems for which the ratio of the
+# numbers of modeled to unmodeled modes is much smaller" (Sec. III). The paper could not test that claim. This
+# chapter does, in two ways. It refines the laboratory beam from 8 to 512 elements, and it
+# designs the paper's three controllers, LQG and the minimized maximum force and linear
+# quadratic direct rate feedback laws ({term}`MFDRF`, {term}`LQDRF`), for a lattice platform
+# of {glue:text}`grid_dof` DOF.
 #
 # **In this chapter you will learn**
 #
