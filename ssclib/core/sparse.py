@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 import scipy.io
+import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
@@ -381,8 +382,6 @@ class SparseStructure:
 
 
 def _dense_eig(s: SparseStructure) -> tuple[np.ndarray, np.ndarray]:
-    import scipy.linalg as sla
-
     lam, Phi = sla.eigh(s.K.toarray(), s.M.toarray())
     return lam, Phi
 
