@@ -264,7 +264,8 @@ class SparseStructure:
         sturm_check : bool, optional
             Count the eigenvalues below the gap after mode ``k`` from the inertia of a sparse
             factorization of ``K - s M`` (one more factorization), and refuse the result if modes
-            were skipped.
+            were skipped. (The count needs diagonal pivots; in the rare case that SuperLU had to
+            pivot off the diagonal it is not available and the check is left out.)
 
         Returns
         -------
