@@ -74,6 +74,8 @@ from ssclib.study import Scenario, Study, mode_numbers_text
     ({"fig5_theory_tol": (("first peak", 0.5), ("second peak", 2.0), ("third peak", 1.2),
                           ("antiresonance", 1.2))}, ValueError, "fig5_theory_tol ratio of 'first peak'"),
     ({"fig5_theory_tol": (("fourth peak", 1.2),)}, KeyError, "fig5_theory_tol names"),
+    ({"beam_elements_per_bay": 0}, ValueError, "beam_elements_per_bay"),
+    ({"beam_elements_per_bay": 2.5}, TypeError, "beam_elements_per_bay"),
 ])
 def test_scenario_fields_are_checked(changes, error, match):
     with pytest.raises(error, match=match):
@@ -87,7 +89,7 @@ def test_scenario_accepts_changed_valid_settings_and_reports_them():
                             "lqdrf_sumt": SUMTOptions(tol=1e-4)}
     with pytest.raises(TypeError, match="unexpected keyword argument 'bogus'"):
         Scenario().replace(bogus=1)
-    with pytest.raises(KeyError, match="settings: lab, n_modelled"):
+    with pytest.raises(KeyError, match="settings: lab, beam_elements_per_bay, n_modelled"):
         Scenario().source("bogus")
 
 
