@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 import scipy.io
+import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
@@ -263,7 +264,8 @@ class SparseStructure:
         sturm_check : bool, optional
             Count the eigenvalues below the gap after mode ``k`` from the inertia of a sparse
             factorization of ``K - s M`` (one more factorization), and refuse the result if modes
-            were skipped.
+            were skipped. (The count needs diagonal pivots; in the rare case that SuperLU had to
+            pivot off the diagonal it is not available and the check is left out.)
 
         Returns
         -------
@@ -381,8 +383,6 @@ class SparseStructure:
 
 
 def _dense_eig(s: SparseStructure) -> tuple[np.ndarray, np.ndarray]:
-    import scipy.linalg as sla
-
     lam, Phi = sla.eigh(s.K.toarray(), s.M.toarray())
     return lam, Phi
 
