@@ -395,10 +395,8 @@ def large_lqg(structure: Any, modes: Modes, actuators: Sequence[str], design_mod
 
     Parameters
     ----------
-    structure : Structure or SparseStructure
-    modes : Modes
-        The lowest modes of ``structure``, at least ``n_controlled``.
-    actuators : sequence of str
+    structure, modes, actuators
+        As :func:`large_modal_plant` (at least ``n_controlled`` modes).
     design_model : ssclib.control.modal.ModalPlant
         Of :func:`large_modal_plant` (its first ``n_controlled`` modes are the LQG's model).
     settings : LargeSettings, optional
@@ -414,7 +412,7 @@ def large_lqg(structure: Any, modes: Modes, actuators: Sequence[str], design_mod
     TypeError
         ``settings`` is not a :class:`LargeSettings`.
     ValueError
-        No weight meets the rule, or no alpha the filter's (their errors say why).
+        No weight meets the rule, or no alpha the filter's.
 
     Examples
     --------
@@ -494,7 +492,7 @@ def large_lqdrf(design_model: ModalPlant, r: float, settings: LargeSettings | No
     Parameters
     ----------
     design_model : ssclib.control.modal.ModalPlant
-        Of :func:`large_modal_plant` (``k = settings.k_design``).
+        As :func:`large_mfdrf`.
     r : float
         The control weight (the LQG's, from :func:`large_lqg`), > 0.
     settings : LargeSettings, optional
@@ -505,10 +503,8 @@ def large_lqdrf(design_model: ModalPlant, r: float, settings: LargeSettings | No
 
     Raises
     ------
-    TypeError
-        ``settings`` is not a :class:`LargeSettings`; ``r`` not a real number.
-    ValueError
-        ``r`` not finite and > 0.
+    TypeError, ValueError
+        ``settings`` is not a :class:`LargeSettings`; ``r`` not a finite number > 0.
     ssclib.optim.multistart.OptimizationError
         No start reached a feasible optimum.
 
