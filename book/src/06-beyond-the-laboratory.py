@@ -92,8 +92,8 @@ for k, c in conv.items():
 # element of chapter 1 is split into `n_sub` elements; the grid points, lumped masses,
 # crosspiece and cables stay as they were, so the actuators, the sensors and the reduced
 # model's DOF keep their meaning. The scenario's `beam_elements_per_bay`
-# ({glue:text}`tag_bay`) is this refinement. On each refined model, {func}`ssclib.study.large.refinement`
-# designs the reduced LQG exactly as chapter 2 does. The alpha shift is held at the book's
+# ({glue:text}`tag_bay`) is this refinement. On each refined model,
+# {func}`ssclib.study.refinement.refinement` designs the reduced LQG exactly as chapter 2 does. The alpha shift is held at the book's
 # value, so only the structure changes. It also designs MFDRF as chapter 3 does. Then it scans
 # both loops over the lowest 200 modes, with no damping beyond mode 6, as in the paper's model:
 

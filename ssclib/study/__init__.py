@@ -10,8 +10,9 @@
   :mod:`ssclib.study.digital_roots` and :mod:`ssclib.study.digital_tables` (chapter 4),
   :mod:`ssclib.study.vlab` (chapter 5): the designs of each chapter, reached as ``study.lq``,
   ``study.drf``, ``study.digital``, ``study.vlab``;
-* :mod:`ssclib.study.large`: the paper's methods beyond the laboratory, the lab beam refined and
-  the three designs on a structure of any size by the modal path (chapter 6);
+* :mod:`ssclib.study.large` with :mod:`ssclib.study.refinement`: the paper's methods beyond the
+  laboratory, the lab beam refined and the three designs on a structure of any size by the
+  modal path (chapter 6);
 * :mod:`ssclib.study.tables`: the tables of the reproduction contract (``study.tables``);
 * :mod:`ssclib.study.ensemble` with :mod:`ssclib.study.ensemble_targets`,
   :mod:`ssclib.study.ensemble_files` and :mod:`ssclib.study.ensemble_results`: an ensemble of
