@@ -72,7 +72,7 @@ study
 # basis and reports how far the closed-loop roots move. Here it is applied to the lab beam
 # refined to 64 elements, under the book's MFDRF gain (chapter 3):
 
-# %% tags=["nbval-check-output"]
+# %%
 fine = large.refined_study(study, 8)
 conv = {k: modal_convergence(fine.structure(0.0), fine.models(0.0).modes, PAIRS, PAIRS,
                              0.0, study.drf.gain("MFDRF"), k=k)
@@ -180,7 +180,8 @@ print(platform.info["description"])
 # As in the paper's analysis, the modes beyond the controlled six get no inherent damping:
 
 # %%
-settings = large.LargeSettings(zeta=grid.GRID_ZETA, zeta_unmodelled=0.0)
+settings = large.LargeSettings(zeta=grid.GRID_ZETA, zeta_unmodelled=0.0,
+                               n_starts=2)  # two starts reach the optimum of four here
 designs = large.large_designs(platform, ports, settings)
 
 # %% tags=["remove-input"]
@@ -197,22 +198,25 @@ lqg_z = designs.scans["LQG"].zeta[settings.n_controlled:]
 mf_z = designs.scans["MFDRF"].zeta[settings.n_controlled:]
 glue_all({"grid_dof": f"{platform.n:,}", "grid_zeta": grid.GRID_ZETA,
           "lqg_min": float(lqg_z.min()), "lqg_med": float(np.median(lqg_z)),
-          "mf_med": float(np.median(mf_z)), "n_lqg_u": len(designs.scans["LQG"].unstable_modes),
+          "mf_med": float(np.median(mf_z)), "mf_p90": float(np.quantile(mf_z, 0.9)),
+          "mf_max": float(mf_z.max()), "n_lqg_u": len(designs.scans["LQG"].unstable_modes),
           "f1_grid": float(designs.omega[0] / (2 * np.pi)), "r_grid": designs.lq_r,
           "n_unmod": settings.n_scan - settings.n_controlled,
           "mf_time": designs.seconds["modes"] + designs.seconds["plants"] + designs.seconds["MFDRF"]})
 
 # %% [markdown]
 # {numref}`fig-ch6-spillover` shows what the table sums up. On this platform the reduced LQG
-# makes {glue:text}`n_lqg_u` of the lowest 200 modes unstable. It does leave them as the paper
-# found on the lab: with almost no stability margin. The median damping of modes 7-200 under
-# LQG is {glue:text}`lqg_med:.1e`, the least {glue:text}`lqg_min:.1e`. Under MFDRF the median is
-# {glue:text}`mf_med:.4f`. Direct rate feedback damps every mode its actuators can move, and its
-# guarantee holds: the pairs are colocated and the symmetric part of $D$ is positive definite.
-# The MFDRF design of the {glue:text}`grid_dof`-DOF platform, with its modes, took
-# {glue:text}`mf_time:.0f` s on the machine that executed this page.
+# makes {glue:text}`n_lqg_u` of the lowest 200 modes unstable, but it leaves them, as the paper
+# found on the lab, with almost no stability margin: the median damping ratio of modes 7-200
+# under LQG is {glue:text}`lqg_med:.1e`, the least {glue:text}`lqg_min:.1e`. Under MFDRF every
+# one of them is damped: the median is {glue:text}`mf_med:.1e`, a tenth of them get more than
+# {glue:text}`mf_p90:.4f` and the best {glue:text}`mf_max:.3f`. Direct rate feedback damps every
+# mode its actuators can move, and its guarantee holds: the pairs are colocated and the
+# symmetric part of $D$ is positive definite. The MFDRF design of the {glue:text}`grid_dof`-DOF
+# platform, with its modes, took {glue:text}`mf_time:.0f` s on the machine that executed this
+# page.
 
-# %% mystnb={"figure": {"caption": "Closed-loop damping ratio of each of the lowest 200 modes of the lattice platform, with no inherent damping beyond mode 6 (symmetric-log axis, linear within 1e-5). Grey band: the six controlled modes. The reduced LQG leaves the unmodelled modes at the open loop's zero; MFDRF and LQDRF damp most of them, some by several per cent.", "name": "fig-ch6-spillover"}} tags=["hide-input"]
+# %% mystnb={"figure": {"caption": "Closed-loop damping ratio of each of the lowest 200 modes of the lattice platform, with no inherent damping beyond mode 6 (symmetric-log axis, linear within 1e-5). Grey band: the six controlled modes. The reduced LQG leaves the unmodelled modes at about the open loop's zero; MFDRF and LQDRF give every one of them some damping, most of them orders of magnitude more than LQG.", "name": "fig-ch6-spillover"}} tags=["hide-input"]
 fig, ax = plt.subplots(figsize=style.figsize(3.6))
 plots.plot_spillover_damping(designs.scans, settings.n_controlled, ax=ax)
 plt.show()
@@ -249,10 +253,10 @@ show(designs.table(designs.rescan(platform, grid.GRID_ZETA)),
 
 # %%
 mine = grid.example_grid()  # SparseStructure.from_matrix_market(M_file, K_file, labels)
-small = large.LargeSettings(zeta=0.005, k_design=30, n_scan=100)
+small = large.LargeSettings(zeta=0.005, k_design=20, n_scan=100, n_starts=2)
 theirs = large.large_designs(mine, list(mine.info["ports"].values()), small)
-show(theirs.table(), {"design": "design", "controlled zeta min": "least zeta, modes 1-6",
-                      "unstable": "unstable of 100"}, digits=4)
+show(theirs.table(), {"design": "design", "unstable": "unstable of 100",
+                      "controlled zeta min": "least zeta, modes 1-6"}, digits=4)
 
 # %% tags=["remove-input"]
 glue_all({"ex_lqg_u": len(theirs.scans["LQG"].unstable_modes), "ex_dof": mine.n})

@@ -19,7 +19,9 @@ central finite differences, ``gradient="fd"``, for comparison). The paper used N
 extended interior penalty method); ``method="interior-penalty"`` of :func:`lqdrf` is a method of
 that kind (:mod:`ssclib.optim.sumt`), with the log barrier or NEWSUMT-A's quadratic extended
 interior penalty. The optimum of the problem does not depend on the method; on a flat objective
-the point where a penalty method stops does. Each design returns a
+the point where a penalty method stops does. Both run on one BLAS thread
+(:func:`ssclib.optim._threads.one_blas_thread`: faster for their small dense problems, and the
+same optimum whatever the machine's thread count). Each design returns a
 :class:`ssclib.control.drfdesign.DRFDesign` with the evidence that it is a local optimum; a
 failed or infeasible optimisation raises :class:`ssclib.optim.multistart.OptimizationError` and
 returns no gain.
@@ -36,6 +38,7 @@ from numpy.typing import ArrayLike
 
 from ..core._checks import check_count, check_finite, check_positive, readonly
 from ..core.statespace import Plant
+from ..optim._threads import one_blas_thread
 from ..optim.multistart import MultistartResult, OptimizationError, solve_multistart
 from ..optim.sumt import (
     extended_penalty,
@@ -76,6 +79,7 @@ def _options(options) -> DRFOptions:
     return options
 
 
+@one_blas_thread
 def mfdrf(plant: Plant, Phi: ArrayLike, zeta_floor: float, modes: Sequence[int] = range(6), *,
           M: ArrayLike | None = None, options: DRFOptions | None = None) -> DRFDesign:
     """Minimised maximum force direct rate feedback, MFDRF (Eqs. 27-28).
@@ -189,6 +193,7 @@ def _initial_conditions(plant, Phi, x0):
     return x0, [f"x0 {i + 1}" for i in range(x0.shape[1])]
 
 
+@one_blas_thread
 def lqdrf(plant: Plant, Phi: ArrayLike, zeta_floor: float, Q: ArrayLike, R: ArrayLike,
           modes: Sequence[int] = range(6), *, x0: int | ArrayLike = 6,
           q_bounds: tuple[float, float] = (1e-8, 1e2), M: ArrayLike | None = None,

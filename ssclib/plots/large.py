@@ -61,9 +61,12 @@ def plot_spillover_damping(scans: Mapping[str, Any], n_controlled: int, ax: Axes
     ax.axhline(0.0, color="k", lw=0.6)
     ax.set_xscale("log")
     ax.set_yscale("symlog", linthresh=floor)
+    lowest = min(float(np.min(s.zeta)) for s in scans.values())
+    top = max(float(np.max(s.zeta)) for s in scans.values())
+    ax.set_ylim(min(-floor, 2 * lowest), 2 * top)  # the unstable side only as far as it is used
     ax.set_xlabel("open-loop frequency (Hz)")
     ax.set_ylabel("closed-loop damping ratio")
-    ax.legend(fontsize=8, ncol=3, loc="lower right")
+    ax.legend(fontsize=8, ncol=3, loc="upper right")
     ax.grid(True, which="major", lw=0.3)
     return ax
 
