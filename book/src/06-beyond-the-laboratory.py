@@ -68,7 +68,7 @@ study
 #   {class}`~ssclib.core.statespace.Plant` of $2(k + n_c)$ states, so the designs of chapters 2
 #   and 3 run on it unchanged.
 #
-# A truncated model must be checked. {func}`ssclib.control.modal.modal_convergence` doubles the
+# A truncated model must be checked. {func}`ssclib.control.modal_checks.modal_convergence` doubles the
 # basis and reports how far the closed-loop roots move. Here it is applied to the lab beam
 # refined to 64 elements, under the book's MFDRF gain (chapter 3):
 
@@ -98,7 +98,7 @@ for k, c in conv.items():
 # both loops over the lowest 200 modes, with no damping beyond mode 6, as in the paper's model:
 
 # %%
-ref = large.refinement(study, n_subs=(1, 2, 4, 8, 16, 32, 64))
+ref = large.refinement(study, n_subs=(1, 2, 4, 8, 16, 32, 64), progress=True)
 
 # %% tags=["remove-input"]
 show(ref, {"elements": "beam elements", "dof": "DOF", "f1": "f1 (Hz)", "f6": "f6 (Hz)",
@@ -182,7 +182,7 @@ print(platform.info["description"])
 # %%
 settings = large.LargeSettings(zeta=grid.GRID_ZETA, zeta_unmodelled=0.0,
                                n_starts=2)  # two starts reach the optimum of four here
-designs = large.large_designs(platform, ports, settings)
+designs = large.large_designs(platform, ports, settings, progress=True)
 
 # %% tags=["remove-input"]
 t6 = designs.table()

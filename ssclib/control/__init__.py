@@ -11,20 +11,23 @@
 * :mod:`ssclib.control.drfproblem`: the scaled MFDRF/LQDRF problem and its starts;
 * :mod:`ssclib.control.drf`: the MFDRF (Eqs. 27-28) and LQDRF (Eqs. 33-35) designs;
 * :mod:`ssclib.control.modal`: the modal path for large structures (truncated modes with a static
-  residual correction, its convergence check, one evaluation of the damping constraints);
+  residual correction);
+* :mod:`ssclib.control.modal_checks`: its checks (roots, one evaluation of the damping
+  constraints beside the dense plant's, the convergence check that doubles the basis);
 * :mod:`ssclib.control.spillover`: the spillover scan of the lowest modes under a rate gain or a
   reduced-model LQG.
 """
 
-from . import drf, drfdesign, drfproblem, lq, modal, performance, ratefb, sensitivity, spillover
+from . import drf, drfdesign, drfproblem, lq, modal, modal_checks, performance, ratefb, sensitivity, spillover
 from .drf import *  # noqa: F403
 from .drfdesign import *  # noqa: F403
 from .drfproblem import *  # noqa: F403
 from .lq import *  # noqa: F403
 from .modal import *  # noqa: F403
+from .modal_checks import *  # noqa: F403
 from .performance import *  # noqa: F403
 from .ratefb import *  # noqa: F403
 from .sensitivity import *  # noqa: F403
 from .spillover import *  # noqa: F403
 
-__all__ = [*drf.__all__, *drfdesign.__all__, *drfproblem.__all__, *lq.__all__, *modal.__all__, *performance.__all__, *ratefb.__all__, *sensitivity.__all__, *spillover.__all__]
+__all__ = [*drf.__all__, *drfdesign.__all__, *drfproblem.__all__, *lq.__all__, *modal.__all__, *modal_checks.__all__, *performance.__all__, *ratefb.__all__, *sensitivity.__all__, *spillover.__all__]
