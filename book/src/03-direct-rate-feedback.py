@@ -41,7 +41,6 @@ from ssclib.study import Study
 style.use_book_style()
 study = Study()
 m0 = study.models(0.0)  # the paper's model: no damping in modes 7-19
-ENTRIES, upper = study.drf.entries, study.drf.free_entries  # d55, d57, ... of a gain
 study
 
 # %% [markdown]
@@ -205,13 +204,15 @@ glue_all({"n_m": sc.n_m, "zeta_l": sc.zeta_l, "n_f": sc.lqdrf_n_f, "q_lower": f"
 
 # %% tags=["nbval-check-output"]
 mf = study.drf.design("MFDRF")
+ENTRIES, upper = study.drf.entries, study.drf.free_entries  # d55, d57, ... of a gain
 print(mf.fallback_summary())
 starts = study.drf.start_summary()
 failed = starts[~starts.feasible]
 if len(failed):
     display(show(failed, {"start": "start", "message": "why it failed"}))
-show(study.drf.start_optima(), {"gamma": "γ at the end of the start (lb-s/in.)",
-                                "starts": "starts", "start numbers": "start numbers"}, digits=5)
+show(study.drf.start_optima(),
+     {"gamma": "γ at the end of the start (lb-s/in.)", "starts": "starts",
+      "start numbers": "start numbers"}, digits=5)
 
 # %% tags=["remove-input"]
 optima = study.drf.start_optima()
@@ -241,7 +242,8 @@ glue_all({"mf_nstarts": len(starts), "mf_noptima": len(optima), "mf_nbest": len(
 show(study.drf.evidence("MFDRF"))
 
 # %% tags=["nbval-check-output"]
-ACTIVE = {"constraint": "active constraint", "meaning": "meaning", "multiplier": "multiplier"}
+ACTIVE = {"constraint": "active constraint", "meaning": "meaning",
+          "multiplier": "multiplier"}
 show(study.drf.active_constraints("MFDRF"), ACTIVE, digits="g2")
 
 # %% tags=["remove-input"]
@@ -309,7 +311,8 @@ zpub = study.drf.tracking(Dpub).zeta[:6]
 print(f"Table 1 gain: beta = {Jpub.max():.3f} "
       f"({100 * (Jpub.max() / ex.objective - 1):+.2f} % from the exact optimum)")
 print(f"  damping of modes 1-6: {np.round(zpub, 4)}")
-print(f"  largest gain difference from the exact optimum: {np.abs(Dpub - ex.D).max():.4f} lb-s/in.")
+print(f"  largest gain difference from the exact optimum: "
+      f"{np.abs(Dpub - ex.D).max():.4f} lb-s/in.")
 
 # %% tags=["remove-input"]
 glue_all({"pub_beta_pct": 100 * (Jpub.max() / ex.objective - 1), "pub_zeta6": zpub[5],
@@ -368,11 +371,14 @@ plt.show()
 # The cycle of the path closest to Table 1:
 
 # %% tags=["nbval-check-output"]
-print(f"r = {c.r:.1e}: beta {100 * (c.beta / ex.objective - 1):.2f} % above the exact optimum")
-print(f"largest gain difference from Table 1: {study.drf.gain_distance(c.D):.4f} lb-s/in.")
+print(f"r = {c.r:.1e}: "
+      f"beta {100 * (c.beta / ex.objective - 1):.2f} % above the exact optimum")
+print(f"largest gain difference from Table 1: "
+      f"{study.drf.gain_distance(c.D):.4f} lb-s/in.")
 table2 = paper.table(2, wide=True)["LQDRF"].to_numpy()
 closest = pd.DataFrame({"mode": range(1, 7), "path": c.zeta, "paper": table2})
-show(closest, {"mode": "mode", "path": "damping at that cycle", "paper": "Table 2, LQDRF"},
+show(closest,
+     {"mode": "mode", "path": "damping at that cycle", "paper": "Table 2, LQDRF"},
      index="mode")
 
 # %% tags=["remove-input"]
@@ -416,8 +422,8 @@ glue_all({"slope_log": slope(fine.path), "slope_ext": slope(ext_path.path)})
 cols = {"tol": "tol", "cycle": "stops at cycle", "r": "r", "beta": "β (in.² cs)",
         "max |D - D_Table1|": "max |D - D_Table 1| (lb-s/in.)",
         **{f"zeta {k}": f"ζ{k}" for k in range(1, 7)}}
-show(study.drf.stopping_sensitivity(), cols, digits={"tol": "g1", "stops at cycle": 0, "r": "g2",
-                                                     "β (in.² cs)": 3})
+show(study.drf.stopping_sensitivity(), cols,
+     digits={"tol": "g1", "stops at cycle": 0, "r": "g2", "β (in.² cs)": 3})
 
 # %% [markdown]
 # The design itself runs the method with the standard tolerance: its own cycles, started each
@@ -532,7 +538,8 @@ plt.show()
 
 # %% tags=["nbval-check-output"]
 sizes = pd.DataFrame([(k, np.linalg.norm(D), np.abs(D).sum(1).max(), D[0, 0])
-                      for k, D in gains.items()], columns=["gain", "norm", "force", "d55"])
+                      for k, D in gains.items()],
+                     columns=["gain", "norm", "force", "d55"])
 show(sizes, {"gain": "gain", "norm": "norm of D (lb-s/in.)",
              "force": "largest row sum of |D| (lb-s/in.)", "d55": "d55 (lb-s/in.)"})
 
@@ -561,12 +568,14 @@ glue_all({"mf_dD": g_mf,
 # %% tags=["nbval-check-output"]
 rng = np.random.default_rng(3)
 random_D = [X @ X.T + 1e-3 * np.eye(3) for X in 0.05 * rng.standard_normal((200, 3, 3))]
-rp = [np.linalg.eigvals(control.closed_loop_matrix(m0.full, D)).real.max() / TIME_UNIT_CS
-      for D in random_D]
+rp = [np.linalg.eigvals(control.closed_loop_matrix(m0.full, D)).real.max()
+      / TIME_UNIT_CS for D in random_D]
 stable = study.drf.stability_table()
-stable.loc[len(stable)] = (f"{len(random_D)} random gains D > 0", max(rp), np.nan, max(rp) < 0)
-show(stable, {"gain": "gain", "largest real part": "largest real part (1/s)", "mode": "its mode",
-              "stable": "stable"}, digits={"largest real part (1/s)": "g3", "its mode": 0})
+stable.loc[len(stable)] = (f"{len(random_D)} random gains D > 0", max(rp), np.nan,
+                           max(rp) < 0)
+show(stable, {"gain": "gain", "largest real part": "largest real part (1/s)",
+              "mode": "its mode", "stable": "stable"},
+     digits={"largest real part (1/s)": "g3", "its mode": 0})
 
 # %% [markdown]
 # {numref}`fig-ch3-margins` puts the stability margins $-\mathrm{Re}\,\lambda$ of the 19 modes
@@ -698,7 +707,8 @@ show(study.drf.comparison(4, exact=False, unit="1/s"), digits="g3", index="mode"
 errors = study.drf.root_errors()
 show(errors, {"gain": "gain", "median 1-6": "median |error|, modes 1-6 (%)",
               "largest 1-6": "largest |error|, modes 1-6 (%)",
-              "median 7-19": "median |error|, modes 7-19 (%)", "stable": "all stable"}, digits=1)
+              "median 7-19": "median |error|, modes 7-19 (%)",
+              "stable": "all stable"}, digits=1)
 
 # %% tags=["remove-input"]
 er = errors.set_index("gain")
@@ -732,8 +742,8 @@ show(nf, {"n_f": "n_f", "method": "method", "beta": "β (in.² cs)",
 # and the Table 3 indices of modes 1-6 ($q = 1$, in.² cs):
 
 # %% tags=["nbval-check-output"]
-show(nf, {"n_f": "n_f", "method": "method", **{f"J {k}": f"J{k} (in.² cs)" for k in range(1, 7)}},
-     digits=1)
+show(nf, {"n_f": "n_f", "method": "method",
+          **{f"J {k}": f"J{k} (in.² cs)" for k in range(1, 7)}}, digits=1)
 
 # %% tags=["remove-input"]
 ip = nf[nf.method == "interior penalty"].set_index("n_f")
@@ -799,10 +809,11 @@ for name, d in (("MFDRF (SLSQP)", mf), ("LQDRF (interior penalty)", lq),
                 ("LQDRF (exact optimum, SLSQP)", ex)):
     rows.append((name, d.nit, d.nfev, d.njev, len(d.starts) or len(d.path),
                  d.info["failed_starts"], d.info["unstable_trials"], d.wall_time))
-runs = pd.DataFrame(rows, columns=["design", "nit", "nfev", "njev", "n", "failed", "trials", "time"])
-show(runs, {"design": "design", "nit": "iterations", "nfev": "evaluations", "njev": "gradients",
-            "n": "starts or cycles", "failed": "failed starts", "trials": "substitute indices",
-            "time": "time (s)"}, digits=2)
+runs = pd.DataFrame(rows, columns=["design", "nit", "nfev", "njev", "n", "failed",
+                                   "trials", "time"])
+show(runs, {"design": "design", "nit": "iterations", "nfev": "evaluations",
+            "njev": "gradients", "n": "starts or cycles", "failed": "failed starts",
+            "trials": "substitute indices", "time": "time (s)"}, digits=2)
 
 # %% [markdown]
 # ### Exact against finite-difference gradients
@@ -920,7 +931,8 @@ high = control.mfdrf(m0.full, m0.modes.Phi, 0.04, study.drf.modes, M=m0.structur
                      options=DRFOptions(start=guess, n_starts=1, local_samples=0))
 print(f"gamma {high.gamma:.4f} lb-s/in. = {high.gamma / mf.gamma:.2f} x {mf.gamma:.4f} "
       f"(prediction {np.abs(guess).sum(1).max():.4f})")
-print(f"largest change of a gain from the prediction: {np.abs(high.D - guess).max():.4f} lb-s/in.")
+print(f"largest change of a gain from the prediction: "
+      f"{np.abs(high.D - guess).max():.4f} lb-s/in.")
 print("active:", ", ".join(high.active))
 
 # %% [markdown]
@@ -977,8 +989,8 @@ print("Table 2, LQDRF:      ", paper.table(2, wide=True)["LQDRF"].to_numpy())
 # about that share times nine and the gains hardly move.
 
 # %%
-q3 = control.lqdrf(m0.full, m0.modes.Phi, sc.zeta_l, Q, R, study.drf.modes, M=m0.structure.M,
-                   q_bounds=(1e-3, sc.lqdrf_q_upper),
+q3 = control.lqdrf(m0.full, m0.modes.Phi, sc.zeta_l, Q, R, study.drf.modes,
+                   M=m0.structure.M, q_bounds=(1e-3, sc.lqdrf_q_upper),
                    options=DRFOptions(start=ex.D, n_starts=1, local_samples=0))
 print(f"q = {q3.q:g}; beta {q3.objective:.3f} vs {ex.objective:.3f} "
       f"({100 * (q3.objective / ex.objective - 1):+.2f} %)")
