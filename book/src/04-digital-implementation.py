@@ -33,16 +33,12 @@ import numpy as np
 import pandas as pd
 
 from ssclib import digital, plots, style
-from ssclib.core import TIME_UNIT_CS
 from ssclib.model import paper
-from ssclib.model.lab import grid_points
 from ssclib.notebook import below, glue_all, mode_numbers_text, show
 from ssclib.study import DIGITAL_DESIGNS, DRF_DESIGNS, Study
-from ssclib.study.digital import HOLD_LAG_STEPS
 
 style.use_book_style()
 study = Study()
-sc = study.scenario  # the settings of the study
 study
 
 # %% [markdown]
@@ -50,6 +46,7 @@ study
 # (`paper`: stated in the paper; `choice`: this book's choice where the paper is silent):
 
 # %%
+sc = study.scenario  # the settings of the study
 used = ["drf_rate_hz", "lqg_dt", "series_terms", "pc1000_delay_steps",
         "sensor_amplifier", "output_filter_hz", "sensor_filter_hz"]
 settings = sc.table().set_index("name").loc[used].reset_index()
@@ -59,6 +56,10 @@ show(settings, {"name": "setting", "value": "value", "unit": "unit",
                 "note": "the paper's words, or the reason for the choice"})
 
 # %% tags=["remove-input"]
+from ssclib.core import TIME_UNIT_CS
+from ssclib.model.lab import grid_points
+from ssclib.study.digital import HOLD_LAG_STEPS
+
 models = study.models()
 n6, steps = sc.n_modelled, sc.pc1000_delay_steps
 glue_all({
@@ -544,7 +545,8 @@ glue_all({
 cmp_df = study.digital.drf_source_comparison()
 show(cmp_df.assign(unstable=cmp_df["unstable"].map(mode_numbers_text)),
      {"design": "design", "D": "gain", "unstable": "unstable (delay + filters)",
-      "change": f"change of modes 1-{sc.n_modelled} (%)", "damping needed": "damping needed"},
+      "change": f"change of modes 1-{sc.n_modelled} (%)",
+      "damping needed": "damping needed"},
      digits={f"change of modes 1-{sc.n_modelled} (%)": 0, "damping needed": "g2"})
 
 # %% tags=["remove-input"]
@@ -639,6 +641,8 @@ glue_all({f"loss6_lo_{d}": 100 - share.loc[(d, n6), lo] for d in DIGITAL_DESIGNS
 glue_all({f"loss6_fc_{d}": 100 - share.loc[(d, n6), fcv] for d in DIGITAL_DESIGNS})
 glue_all({f"loss_modes_{d}": mode_numbers_text([m for m in range(1, n6 + 1) if 100 - share.loc[(d, m), lo] > LOSS_MARK])
           for d in DIGITAL_DESIGNS})
+
+# %% tags=["remove-input"]
 glue_all({
     "fc_lo": lo, "fc_hi": hi, "lag6_lo": np.degrees(np.arctan(f6 / lo)), "f90_lo": f90_lo, "k90": k90, "k90p": k90 + 1,
     "fc_up_DRF": max(up[d] for d in DRF_DESIGNS), "fc_up_LQG": up["LQG"],
