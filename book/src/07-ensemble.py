@@ -41,7 +41,6 @@ ens = ensemble.load_ensemble()
 study = Study()
 book = ensemble.member_entries(study)  # the book's own values, by the chapters' code
 summary = ens.summary(reference=book).set_index("entry")
-prov = ens.provenance
 ens
 
 # %% [markdown]
@@ -90,9 +89,11 @@ glue_all({"n_params": len(lab.LabParameters.names()), "n_targets": int(uncertain
           "round_f1": 100 * half["omega"][0] / data["omega"][0]})
 
 # %% tags=["nbval-check-output"]
-show(uncertainty, {"targets": "targets", "n": "number", "half unit": "half unit of the last digit",
+show(uncertainty, {"targets": "targets", "n": "number",
+                   "half unit": "half unit of the last digit",
                    "rounding %": "largest rounding (%)", "misfit %": "rms misfit (%)"},
-     digits={"half unit of the last digit": "g2", "largest rounding (%)": 2, "rms misfit (%)": 2})
+     digits={"half unit of the last digit": "g2", "largest rounding (%)": 2,
+             "rms misfit (%)": 2})
 
 # %% [markdown]
 # Rounding is the larger part for the first frequencies ($\pm${glue:text}`round_f1:.1f` % for
@@ -115,7 +116,7 @@ show(uncertainty, {"targets": "targets", "n": "number", "half unit": "half unit 
 # computes it again (README, "The ensemble of plausible models").
 
 # %% tags=["remove-input"]
-ok = ens.ok
+ok, prov = ens.ok, ens.provenance
 cost_ratio = ok["fit cost"] / prov["stored fit cost"]
 glue_all({
     "size": ens.size, "seed": prov["seed"], "n_ok": len(ok), "n_failed": len(ens.failures),
@@ -131,8 +132,10 @@ glue_all({
 # reasons:
 
 # %% tags=["nbval-check-output"]
-show(ens.failures, {"member": "member", "reason": "reason"}) if len(ens.failures) else print(
-    "no member failed")
+if len(ens.failures):
+    display(show(ens.failures, {"member": "member", "reason": "reason"}))
+else:
+    print("no member failed")
 
 # %% [markdown]
 # The refits end with costs between {glue:text}`cost_lo:.1f` and {glue:text}`cost_hi:.1f` times
@@ -188,8 +191,8 @@ glue_all({"no_value": ", ".join(sorted({" ".join(e.split()[:2]) for e in no_valu
           "z3": study.scenario.higher_mode_damping_table3})
 
 # %% tags=["nbval-check-output"]
-show(counts, {"table": "table", "design": "design or column", "inside": "paper inside the band",
-              "entries": "entries"})
+show(counts, {"table": "table", "design": "design or column",
+              "inside": "paper inside the band", "entries": "entries"})
 
 # %% [markdown]
 # Entries for which no member has a value are left out: {glue:text}`no_value` (the reduced LQG
@@ -219,10 +222,9 @@ for ax, (t, labels) in zip(axes, designs.items()):
             x += 1
         x += 1.5
     ax.axhline(1, color="0.5", lw=0.8)
-    ax.set_yscale("log")
+    ax.set(yscale="log", xticks=[])
     ax.set_yticks([0.5, 1, 2, 5], ["0.5", "1", "2", "5"])
     ax.minorticks_off()
-    ax.set_xticks([])
     ax.set_title(titles[t], loc="left")
     ax.legend(ncol=5, loc="upper left", frameon=False, fontsize=8)
 axes[1].set_ylabel("value / ensemble median")
@@ -327,8 +329,10 @@ show(spill, {"mode": "mode", "paper RP": "paper RP (1/s)", "book RP": "book RP (
              "unstable %": "unstable (% of members)", "low %": "95 % interval from",
              "high %": "to", "unstable at 0.001 %": "unstable with 0.001 (%)",
              "5-sensor unstable %": "5-sensor: unstable (%)"},
-     digits={"paper RP (1/s)": "g2", "book RP (1/s)": "g2", "unstable (% of members)": 0, "95 % interval from": 0,
-             "to": 0, "unstable with 0.001 (%)": 0, "5-sensor: unstable (%)": 0}, index="mode")
+     digits={"paper RP (1/s)": "g2", "book RP (1/s)": "g2",
+             "unstable (% of members)": 0, "95 % interval from": 0, "to": 0,
+             "unstable with 0.001 (%)": 0, "5-sensor: unstable (%)": 0},
+     index="mode")
 
 # %% mystnb={"figure": {"caption": "The fraction of plausible models in which the reduced LQG (three sensors, zero damping in modes 7-19) makes each mode unstable, with its 95 % interval (Clopper-Pearson, from the number of members). Crosses: the modes the paper finds unstable.", "name": "fig-ch7-spillover"}} tags=["hide-input"]
 fig, ax = plt.subplots(figsize=style.figsize(3.0))
@@ -390,27 +394,22 @@ a1.hist(zs5, bins=bins, histtype="step", color=style.design_style("LQG 5-sensor"
         label="LQG 5-sensor")
 a1.axvline(z_book, color="k", ls="--", lw=1, label="book's model")
 a1.axvline(study.scenario.higher_mode_damping_table3, color="k", ls=":", lw=1, label="paper's 0.001")
-a1.set_xlabel("stabilizing damping of modes 7-19")
-a1.set_ylabel("members")
+a1.set(xlabel="stabilizing damping of modes 7-19", ylabel="members")
 a1.legend(frameon=False, fontsize=8)
 rng = np.random.default_rng(0)  # horizontal jitter of the dots only
-k = 0
-ticks = []
+ticks = []  # the readings some member stabilizes, one column of dots each
 for r in readings.itertuples():
     v = ens.values(f"table5 reading Q_R {r.Q_R}, R {r.R}: LQG/LQR mode 6")
-    if v.size == 0:
-        continue
-    a2.plot(k + rng.uniform(-0.2, 0.2, v.size), v, ".", ms=3, color=style.design_style("LQG")["color"])
-    ticks.append((k, f"{r.Q_R}\n{r.R}"))
-    k += 1
+    if v.size:
+        a2.plot(len(ticks) + rng.uniform(-0.2, 0.2, v.size), v, ".", ms=3, color=style.design_style("LQG")["color"])
+        ticks.append(f"{r.Q_R}\n{r.R}")
 a2.axhline(paper_ratio, color=style.PAPER_STYLE["color"], ls="--", lw=1)
 a2.text(-0.5, paper_ratio * 0.85, "paper (Table 5)", ha="left", va="top", fontsize=8)
 a2.set_yscale("log")
 a2.set_yticks([1, 2, 5, 10], ["1", "2", "5", "10"])
 a2.minorticks_off()
-a2.set_xticks([t for t, _ in ticks], [lab_ for _, lab_ in ticks], fontsize=8)
-a2.set_xlim(-0.6, k - 0.4)
-a2.set_ylabel("LQG / LQR index, mode 6")
+a2.set_xticks(range(len(ticks)), ticks, fontsize=8)
+a2.set(xlim=(-0.6, len(ticks) - 0.4), ylabel="LQG / LQR index, mode 6")
 fig.tight_layout()
 plt.show()
 
@@ -432,9 +431,9 @@ plt.show()
 # ratio where it is):
 
 # %% tags=["nbval-check-output"]
-show(readings, {"Q_R": "reduced Q_R", "R": "R", "stable %": "stable (% of members)", "median": "median",
-                "low": "2.5 %", "high": "97.5 %"}, digits={"stable (% of members)": 0, "median": 3,
-                                                            "2.5 %": 3, "97.5 %": 3})
+show(readings, {"Q_R": "reduced Q_R", "R": "R", "stable %": "stable (% of members)",
+                "median": "median", "low": "2.5 %", "high": "97.5 %"},
+     digits={"stable (% of members)": 0, "median": 3, "2.5 %": 3, "97.5 %": 3})
 
 # %% [markdown]
 # So the paper's factor of almost nine is not within reach of any plausible reconstruction
@@ -488,6 +487,9 @@ def lqdrf_larger_in_sum(m):
 
 larger = ens.fraction(lqdrf_larger_everywhere)
 larger_sum = ens.fraction(lqdrf_larger_in_sum)
+glue_all({"larger": 100 * larger.value, "larger_sum": 100 * larger_sum.value})
+
+# %% tags=["remove-input"]
 d55 = summary.loc["table1 LQDRF actuator 5 sensor 5"]
 pairs6 = [(5, 5), (5, 7), (5, 9), (7, 7), (7, 9), (9, 9)]
 gain_gap = max(float(np.abs(ok[f"table1 LQDRF actuator {a} sensor {s_}"]
@@ -497,8 +499,7 @@ other_optimum = ens.fraction("table1 MFDRF actuator 7 sensor 7 > 0.045")
 gam = ens.band("parameter MFDRF gamma")
 beta = ens.band("parameter LQDRF beta")
 d77 = summary.loc["table1 LQDRF actuator 7 sensor 7"]
-glue_all({"larger": 100 * larger.value, "larger_sum": 100 * larger_sum.value, "gain_gap": gain_gap,
-          "beta_gap": 100 * beta_gap, "other_opt": 100 * other_optimum.value,
+glue_all({"gain_gap": gain_gap, "beta_gap": 100 * beta_gap, "other_opt": 100 * other_optimum.value,
           "d55_hi": d55["high"], "d55_mf": summary.loc["table1 MFDRF actuator 5 sensor 5", "median"],
           "gam_lo": gam[1], "gam_hi": gam[2], "gam_paper": paper.mfdrf_gamma(),
           "d77_lo": d77["low"], "d77_hi": d77["high"], "d77_paper": d77["paper"],
@@ -538,7 +539,8 @@ print(ens.fraction("LQG RP mode 12 (higher modes 0.001) >= 0"))
 # the reduced LQG's Table 2 damping of mode 2 stays within 5 % of the paper's 0.1881?
 
 # %% tags=["nbval-check-output"]
-print(ens.fraction(lambda m: m["table4 LQG RP mode 9"] > 0 and m["table4 LQG RP mode 10"] > 0
+print(ens.fraction(lambda m: m["table4 LQG RP mode 9"] > 0
+                   and m["table4 LQG RP mode 10"] > 0
                    and abs(m["table2 LQG mode 2"] / 0.1881 - 1) < 0.05))
 
 # %% [markdown]
@@ -571,7 +573,8 @@ print(ens.fraction(lambda m: m["table4 LQG RP mode 9"] > 0 and m["table4 LQG RP 
 
 # %%
 zcol = ok["parameter LQG stabilizing higher-mode damping"].rank()
-corr = {n: float(np.corrcoef(ok[f"lab {n}"].rank(), zcol)[0, 1]) for n in lab.LabParameters.names()}
+corr = {n: float(np.corrcoef(ok[f"lab {n}"].rank(), zcol)[0, 1])
+        for n in lab.LabParameters.names()}
 print(pd.Series(corr).sort_values(key=np.abs, ascending=False).round(2).to_string())
 
 # %% [markdown]
@@ -620,7 +623,8 @@ print(f"scatter of the quantiles with 50 members, relative to that width: "
 
 # %%
 def papers_ranking(m):
-    better = [m[f"table3 LQDRF mode {k}"] < m[f"table3 MFDRF mode {k}"] for k in range(1, 7)]
+    better = [m[f"table3 LQDRF mode {k}"] < m[f"table3 MFDRF mode {k}"]
+              for k in range(1, 7)]
     return all(better[k - 1] for k in (1, 2, 3, 4, 6)) and not better[4]
 
 
