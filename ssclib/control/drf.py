@@ -20,7 +20,7 @@ extended interior penalty method); ``method="interior-penalty"`` of :func:`lqdrf
 that kind (:mod:`ssclib.optim.sumt`), with the log barrier or NEWSUMT-A's quadratic extended
 interior penalty. The optimum of the problem does not depend on the method; on a flat objective
 the point where a penalty method stops does. Both run on one BLAS thread
-(:func:`ssclib.optim._threads.one_blas_thread`: faster for their small dense problems, and the
+(``ssclib.optim._threads.one_blas_thread``: faster for their small dense problems, and the
 same optimum whatever the machine's thread count). Each design returns a
 :class:`ssclib.control.drfdesign.DRFDesign` with the evidence that it is a local optimum; a
 failed or infeasible optimisation raises :class:`ssclib.optim.multistart.OptimizationError` and
