@@ -299,19 +299,26 @@ def test_bad_input(chain400, lab_modal, models):
 
 
 @pytest.mark.slow
-def test_chain_2000_dof_agrees_with_dense():
-    c = Chain(1000)
-    modes = c.lowest_modes(200)
-    dmodes = c.dense_modes()
-    mp = modal_plant(c, modes, c.pairs, c.pairs, ZETA_CHAIN)
-    dense = dense_counterpart(c, mp)
-    zm, _ = modal_damping_and_gradient(mp, D_CHAIN, range(6))
-    zd, _ = damping_and_gradient(dense, D_CHAIN, dmodes.Phi[:, :200], range(6), M=c.M.toarray())
-    # at this mesh ||A|| of the dense 4000-state loop is ~1e11 (rad/s)^2, so its eig carries
-    # ~1e-5 relative error in the lowest roots (eigsh and eigh frequencies differ by 8e-6 too):
-    # the tolerance is that of the dense reference, not of the modal path (1.5e-8 at 400 DOF)
-    assert np.max(np.abs(zm - zd) / zd) < 2e-5
-    scan = spillover_scan(mp, D_CHAIN, n_modes=200)
-    A_cl = dense.A - dense.B @ dense.rate_gain(D_CHAIN) @ dense.C
-    ref = track_modes(A_cl, dmodes.Phi[:, :200], M=c.M.toarray(), omega_open=dmodes.omega[:200]).roots
-    assert np.max(np.abs(scan.roots[:100] - ref[:100]) / np.abs(ref[:100])) < 2e-5
+def test_platform_of_1000_dof_agrees_with_dense():
+    """The lattice platform (better conditioned than a long refined chain): damping ratios,
+    their gradient and the scanned roots of the lowest 100 modes by the modal path (200 modes and
+    the residual) against the dense 2n-state loop, at a rate gain."""
+    from ssclib.model.grid import space_grid
+
+    g = space_grid(18, 17)
+    assert 1000 <= g.n <= 1100
+    ports = list(g.info["ports"].values())[:4]
+    D = np.diag([0.02, 0.015, 0.02, 0.01]) + 0.002
+    zeta = np.r_[np.full(6, 0.005), np.zeros(194)]
+    modes = g.lowest_modes(200)
+    mp = modal_plant(g, modes, ports, ports, zeta)
+    dense = dense_counterpart(g, mp)
+    dmodes = g.to_structure().modes()
+    zm, gm = modal_damping_and_gradient(mp, D, range(6))
+    zd, gd = damping_and_gradient(dense, D, dmodes.Phi[:, :200], range(6), M=g.M.toarray())
+    assert np.max(np.abs(zm - zd) / zd) < 1e-8
+    assert np.max(np.abs(gm - gd)) < 1e-7 * np.max(np.abs(gd))
+    scan = spillover_scan(mp, D, n_modes=200)
+    A_cl = dense.A - dense.B @ dense.rate_gain(D) @ dense.C
+    ref = track_modes(A_cl, dmodes.Phi[:, :200], M=g.M.toarray(), omega_open=dmodes.omega[:200]).roots
+    assert np.max(np.abs(scan.roots[:100] - ref[:100]) / np.abs(ref[:100])) < 1e-6
