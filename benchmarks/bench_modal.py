@@ -36,6 +36,7 @@ from ssclib.control import (  # noqa: E402
     spillover_scan,
 )
 from ssclib.core import Modes, beam_element  # noqa: E402
+from ssclib.core.sparse import csc_for_superlu  # noqa: E402
 from ssclib.core.tracking import track_modes  # noqa: E402
 
 
@@ -70,7 +71,7 @@ class Chain:
         return [f"w{max(1, int(round(f * self.n_el)))}" for f in fractions]
 
     def lowest_modes(self, k: int) -> Modes:
-        lam, V = spla.eigsh(self.K.tocsc(), k=k, M=self.M.tocsc(), sigma=0.0, which="LM")
+        lam, V = spla.eigsh(csc_for_superlu(self.K), k=k, M=csc_for_superlu(self.M), sigma=0.0, which="LM")
         order = np.argsort(lam)
         return Modes(np.sqrt(np.clip(lam[order], 0, None)), V[:, order])
 

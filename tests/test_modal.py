@@ -27,6 +27,7 @@ from ssclib.control import (
     spillover_scan,
 )
 from ssclib.core import TIME_UNIT_CS, Modes, Plant, Structure, beam_element
+from ssclib.core.sparse import csc_for_superlu
 from ssclib.core.tracking import track_modes
 from ssclib.model.lab import PAIRS, lab_damping_ratios
 
@@ -56,7 +57,8 @@ class Chain:
         return self._pos[labels] if isinstance(labels, str) else [self._pos[lab] for lab in labels]
 
     def lowest_modes(self, k):
-        lam, V = spla.eigsh(self.K.tocsc(), k=k, M=self.M.tocsc(), sigma=0.0)
+        # C-int indices: scipy 1.11's SuperLU (inside shift-invert) refuses 64-bit ones
+        lam, V = spla.eigsh(csc_for_superlu(self.K), k=k, M=csc_for_superlu(self.M), sigma=0.0)
         o = np.argsort(lam)
         return Modes(np.sqrt(lam[o]), V[:, o])
 
@@ -110,7 +112,7 @@ def test_lab_modal_plant_has_the_dense_roots(models, lab_modal):
 def test_residual_makes_the_static_response_at_the_actuators_exact(chain400):
     c, modes, _ = chain400
     few = Modes(modes.omega[:8], modes.Phi[:, :8])
-    exact = spla.splu(c.K.tocsc()).solve(np.eye(c.n)[:, c.index(c.pairs)])[c.index(c.pairs)]
+    exact = spla.splu(csc_for_superlu(c.K)).solve(np.eye(c.n)[:, c.index(c.pairs)])[c.index(c.pairs)]
     for residual, agree in ((True, True), (False, False)):
         mp = modal_plant(c, few, c.pairs, c.pairs, 0.01, residual=residual)
         W = mp.basis()[c.index(c.pairs)]

@@ -55,6 +55,7 @@ from ..core._checks import (
     check_bool,
     readonly,
 )
+from ..core.sparse import csc_for_superlu
 from ..core.statespace import Plant, first_order
 from ..core.structure import Modes, Structure
 
@@ -279,7 +280,7 @@ def _factorized(K: Any, M: Any, shift: float):
     A = K + shift * M if shift else K
     if sp.issparse(A):
         try:
-            lu = spla.splu(sp.csc_matrix(A))
+            lu = spla.splu(csc_for_superlu(A))
         except RuntimeError as exc:
             raise ValueError(f"K + {shift:g} M is singular ({exc}); pass a shift > 0 for a structure "
                              "with rigid-body modes.") from None

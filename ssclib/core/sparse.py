@@ -387,12 +387,23 @@ def _dense_eig(s: SparseStructure) -> tuple[np.ndarray, np.ndarray]:
     return lam, Phi
 
 
+def csc_for_superlu(A: Any) -> sp.csc_matrix:
+    """``A`` as a CSC matrix with C-int indices, as SuperLU (``scipy.sparse.linalg.splu``) needs
+    them: scipy 1.11 refuses 64-bit indices, which sparse sums can produce."""
+    A = sp.csc_matrix(A)
+    if A.indices.dtype != np.intc or A.indptr.dtype != np.intc:
+        if A.nnz > np.iinfo(np.intc).max:
+            raise ValueError(f"a matrix of {A.nnz} stored entries is too large for SuperLU.")
+        A = sp.csc_matrix((A.data, A.indices.astype(np.intc), A.indptr.astype(np.intc)), shape=A.shape)
+    return A
+
+
 def _symmetric_lu(A: sp.csr_array) -> spla.SuperLU:
     """Sparse factorization of the symmetric ``A`` with a symmetric ordering and diagonal pivots
     (SuperLU's symmetric mode): ``P A P^T = L U`` with ``U = D L^T``, so the signs of ``diag(U)``
     give the inertia of ``A``. Minimum degree on ``A + A^T`` keeps the fill of a 2-D lattice about
     half of the default column ordering's (measured: 0.8e6 against 1.5e6 entries at 10^4 DOF)."""
-    return spla.splu(A.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+    return spla.splu(csc_for_superlu(A), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
                      options={"SymmetricMode": True})
 
 
