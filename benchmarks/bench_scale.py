@@ -170,13 +170,13 @@ def _rel(a: np.ndarray, b: np.ndarray) -> float:
 
 def compare_paths(structure: Any, scan_model: Any, modes: Any, D: np.ndarray, lqg: Any,
                   z_modal: np.ndarray, g_modal: np.ndarray, z_dense: np.ndarray, g_dense: np.ndarray,
-                  dense: Any) -> dict:
+                  dense: Any, n_scan: int) -> dict:
     """Modal against dense at one gain: damping ratios, gradient, scanned roots (rate feedback
-    ``D`` and the LQG) of the lowest modes. Relative differences; roots ``|d lambda| / |lambda|``."""
+    ``D`` and the LQG) of the lowest ``n_scan`` modes (the scan's plant has more, its
+    ``scan_basis``). Relative differences; roots ``|d lambda| / |lambda|``."""
     out = {"damping ratios max rel diff": _rel(z_modal, z_dense),
            "gradient max diff / max": float(np.abs(g_modal - g_dense).max() / np.abs(g_dense).max())}
     M = structure.M.toarray()
-    n_scan = scan_model.n_retained
     omega_tu = modes.omega[:n_scan] * dense.time_unit
     for name, ctrl in (("rate feedback", dense.rate_gain(D)), ("LQG", lqg.controller)):
         tr = track_modes(feedback(dense, ctrl).A, modes.Phi[:, :n_scan], structure.n, M=M, omega_open=omega_tu)
@@ -229,8 +229,8 @@ def run_size(target_dof: int, *, dense_max: int = DENSE_MAX, n_starts: int = 4, 
 
     mem.reset()
     t0 = time.perf_counter()
-    modes = s.lowest_modes(st.n_scan)
-    record(n, "modes", time.perf_counter() - t0, f"k = {st.n_scan}, up to {modes.hz[-1]:.3g} Hz")
+    modes = s.lowest_modes(st.scan_basis)
+    record(n, "modes", time.perf_counter() - t0, f"k = {st.scan_basis}, up to {modes.hz[-1]:.3g} Hz")
 
     mem.reset()
     t0 = time.perf_counter()
@@ -242,7 +242,7 @@ def run_size(target_dof: int, *, dense_max: int = DENSE_MAX, n_starts: int = 4, 
 
     mem.reset()
     t0 = time.perf_counter()
-    scan_model = large_modal_plant(s, modes, ports, st, st.n_scan)
+    scan_model = large_modal_plant(s, modes, ports, st, st.scan_basis)
     lqg, _ = large_lqg(s, modes, ports, design_model, st)
     lqg_scan = spillover_scan(scan_model, lqg.controller, st.n_scan)
     record(n, "lqg_spillover", time.perf_counter() - t0,
@@ -267,7 +267,7 @@ def run_size(target_dof: int, *, dense_max: int = DENSE_MAX, n_starts: int = 4, 
         t_dense = time.perf_counter() - t0
         record(n, "eval_dense", t_dense, f"{dense.n_states} states")
         del M
-        agreement = compare_paths(s, scan_model, modes, D, lqg, z_m, g_m, z_d, g_d, dense)
+        agreement = compare_paths(s, scan_model, modes, D, lqg, z_m, g_m, z_d, g_d, dense, st.n_scan)
         agreement["speed-up eval_dense / eval_modal"] = t_dense / t_modal
         for q, v in agreement.items():
             say(f"{n:>7d} DOF  {q}: {v:.3g}")

@@ -6,6 +6,7 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
+import scipy.io
 import pytest
 import scipy.linalg as sla
 
@@ -109,8 +110,11 @@ def test_shipped_example_files_are_what_the_tool_writes(tmp_path, monkeypatch):
     spec.loader.exec_module(tool)
     monkeypatch.setattr(tool, "DATA", tmp_path)
     tool.main()
-    for name in ("grid_example_M.mtx.gz", "grid_example_K.mtx.gz", "grid_example.json"):
-        assert (tmp_path / name).read_bytes() == (ROOT / "ssclib" / "data" / name).read_bytes(), name
+    # the matrices to the last bit (the bytes of the files depend on scipy's writer version)
+    for name in ("grid_example_M.mtx.gz", "grid_example_K.mtx.gz"):
+        new, shipped = (scipy.io.mmread(p).tocsr() for p in (tmp_path / name, ROOT / "ssclib" / "data" / name))
+        assert new.shape == shipped.shape and (new != shipped).nnz == 0, name
+    assert (tmp_path / "grid_example.json").read_text() == (ROOT / "ssclib" / "data" / "grid_example.json").read_text()
 
 
 def test_example_files_are_package_data():

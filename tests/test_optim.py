@@ -87,6 +87,8 @@ def test_multistart_finds_the_known_optimum(gradient, method):
 
 def test_an_infeasible_problem_raises_optimization_error():
     class Infeasible(Parabola):
+        names = ("x <= 2", "-1 - x^2 >= 0 (never met)", "t above the parabola")
+
         def _evaluate(self, z, grad):
             g, jac = super()._evaluate(z, grad)
             return np.array([g[0], -1.0 - z[0] ** 2, g[1]]), (None if jac is None else np.vstack([jac[0], [-2 * z[0], 0], jac[1]]))

@@ -77,7 +77,12 @@ class LargeSettings:
     k_design : int
         Modes (plus the static residual) of the DRF design model.
     n_scan : int
-        Modes scanned for spillover (the plant has these plus the static residual).
+        Modes scanned for spillover.
+    k_scan : int or None
+        Modes of the scan's plant (plus the static residual); default a quarter more than
+        ``n_scan`` (:attr:`scan_basis`): the roots of the modes just below a truncation are the
+        least accurate (measured at 1,950 DOF with a basis of 200: modes 1-172 within 1e-6 of
+        the dense loop, the top ones 1e-5), so the scanned modes stay clear of it.
     time_unit : float
         Seconds per design time unit (the paper's cs is 0.01 s; choose it so that velocities and
         displacements of the controlled modes are of one size, about ``1 / omega_1``).
@@ -97,6 +102,7 @@ class LargeSettings:
     zeta_unmodelled: float | None = None
     k_design: int = 40
     n_scan: int = 200
+    k_scan: int | None = None
     time_unit: float = 1.0
     lq_r: float | None = None
     kalman_ratio: float = 3.0
@@ -114,6 +120,8 @@ class LargeSettings:
             raise ValueError(f"k_design ({self.k_design}) must be at least n_controlled ({self.n_controlled}).")
         if check_count(self.n_scan, "n_scan", 1) < self.n_controlled:
             raise ValueError(f"n_scan ({self.n_scan}) must be at least n_controlled ({self.n_controlled}).")
+        if self.k_scan is not None and check_count(self.k_scan, "k_scan", 1) < self.n_scan:
+            raise ValueError(f"k_scan ({self.k_scan}) must be at least n_scan ({self.n_scan}).")
         check_positive(self.time_unit, "time_unit (seconds)")
         if self.lq_r is not None:
             check_positive(self.lq_r, "lq_r")
@@ -121,6 +129,11 @@ class LargeSettings:
         check_positive(self.kalman_w, "kalman_w")
         check_positive(self.kalman_v, "kalman_v")
         check_count(self.n_starts, "n_starts", 1)
+
+    @property
+    def scan_basis(self) -> int:
+        """Modes of the scan's plant: ``k_scan``, or ``n_scan`` and a quarter more."""
+        return int(self.k_scan) if self.k_scan is not None else int(np.ceil(1.25 * self.n_scan))
 
     def damping(self, k: int) -> np.ndarray:
         """Modal damping ratios of the lowest ``k`` modes."""
@@ -149,7 +162,7 @@ class LargeDesigns:
     omega : ndarray
         The scanned modes' frequencies (rad/s).
     modes : Modes
-        The lowest ``n_scan`` modes of the structure.
+        The lowest ``settings.scan_basis`` modes of the structure.
     lqg : ReducedLQG
     mfdrf, lqdrf : DRFDesign
     scans : dict
@@ -193,7 +206,7 @@ class LargeDesigns:
             :class:`ssclib.control.spillover.SpilloverScan` per design and ``'open loop'``.
         """
         st = replace(self.settings, zeta_unmodelled=zeta_unmodelled)
-        model = modal_plant(structure, self.modes, self.actuators, self.actuators, st.damping(st.n_scan),
+        model = modal_plant(structure, self.modes, self.actuators, self.actuators, st.damping(self.modes.omega.size),
                             residual=True, residual_zeta=st.residual_damping, time_unit=st.time_unit)
         return _scans(model, st.n_scan, self.lqg, self.mfdrf.D, self.lqdrf.D)
 
@@ -244,7 +257,7 @@ def large_modal_plant(structure: Any, modes: Modes, actuators: Sequence[str],
     settings : LargeSettings, optional
     k : int, optional
         Modes retained, between 1 and the number of ``modes`` (default all of them):
-        ``settings.k_design`` for the DRF design model, ``settings.n_scan`` for the scans.
+        ``settings.k_design`` for the DRF design model, ``settings.scan_basis`` for the scans.
 
     Returns
     -------
@@ -425,9 +438,9 @@ def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSetti
                   progress: bool = False) -> LargeDesigns:
     """The paper's three designs on a structure of any size, by the modal path, and their scans.
 
-    1. The lowest ``n_scan`` modes (shift-invert Lanczos for a sparse structure, ``eigh`` for a
+    1. The lowest ``scan_basis`` modes (shift-invert Lanczos for a sparse structure, ``eigh`` for a
        dense one); modal plants (:func:`ssclib.control.modal.modal_plant`) in the design time
-       unit: one of ``k_design`` modes for the DRF designs, one of ``n_scan`` modes for the
+       unit: one of ``k_design`` modes for the DRF designs, one of ``scan_basis`` modes for the
        scans, both with the static residual of the modes left out.
     2. LQG (Eqs. 9-24): LQR with ``Q = I`` on the first ``n_controlled`` modes and ``R = r I``
        (the paper's rule for ``r`` unless given), the alpha-shift Kalman filter three times
@@ -462,8 +475,9 @@ def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSetti
     st = _settings(settings)
     acts = check_labels(tuple(actuators), "actuators", tuple(structure.dof_labels))
     n = int(structure.M.shape[0])
-    if n <= st.n_scan:
-        raise ValueError(f"the structure has {n} DOF; scan fewer modes than that (n_scan={st.n_scan}).")
+    if n <= st.scan_basis:
+        raise ValueError(f"the structure has {n} DOF; scan fewer modes than that (n_scan={st.n_scan}, "
+                         f"scan basis {st.scan_basis}).")
     seconds = {}
 
     def lap(name, t0):
@@ -472,10 +486,10 @@ def large_designs(structure: Any, actuators: Sequence[str], settings: LargeSetti
             print(f"{name}: {seconds[name]:.1f} s", flush=True)
 
     t0 = time.perf_counter()
-    modes = _modes_of(structure, st.n_scan)
+    modes = _modes_of(structure, st.scan_basis)
     lap("modes", t0)
     t0 = time.perf_counter()
-    scan_model = large_modal_plant(structure, modes, acts, st, st.n_scan)
+    scan_model = large_modal_plant(structure, modes, acts, st, st.scan_basis)
     design_model = large_modal_plant(structure, modes, acts, st, st.k_design)
     lap("plants", t0)
     t0 = time.perf_counter()
