@@ -7,7 +7,8 @@ and 100,000 DOF (``bays_for_dof``; the DOF column is the platform's exact count)
 size, each timed by wall clock:
 
 * ``assemble``: the sparse ``M`` and ``K`` (``space_grid``);
-* ``modes``: the lowest ``k = 200`` modes by shift-invert Lanczos, checked
+* ``modes``: the lowest ``k = 250`` modes (the scan basis of the 200 scanned) by shift-invert
+  Lanczos, checked
   (``SparseStructure.lowest_modes``): the scan's modes, whose first 40 are also what the design
   needs;
 * ``mfdrf``: the whole MFDRF design (Eqs. 27-28) from the structure: its own lowest 40 modes,
