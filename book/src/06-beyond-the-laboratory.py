@@ -6,7 +6,8 @@
 # ({term}`DRF`) over the reduced-model linear-quadratic-Gaussian controller ({term}`LQG`) is
 # "an advantage likely to be more dramatic for real-life systems for which the ratio of the
 # numbers of modeled to unmodeled modes is much smaller" (Sec. III). The paper could not test that claim. This
-# chapter does, in two ways. It refines the laboratory beam from 8 to 512 elements, and it
+# chapter does, in two ways. It refines the laboratory beam from {glue:text}`el0` to
+# {glue:text}`el1` elements, and it
 # designs the paper's three controllers, LQG and the minimized maximum force and linear
 # quadratic direct rate feedback laws ({term}`MFDRF`, {term}`LQDRF`), for a lattice platform
 # of {glue:text}`grid_dof` DOF.
@@ -82,8 +83,9 @@ for k, c in conv.items():
           f"{c.change:.0e} (relative)")
 
 # %% [markdown]
-# The change falls quickly with the size of the basis. The designs below keep 24 modes (the
-# lab) or 40 (the platform), with the residual correction, and the spillover scans keep 200.
+# The change falls quickly with the size of the basis. The designs below keep a few tens of
+# modes with the residual correction, and the spillover scans keep a quarter more modes than
+# they scan, so that the scanned modes stay clear of the truncation.
 
 # %% [markdown]
 # ## The laboratory beam refined
@@ -109,13 +111,15 @@ show(ref, {"elements": "beam elements", "dof": "DOF", "f1": "f1 (Hz)", "f6": "f6
 
 # %% tags=["nbval-check-output"]
 f = ref[[f"f{i}" for i in range(1, 7)]].iloc[-1]
-print("f1-f6 (Hz), 512 elements:", ", ".join(f"{v:.3f}" for v in f))
-print(f"MFDRF gamma, 8 -> 512 elements: {ref['MFDRF gamma'].iloc[0]:.4f} -> "
-      f"{ref['MFDRF gamma'].iloc[-1]:.4f} lb-s/in.")
+n_el, gamma = ref["elements"], ref["MFDRF gamma"]
+print(f"f1-f6 (Hz), {n_el.iloc[-1]} elements:", ", ".join(f"{v:.3f}" for v in f))
+print(f"MFDRF gamma, {n_el.iloc[0]} -> {n_el.iloc[-1]} elements: "
+      f"{gamma.iloc[0]:.4f} -> {gamma.iloc[-1]:.4f} lb-s/in.")
 
 # %% tags=["remove-input"]
 first, last = ref.iloc[0], ref.iloc[-1]
 glue_all({"tag_bay": study.scenario.source("beam_elements_per_bay"),
+          "el0": int(first["elements"]), "el1": int(last["elements"]),
           "n_u0": int(first["LQG unstable"]), "n_u1": int(last["LQG unstable"]),
           "dof0": int(first["dof"]), "dof1": int(last["dof"]), "scan1": int(last["modes scanned"]),
           "z0": -float(first["LQG least zeta"]), "z1": -float(last["LQG least zeta"]),
@@ -141,7 +145,7 @@ glue_all({"tag_bay": study.scenario.source("beam_elements_per_bay"),
 # elements already predicts the margin correctly. What it cannot predict is how many modes
 # share that fate.
 
-# %% mystnb={"figure": {"caption": "The lab beam refined from 8 to 512 elements. Left: the number of modes the reduced LQG makes unstable (of the lowest 200, or of all modes when there are fewer; grey: the modes scanned). Right: the inherent damping the least damped of them would need (to first order, minus its closed-loop damping ratio), and the MFDRF optimum gamma, both relative to the paper's 19-DOF model. The count grows with the model; the damping needed and the MFDRF optimum do not.", "name": "fig-ch6-refinement"}} tags=["hide-input"]
+# %% mystnb={"figure": {"caption": "The lab beam refined from its 8 elements to hundreds. Left: the number of modes the reduced LQG makes unstable (of the lowest 200, or of all modes when there are fewer; grey: the modes scanned). Right: the inherent damping the least damped of them would need (to first order, minus its closed-loop damping ratio), and the MFDRF optimum gamma, both relative to the paper's 19-DOF model. The count grows with the model; the damping needed and the MFDRF optimum do not.", "name": "fig-ch6-refinement"}} tags=["hide-input"]
 fig, axes = plt.subplots(1, 2, figsize=style.figsize(3.2))
 plots.plot_refinement(ref, axes)
 fig.tight_layout()
