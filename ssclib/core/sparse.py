@@ -35,7 +35,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ._checks import check_count, check_labels, check_real
-from .structure import Modes, Structure
+from .structure import Modes, Structure, _sign_modes, _unit_loads
 
 __all__ = [
     "SparseStructure",
@@ -80,21 +80,6 @@ def _symmetrized(a: sp.csr_array, name: str, rtol: float) -> sp.csr_array:
     for arr in (out.data, out.indices, out.indptr):
         arr.setflags(write=False)
     return out
-
-
-def _translations(labels: tuple) -> np.ndarray:
-    """Indices of the translation DOF (labels not starting with ``t``), or of all of them."""
-    trans = np.array([i for i, lab in enumerate(labels) if not lab.startswith("t")], dtype=np.int64)
-    return trans if trans.size else np.arange(len(labels))
-
-
-def _sign_modes(Phi: np.ndarray, labels: tuple) -> np.ndarray:
-    """Each column signed so that its largest-magnitude translation entry is positive (in place)."""
-    trans = _translations(labels)
-    sub = Phi[trans]
-    pick = sub[np.argmax(np.abs(sub), axis=0), np.arange(Phi.shape[1])]
-    Phi *= np.where(pick < 0, -1.0, 1.0)
-    return Phi
 
 
 def _sturm_count(K: sp.csr_array, M: sp.csr_array, shift: float) -> int | None:
@@ -227,10 +212,7 @@ class SparseStructure:
         KeyError
             A label is not a degree of freedom.
         """
-        idx = self.index(check_labels(labels, "actuator labels", allow_empty=True))
-        U = np.zeros((self.n, len(idx)))
-        U[idx, range(len(idx))] = 1.0
-        return U
+        return _unit_loads(self.n, self.index(check_labels(labels, "actuator labels", allow_empty=True)))
 
     def lowest_modes(self, k: int, sigma: float | None = None, *, rtol: float = 1e-5,
                      sturm_check: bool = True) -> Modes:

@@ -168,13 +168,7 @@ class Structure:
         """Undamped, mass-normalized modes (``scipy.linalg.eigh(K, M)``)."""
         lam, Phi = sla.eigh(self.K, self.M)
         lam = np.clip(lam, 0.0, None)
-        # deterministic sign: the largest-magnitude translation entry of each mode is positive
-        trans = [i for i, lab in enumerate(self.dof_labels) if not lab.startswith("t")] or list(range(self.n))
-        for j in range(self.n):
-            col = Phi[trans, j]
-            if col[np.argmax(np.abs(col))] < 0:
-                Phi[:, j] *= -1
-        return Modes(np.sqrt(lam), Phi)
+        return Modes(np.sqrt(lam), _sign_modes(Phi, self.dof_labels))
 
     def load_matrix(self, labels: str | Iterable[str]) -> np.ndarray:
         """Load distribution ``U`` (n x n_c) of unit forces at the named DOF (Eq. 1).
@@ -186,10 +180,8 @@ class Structure:
         KeyError
             A label is not a degree of freedom.
         """
-        idx = self.index(check_labels(labels, "actuator labels", self.dof_labels, allow_empty=True))
-        U = np.zeros((self.n, len(idx)))
-        U[idx, range(len(idx))] = 1.0
-        return U
+        return _unit_loads(self.n, self.index(check_labels(labels, "actuator labels", self.dof_labels,
+                                                            allow_empty=True)))
 
     def with_modal_damping(self, zeta: ArrayLike) -> Structure:
         """A copy whose damping gives ratio ``zeta[i]`` to mode ``i`` (the rest undamped).
@@ -203,6 +195,29 @@ class Structure:
         """
         modes = self.modes()
         return replace(self, C=modal_damping_matrix(self.M, modes.Phi, modes.omega, zeta))
+
+
+def _translations(labels: tuple) -> np.ndarray:
+    """Indices of the translation DOF (labels not starting with ``t``), or of all of them."""
+    trans = np.array([i for i, lab in enumerate(labels) if not lab.startswith("t")], dtype=np.int64)
+    return trans if trans.size else np.arange(len(labels))
+
+
+def _sign_modes(Phi: np.ndarray, labels: tuple) -> np.ndarray:
+    """Each column signed so that its largest-magnitude translation entry is positive (in place):
+    the deterministic sign of the modes of :class:`Structure` and
+    :class:`ssclib.core.sparse.SparseStructure`."""
+    sub = Phi[_translations(labels)]
+    pick = sub[np.argmax(np.abs(sub), axis=0), np.arange(Phi.shape[1])]
+    Phi *= np.where(pick < 0, -1.0, 1.0)
+    return Phi
+
+
+def _unit_loads(n: int, idx: list) -> np.ndarray:
+    """``U`` (n x len(idx)) of unit forces at the DOF ``idx`` (Eq. 1)."""
+    U = np.zeros((n, len(idx)))
+    U[idx, range(len(idx))] = 1.0
+    return U
 
 
 def modal_damping_matrix(M: ArrayLike, Phi: ArrayLike, omega: ArrayLike, zeta: ArrayLike) -> np.ndarray:
