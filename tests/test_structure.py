@@ -433,3 +433,14 @@ def test_reduced_model_checks_its_arrays(reduced):
         ReducedModel(**{**good, "zeta": -good["zeta"]})
     with pytest.raises(ValueError, match="Phi_R contains NaN"):
         ReducedModel(**{**good, "Phi_R": np.full((6, 6), np.nan)})
+
+
+def test_lowest_modes_are_the_first_columns_and_k_is_checked():
+    s = Structure(np.eye(3), np.diag([1.0, 4.0, 9.0]), ("a", "b", "c"))
+    m = s.modes()
+    low = m.lowest(2)
+    np.testing.assert_array_equal(low.omega, m.omega[:2])
+    np.testing.assert_array_equal(low.Phi, m.Phi[:, :2])
+    for bad, err in ((0, ValueError), (4, ValueError), (1.5, TypeError)):
+        with pytest.raises(err, match="k"):
+            m.lowest(bad)

@@ -259,7 +259,7 @@ def _check_modes(modes: Any, n: int, k: int | None = None) -> Modes:
     if k is not None:
         if k > modes.omega.size:
             raise ValueError(f"{k} modes asked for, but only {modes.omega.size} given.")
-        return Modes(modes.omega[:k], modes.Phi[:, :k])
+        return modes.lowest(k)
     return modes
 
 

@@ -20,6 +20,7 @@ from ._checks import (
     as_matrix,
     as_square,
     as_vector,
+    check_count,
     check_labels,
     check_positive_definite,
     check_positive_semidefinite,
@@ -70,6 +71,22 @@ class Modes:
     def hz(self) -> np.ndarray:
         """Natural frequencies in Hz."""
         return self.omega / (2 * np.pi)
+
+    def lowest(self, k: int) -> Modes:
+        """The first ``k`` modes (a truncated modal basis).
+
+        Raises
+        ------
+        TypeError, ValueError
+            ``k`` is not an integer between 1 and the number of modes.
+
+        Examples
+        --------
+        >>> Modes(np.array([1.0, 2.0]), np.eye(2)).lowest(1).omega
+        array([1.])
+        """
+        k = check_count(k, "k (modes)", 1, self.omega.size)
+        return Modes(self.omega[:k], self.Phi[:, :k])
 
 
 @dataclass(frozen=True)

@@ -45,16 +45,13 @@ __all__ = ["LARGE_DESIGNS", "LargeSettings", "LargeDesigns", "large_designs", "l
 LARGE_DESIGNS = ("LQG", "MFDRF", "LQDRF")
 
 
-def _lowest(modes: Modes, k: int) -> Modes:
-    return Modes(modes.omega[:k], modes.Phi[:, :k])
-
 
 def _modes_of(structure: Any, k: int) -> Modes:
     """The lowest ``k`` modes: by shift-invert Lanczos for a sparse structure, ``eigh`` for a
     dense one."""
     if hasattr(structure, "lowest_modes"):
         return structure.lowest_modes(k)
-    return _lowest(structure.modes(), k)
+    return structure.modes().lowest(k)
 
 
 # -- (b) any structure: the three designs by the modal path --------------------------------------
@@ -284,7 +281,7 @@ def large_modal_plant(structure: Any, modes: Modes, actuators: Sequence[str],
     st = _settings(settings)
     k = modes.omega.size if k is None else check_count(k, "k (modes retained)", 1, modes.omega.size)
     acts = tuple(actuators)
-    return modal_plant(structure, _lowest(modes, k), acts, acts, st.damping(k), residual=True,
+    return modal_plant(structure, modes.lowest(k), acts, acts, st.damping(k), residual=True,
                        residual_zeta=st.residual_damping, time_unit=st.time_unit)
 
 
@@ -334,7 +331,7 @@ def large_lqg(structure: Any, modes: Modes, actuators: Sequence[str], design_mod
     Q_lqg, W = np.eye(2 * nc), st.kalman_w * np.eye(2 * nc)
     V = st.kalman_v * np.eye(n_in)
     if st.lq_r is None:
-        red = modal_plant(structure, _lowest(modes, nc), acts, acts, st.damping(nc), residual=False,
+        red = modal_plant(structure, modes.lowest(nc), acts, acts, st.damping(nc), residual=False,
                           time_unit=st.time_unit).plant
 
         def zeta_of(r):  # the regulator's damping of the controlled modes

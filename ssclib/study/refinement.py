@@ -23,16 +23,12 @@ from ..control.modal import ModalPlant, modal_plant
 from ..control.spillover import spillover_scan
 from ..core._checks import check_count
 from ..core.statespace import TIME_UNIT_CS
-from ..core.structure import Modes
 from ..model.lab import PAIRS, lab_damping_ratios
 from ..optim.multistart import OptimizationError
 from .study import Study
 
 __all__ = ["refined_study", "lab_modal_plant", "refinement"]
 
-
-def _lowest(modes: Modes, k: int) -> Modes:
-    return Modes(modes.omega[:k], modes.Phi[:, :k])
 
 
 def refined_study(study: Study, n_sub: int) -> Study:
@@ -60,7 +56,7 @@ def lab_modal_plant(study: Study, k: int | None = None, higher_modes: float = 0.
     n = m.structure.n
     k = n if k is None else min(check_count(k, "k", 1), n)
     zeta = lab_damping_ratios(higher_modes, n)[:k]
-    return modal_plant(m.structure, _lowest(m.modes, k), PAIRS, PAIRS, zeta, residual=k < n,
+    return modal_plant(m.structure, m.modes.lowest(k), PAIRS, PAIRS, zeta, residual=k < n,
                        time_unit=TIME_UNIT_CS)
 
 
