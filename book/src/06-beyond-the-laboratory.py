@@ -155,10 +155,10 @@ plt.show()
 # ## A large space structure
 #
 # A long truss or a flat lattice is the kind of structure the paper had in mind. The package's
-# {func}`ssclib.model.grid.space_grid` is such a lattice: a flat platform about 30 m across,
+# {func}`ssclib.model.grid.space_grid` is such a lattice: a flat platform {glue:text}`side_m:.0f` m across,
 # made of aluminium tubes, like the structure that carries a large antenna reflector or a solar
 # array. Its members are grillage elements with bending and torsion. It hangs on four soft
-# springs, as the lab beam hangs on its cables. Its sides differ by 5 %, so that its low modes
+# springs, as the lab beam hangs on its cables. Its sides differ by {glue:text}`side_diff:.0f` %, so that its low modes
 # are closely spaced but distinct. The member properties are handbook values for 6061-T6
 # tube; the tube size and the platform are illustrative, not the data of a particular
 # spacecraft. Its damping, {glue:text}`grid_zeta` in every mode, is a choice:
@@ -166,27 +166,36 @@ plt.show()
 # %%
 nx, ny = grid.bays_for_dof(10_000)
 platform = grid.space_grid(nx, ny)
-ports = list(platform.info["ports"].values())  # six colocated pairs
+ports = list(platform.info["ports"].values())  # the colocated pairs
 print(platform.info["description"])
 
 # %% [markdown]
 # The paper's three designs on it, by {func}`ssclib.study.large.large_designs`:
 #
-# * LQG on a reduced model of the first six modes. $Q = I$, and $R = rI$ is chosen by the
-#   paper's rule: the largest $r$ that gives the controlled modes 3 % damping. The Kalman
-#   filter is three times faster than the regulator.
-# * MFDRF and LQDRF with the 3 % floor on the same six modes. For LQDRF, $Q$ is twice the
-#   energy of the modal coordinates.
-# * All three are designed on a modal plant of 40 modes plus the residual, in the time unit of
-#   1 s (the platform's first mode has a period of about 30 s). Each is scanned over the lowest
-#   200 modes.
+# * LQG on a reduced model of the first {glue:text}`n_c` modes. $Q = I$, and $R = rI$ is
+#   chosen by the paper's rule: the largest $r$ that gives the controlled modes
+#   {glue:text}`floor_pct:.0f` % damping. The Kalman filter is
+#   {glue:text}`kalman_ratio:.0f` times faster than the regulator.
+# * MFDRF and LQDRF with the {glue:text}`floor_pct:.0f` % floor on the same modes. For LQDRF,
+#   $Q$ is twice the energy of the modal coordinates.
+# * All three are designed on a modal plant of {glue:text}`k_design` modes plus the residual,
+#   in the time unit of {glue:text}`tu:.0f` s (the platform's first mode has a period of
+#   {glue:text}`period1:.0f` s). Each is scanned over the lowest {glue:text}`n_scan` modes.
 #
-# As in the paper's analysis, the modes beyond the controlled six get no inherent damping:
+# As in the paper's analysis, the modes beyond the controlled ones get no inherent damping:
 
 # %%
 settings = large.LargeSettings(zeta=grid.GRID_ZETA, zeta_unmodelled=0.0,
                                n_starts=2)  # two starts reach the optimum of four here
 designs = large.large_designs(platform, ports, settings, progress=True)
+
+# %% tags=["remove-input"]
+Lx, Ly = platform.info["lengths"]  # in.
+f1 = float(designs.omega[0]) / (2 * np.pi)  # Hz
+glue_all({"side_m": Lx * 0.0254, "side_diff": 100 * (Lx / Ly - 1), "n_c": settings.n_controlled,
+          "floor_pct": 100 * settings.zeta_floor, "kalman_ratio": settings.kalman_ratio,
+          "k_design": settings.k_design, "tu": settings.time_unit, "period1": 1 / f1,
+          "n_scan": settings.n_scan})
 
 # %% tags=["remove-input"]
 t6 = designs.table()
