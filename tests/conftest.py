@@ -22,7 +22,7 @@ from pathlib import Path
 import pytest
 
 from ssclib.core import Assembler, Structure, beam_element
-from ssclib.study import Study
+from ssclib.study import Scenario, Study
 
 
 def build_cantilever(n=4, L=3.0, EI=2.0, rho=0.4, tip_mass=0.3, spring=None):
@@ -108,3 +108,10 @@ def find_marked_processes(marker, exclude=()):
 def processes_with():
     """:func:`find_marked_processes`, for the tests that look for stray worker processes."""
     return find_marked_processes
+
+
+@pytest.fixture(scope="session")
+def scenario():
+    """The book's scenario (:class:`ssclib.study.Scenario`); its results are cached once for the
+    session in the study's one cache."""
+    return Scenario()

@@ -28,19 +28,26 @@ Examples
 (3, 3)
 """
 
-from .digital import DIGITAL_DESIGNS, DigitalRoots, LQGControllerDesign
-from .drf import DRF_DESIGNS
-from .lq import LQ_DESIGNS, LQ_WEIGHTS, LQLoop
+from . import cache, designs, lab, scenario
+from .cache import clear_cache
+from .designs import DIGITAL_DESIGNS, DRF_DESIGNS, LQ_DESIGNS, VLAB_DESIGNS, Design, LQDRFVariant
+from .digital import DigitalRoots, LQGControllerDesign
+from .lab import LabModels
+from .lq import LQ_WEIGHTS, LQLoop
 from .lq_table5 import TABLE5_REDUCED_WEIGHTS
 from .scenario import SOURCES, Scenario
-from .study import LabModels, Study
+from .study import Study
 from .tables import CONTRACT_TABLES
 from .text import mode_numbers_text
-from .vlab import VLAB_DESIGNS, TheoryLoop, VlabMeasurement
+from .vlab import TheoryLoop, VlabMeasurement
+from . import digital, drf, lq, robust, tables, vlab  # noqa: E402  the chapters' results
 
 __all__ = [
     "Scenario",
     "SOURCES",
+    "Design",
+    "LQDRFVariant",
+    "clear_cache",
     "Study",
     "LabModels",
     "LQLoop",
