@@ -20,6 +20,7 @@ from ssclib.calibration import fit as calfit
 from ssclib.cli import reproduce
 from ssclib.cli.main import main
 from ssclib.model import paper
+from ssclib.study import published
 from ssclib.model.lab import lab_parameters
 from ssclib.study import ensemble as E
 
@@ -125,7 +126,7 @@ def test_a_member_on_the_stored_parameters_reproduces_the_books_tables(study, bo
                                   freq["model"] / (2 * np.pi))
     for n, key in ((2, "design"), (3, "design"), (4, "column"), (5, "design")):
         table = study.tables.compute(f"table{n}.csv")
-        for label in paper.table(n)[key].unique():
+        for label in published.table(n)[key].unique():
             rows = table[table[key] == label]
             np.testing.assert_array_equal([got[f"table{n} {label} mode {m}"] for m in rows["mode"]], rows["model"])
     t1 = study.tables.table1()
@@ -343,7 +344,7 @@ def test_reproduce_writes_the_ensemble_summary(study, book_entries, monkeypatch)
     got = table.set_index("entry")
     ref = book_entries.set_index("entry")
     np.testing.assert_array_equal(got.loc[ref.index, "model"], ref["model"])
-    assert got.loc["table2 LQR mode 3", "paper"] == paper.table(2, wide=True)["LQR"][3]
+    assert got.loc["table2 LQR mode 3", "paper"] == published.table(2, wide=True)["LQR"][3]
 
 
 # -- the command line -------------------------------------------------------------------------

@@ -9,6 +9,7 @@ import json
 from importlib import resources
 
 import numpy as np
+import pandas as pd
 import pytest
 import scipy.linalg as sla
 
@@ -23,6 +24,7 @@ from ssclib.calibration import (
 )
 from ssclib.core import plant
 from ssclib.model import lab, paper
+from ssclib.study import published
 from ssclib.model.lab import (
     HIGHER_MODE_DAMPING_TABLE3,
     PAIRS,
@@ -47,7 +49,20 @@ def s():
 
 @pytest.fixture(scope="module")
 def report():
-    return fit_report(lab_parameters())
+    # the record array of the method layer, as the table a chapter makes of it
+    return pd.DataFrame(fit_report(lab_parameters()))
+
+
+def test_reports_are_read_only_record_arrays_with_the_table_columns():
+    p = lab_parameters()
+    rep, br, sens = fit_report(p), bounds_report(p), fit.fit_sensitivity(p)
+    assert list(rep.dtype.names) == ["group", "quantity", "paper", "model", "error %"]
+    assert list(br.dtype.names) == ["parameter", "lower", "value", "upper", "position", "at_bound"]
+    assert list(sens.dtype.names) == ["parameter", "cost change +", "cost change -", "jacobian norm"]
+    np.testing.assert_allclose(rep["error %"], 100 * (rep.model / rep.paper - 1), rtol=0, atol=0)
+    for r in (rep, br, sens):
+        assert not r.flags.writeable
+        assert list(pd.DataFrame(r).columns) == list(r.dtype.names)
 
 
 def stored_fit():
@@ -110,7 +125,7 @@ def test_parameters_vector_round_trip():
 
 
 def test_frequencies_against_table4(s):
-    omega_paper = paper.table(4, wide=True)["open loop IP"].to_numpy(float)
+    omega_paper = published.table(4, wide=True)["open loop IP"].to_numpy(float)
     assert omega_paper.size == s.n
     err = s.modes().omega / omega_paper - 1
     assert np.abs(err[:6]).max() < 0.015
@@ -118,7 +133,7 @@ def test_frequencies_against_table4(s):
 
 
 def test_fit_report_uses_the_paper(report):
-    t4 = paper.table(4, wide=True)
+    t4 = published.table(4, wide=True)
     freq = report[report["group"].str.startswith("frequency")]
     np.testing.assert_array_equal(freq["paper"].to_numpy(), t4["open loop IP"].to_numpy(float))
     for d in ("MFDRF", "LQDRF"):
@@ -164,7 +179,7 @@ def test_drf_roots_are_closed_loop_eigenvalues(s):
             assert np.abs(lam - r).min() < 1e-8 * abs(r)
         # each stays near its open-loop mode (light closed-loop damping)
         np.testing.assert_allclose(np.abs(roots), omega[:6], rtol=0.25)
-        rp_paper = paper.table(4, wide=True)[f"{d} RP"].to_numpy(float)[:6]
+        rp_paper = published.table(4, wide=True)[f"{d} RP"].to_numpy(float)[:6]
         np.testing.assert_allclose(roots.real, rp_paper, rtol=0.25)
 
 
@@ -176,7 +191,7 @@ def test_parameters_within_bounds():
         assert lo <= getattr(p, name) <= hi, name
     br = bounds_report(p)
     assert list(br["parameter"]) == list(LabParameters.names())
-    np.testing.assert_array_equal(br["value"].to_numpy(), p.to_vector())
+    np.testing.assert_array_equal(br["value"], p.to_vector())
     assert ((br["position"] >= 0) & (br["position"] <= 1)).all()
 
 

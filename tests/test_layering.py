@@ -74,13 +74,10 @@ PRIVATE_IMPORTS_ALLOWED: set = set()
 #: Private names read as attributes of another module, (reader, module, name): none.
 PRIVATE_ATTRIBUTES_ALLOWED: set = set()
 
-#: pandas in the method layer: the paper's tables (model.paper.table) and the calibration's
-#: sensitivity table are DataFrames today. They are to become arrays or records (with the
-#: DataFrame made in ssclib.study); then delete the line. (module, imported package).
-METHOD_IMPORTS_ALLOWED = {
-    ("ssclib.model.paper", "pandas"),
-    ("ssclib.calibration.fit", "pandas"),
-}
+#: pandas or matplotlib in the method layer, (module, imported package): none. The paper's
+#: numbers are arrays (ssclib.model.paper) and their tables ssclib.study.published; the
+#: calibration's reports are record arrays.
+METHOD_IMPORTS_ALLOWED: set[tuple[str, str]] = set()
 
 #: The one circle left through lazy imports: the study's parts reach each other through
 #: Study (study.lq, study.drf, ...), which imports them when first asked. The study as plain

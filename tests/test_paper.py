@@ -14,6 +14,7 @@ import pytest
 
 from ssclib.core._checks import check_positive_definite
 from ssclib.model import paper
+from ssclib.study import published
 
 # --- consistency checks on a raw data dictionary -------------------------------------------------
 
@@ -90,7 +91,7 @@ def test_lq_damping_matches_roots_modes_2_to_6(data):
 def test_lq_mode1_is_stiffened():
     # Mode 1 is excluded above: the LQ regulators (zeta ~ 0.6) stiffen it, so the closed-loop
     # |lambda| = -RP / zeta is well above the open-loop 12 rad/s (about 23 rad/s for LQR).
-    t2, t4 = paper.table(2, wide=True), paper.table(4, wide=True)
+    t2, t4 = published.table(2, wide=True), published.table(4, wide=True)
     omega_open = t4.loc[1, "open loop IP"]
     for design, column in LQ.items():
         omega_closed = -t4.loc[1, column] / t2.loc[1, design]
@@ -98,7 +99,7 @@ def test_lq_mode1_is_stiffened():
 
 
 def test_lqg_full_filter_faster_than_regulator():
-    t4 = paper.table(4, wide=True)
+    t4 = published.table(4, wide=True)
     ratio = t4["LQG full filter RP"].abs().min() / t4["LQG full regulator RP"].abs().max()
     assert round(ratio) == paper.value("Kalman filter to regulator real-part ratio")
 
@@ -121,7 +122,7 @@ def test_quoted_open_loop_frequencies_match_table4():
 
 
 def test_spillover_modes_match_text():
-    t4 = paper.table(4, wide=True)
+    t4 = published.table(4, wide=True)
     unstable = tuple(t4.index[t4["LQG RP"] > 0])
     assert unstable == paper.value("LQG spillover modes")
     for column in ("LQG full regulator RP", "LQG full filter RP", "MFDRF RP", "LQDRF RP"):
@@ -129,7 +130,7 @@ def test_spillover_modes_match_text():
 
 
 def test_damping_constraints_met():
-    t2 = paper.table(2, wide=True)
+    t2 = published.table(2, wide=True)
     zeta_L = paper.value("zeta_L")
     for design in ("LQR", "MFDRF", "LQDRF"):
         assert (t2[design] >= zeta_L).all(), design  # Eqs. (28), (34); LQR 'just achieves 3%'
@@ -137,7 +138,7 @@ def test_damping_constraints_met():
 
 
 def test_table2_text_statements():
-    t2 = paper.table(2, wide=True)
+    t2 = published.table(2, wide=True)
     loss = 1 - t2["LQG"] / t2["LQR"]
     assert loss.idxmax() == 2 and loss.max() <= 0.20  # 'up to 20% (mode 2)'
     assert (t2["LQR"] > t2["MFDRF"]).all()
@@ -148,12 +149,12 @@ def test_lqr_is_the_minimum_index():
     # LQR is optimal for every initial condition: it must be the smallest entry of each row.
     # This also confirms the resolution of Table 3's garbled header.
     for n in (3, 5):
-        t = paper.table(n, wide=True)
+        t = published.table(n, wide=True)
         assert (t.idxmin(axis=1) == "LQR").all(), n
 
 
 def test_table3_text_statements():
-    t3 = paper.table(3, wide=True)
+    t3 = published.table(3, wide=True)
     ratio = t3["LQG 5-sensor"] / t3["LQG"]
     assert abs(ratio[5] - 1 - paper.value("Table 3 5-sensor mode 5 deterioration")) < 0.015
     assert abs(1 - ratio[6] - paper.value("Table 3 5-sensor mode 6 improvement")) < 0.015
@@ -161,7 +162,7 @@ def test_table3_text_statements():
 
 
 def test_table5_text_statements():
-    t5 = paper.table(5, wide=True)
+    t5 = published.table(5, wide=True)
     loss = t5["LQDRF"] / t5["LQR"] - 1
     assert loss.idxmax() == paper.value("Table 5 LQDRF largest loss mode")
     assert abs(loss.max() - paper.value("Table 5 LQDRF largest loss")) < 0.005
@@ -188,7 +189,7 @@ KEYS = {1: ["design", "actuator", "sensor"], 2: ["mode", "design"], 3: ["mode", 
 
 @pytest.mark.parametrize("n", range(1, 6))
 def test_table_shapes(n):
-    t = paper.table(n)
+    t = published.table(n)
     assert t.shape == SHAPES[n]
     assert list(t.columns) == KEYS[n] + ["paper"]
     assert not t.isna().any().any()
@@ -198,23 +199,23 @@ def test_table_shapes(n):
 
 
 def test_labels_match_contract():
-    assert list(paper.table(2, wide=True).columns) == list(paper.TABLE2_DESIGNS)
-    assert list(paper.table(3, wide=True).columns) == list(paper.TABLE2_DESIGNS)
-    assert list(paper.table(4, wide=True).columns) == list(paper.TABLE4_COLUMNS)
-    assert list(paper.table(5, wide=True).columns) == list(paper.TABLE5_DESIGNS)
-    assert set(paper.table(1)["design"]) == {"MFDRF", "LQDRF"}
+    assert list(published.table(2, wide=True).columns) == list(paper.TABLE2_DESIGNS)
+    assert list(published.table(3, wide=True).columns) == list(paper.TABLE2_DESIGNS)
+    assert list(published.table(4, wide=True).columns) == list(paper.TABLE4_COLUMNS)
+    assert list(published.table(5, wide=True).columns) == list(paper.TABLE5_DESIGNS)
+    assert set(published.table(1)["design"]) == {"MFDRF", "LQDRF"}
 
 
 def test_long_and_wide_agree():
-    long = paper.table(4)
+    long = published.table(4)
     wide = long.pivot(index="mode", columns="column", values="paper")
     pd.testing.assert_frame_equal(
-        wide[list(paper.TABLE4_COLUMNS)], paper.table(4, wide=True), check_names=False
+        wide[list(paper.TABLE4_COLUMNS)], published.table(4, wide=True), check_names=False
     )
 
 
 def test_fig5():
-    f = paper.fig5()
+    f = published.fig5()
     assert f.shape[0] == 12 and not f.isna().any().any()
     assert f.groupby("feature").size().eq(3).all() and f["feature"].nunique() == 4
     assert set(f["quantity"]) == {"frequency", "theory magnitude", "experiment magnitude"}
@@ -229,7 +230,7 @@ def test_errors():
     with pytest.raises(KeyError, match="MFDRF"):
         paper.table1("LQR")
     with pytest.raises(ValueError, match="Tables 1 to 5"):
-        paper.table(6)
+        published.table(6)
 
 
 def test_returns_copies():
@@ -256,7 +257,7 @@ def test_stated_facts_consistent():
     assert lo <= 1 / v("LQG sampling period") <= hi and v("DRF sampling rate") == hi
     assert v("excitation grid point") in v("sensor/actuator grid points")
     assert v("LQDRF n_f") == v("n_m") == v("comparison initial conditions")
-    facts = paper.facts()
+    facts = published.facts()
     assert facts["name"].is_unique and (facts["source"].str.len() > 10).all()
 
 
@@ -294,22 +295,22 @@ def test_checks_catch_typos(data):
 @pytest.mark.parametrize("n", [2.5, 2.0, True, "2", None])
 def test_table_number_must_be_an_integer(n):
     with pytest.raises(TypeError, match="table number n must be an integer"):
-        paper.table(n)
+        published.table(n)
 
 
 @pytest.mark.parametrize("n", [0, 6, -1])
 def test_table_number_out_of_range(n):
     with pytest.raises(ValueError, match="The paper has Tables 1 to 5"):
-        paper.table(n)
+        published.table(n)
 
 
 def test_names_must_be_strings():
     with pytest.raises(TypeError, match="wide must be True or False, got 'yes'"):
-        paper.table(2, wide="yes")
+        published.table(2, wide="yes")
     with pytest.raises(TypeError, match=r"design must be a string, got \['MFDRF'\]"):
         paper.table1(["MFDRF"])
     with pytest.raises(TypeError, match="fact name must be a string, got 3"):
         paper.fact(3)
     with pytest.raises(TypeError, match="fact name must be a string"):
         paper.value(("LQR R",))
-    assert paper.table(np.int64(2)).equals(paper.table(2))
+    assert published.table(np.int64(2)).equals(published.table(2))

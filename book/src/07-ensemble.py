@@ -38,6 +38,7 @@ import pandas as pd
 
 from ssclib import calibration, style
 from ssclib.model import lab, paper
+from ssclib.study import published
 from ssclib.notebook import glue_all, mode_numbers_text, show
 from ssclib.plots import ensemble as figures
 from ssclib.study import Study, ensemble
@@ -426,7 +427,7 @@ for q_r in ("modal", "partition", "Guyan", "identity"):
         readings.append((q_r, r_label, 100 * n / len(ok), med, lo, hi))
 readings = pd.DataFrame(readings, columns=["Q_R", "R", "stable %", "median", "low",
                                           "high"])
-paper_ratio = paper.table(5, wide=True)["LQG"][6] / paper.table(5, wide=True)["LQR"][6]
+paper_ratio = published.table(5, wide=True)["LQG"][6] / published.table(5, wide=True)["LQR"][6]
 main_ratio = ens.values("table5 LQG mode 6") / ens.values("table5 LQR mode 6")
 glue_all({"z_max": float(zs.max()), "z_med": float(np.median(zs)),
           "z_lo": float(np.quantile(zs, 0.025)), "z_hi": float(np.quantile(zs, 0.975)),
@@ -567,7 +568,7 @@ print(ens.fraction("LQG RP mode 12 (higher modes 0.001) >= 0"))
 # the reduced LQG's Table 2 damping of mode 2 stays within 5 % of the paper's 0.1881?
 
 # %% tags=["nbval-check-output"]
-lqg_mode2 = paper.table(2, wide=True)["LQG"][2]  # Table 2, LQG, mode 2
+lqg_mode2 = published.table(2, wide=True)["LQG"][2]  # Table 2, LQG, mode 2
 
 
 def spills_as_in_the_paper(m):

@@ -20,7 +20,6 @@ from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
-import pandas as pd
 from numpy.typing import ArrayLike
 
 from ..laws.ratefb import closed_loop_matrix
@@ -114,14 +113,12 @@ def calibration_data() -> dict:
     >>> sorted(data), data["omega"].size, data["D"]["LQDRF"].shape
     (['D', 'drf_rp', 'drf_zeta', 'omega', 'zeta_open'], 19, (3, 3))
     """
-    t4 = paper.table(4, wide=True)
-    t2 = paper.table(2, wide=True)
     return {
-        "omega": t4["open loop IP"].to_numpy(float),
+        "omega": paper.column(4, "open loop IP"),
         "zeta_open": paper.open_loop_damping()[:N_R],
         "D": {d: paper.table1(d) for d in ("MFDRF", "LQDRF")},
-        "drf_rp": {d: t4[f"{d} RP"].to_numpy(float)[:N_R] for d in ("MFDRF", "LQDRF")},
-        "drf_zeta": {d: t2[d].to_numpy(float)[:N_R] for d in ("MFDRF", "LQDRF")},
+        "drf_rp": {d: paper.column(4, f"{d} RP")[:N_R] for d in ("MFDRF", "LQDRF")},
+        "drf_zeta": {d: paper.column(2, d)[:N_R] for d in ("MFDRF", "LQDRF")},
     }
 
 
@@ -267,10 +264,10 @@ class LabFit:
     parameters : LabParameters
     cost : float
         Half the sum of squared weighted residuals.
-    residuals : pandas.DataFrame
-        Every calibration quantity: group, label, paper, model, relative error.
-    bounds : pandas.DataFrame
-        Each parameter against its bounds, with ``at_bound`` flags.
+    residuals : numpy record array
+        Every calibration quantity (:func:`fit_report`): group, quantity, paper, model, error %.
+    bounds : numpy record array
+        Each parameter against its bounds, with ``at_bound`` flags (:func:`bounds_report`).
     starts : int
         Number of starting points tried, failed ones included; ``best_start`` the one that won.
     nfev : int
@@ -282,8 +279,8 @@ class LabFit:
 
     parameters: LabParameters
     cost: float
-    residuals: pd.DataFrame
-    bounds: pd.DataFrame
+    residuals: np.ndarray
+    bounds: np.ndarray
     starts: int
     best_start: int
     nfev: int
@@ -311,10 +308,20 @@ class LabFit:
         return line + f"; {self.n_failed} of {self.starts} failed and were skipped ({why})"
 
 
-def fit_report(p: LabParameters, data: dict | None = None) -> pd.DataFrame:
-    """Residual table of parameters ``p`` against the calibration data (a DataFrame).
+def records(rows: list[tuple], fields: list[tuple[str, str]]) -> np.recarray:
+    """``rows`` as a NumPy record array with the named ``fields`` (name, dtype): the tables of
+    this module, pandas-free; ``pandas.DataFrame(r)`` makes a table of one with the same
+    column names."""
+    r = np.rec.array(np.array([tuple(row) for row in rows], dtype=fields))
+    r.flags.writeable = False
+    return r
 
-    Columns ``group``, ``quantity``, ``paper``, ``model``, ``error %``.
+
+def fit_report(p: LabParameters, data: dict | None = None) -> np.recarray:
+    """Residual table of parameters ``p`` against the calibration data (a record array).
+
+    Fields ``group``, ``quantity``, ``paper``, ``model``, ``error %`` (``pandas.DataFrame(r)``
+    makes a table of it).
 
     Raises
     ------
@@ -327,19 +334,22 @@ def fit_report(p: LabParameters, data: dict | None = None) -> pd.DataFrame:
     --------
     >>> from ssclib.model.lab import lab_parameters
     >>> report = fit_report(lab_parameters())
-    >>> len(report), list(report.columns)
+    >>> len(report), list(report.dtype.names)
     (43, ['group', 'quantity', 'paper', 'model', 'error %'])
     """
     _check_parameters(p)
     data = calibration_data() if data is None else _check_data(data)
-    rows = _labelled_model_values(p, data)
-    df = pd.DataFrame(rows, columns=["group", "quantity", "paper", "model"])
-    df["error %"] = 100 * (df["model"] / df["paper"] - 1)
-    return df
+    rows = [(g, q, pv, mv, 100 * (mv / pv - 1)) for g, q, pv, mv in _labelled_model_values(p, data)]
+    return records(rows, [("group", object), ("quantity", object), ("paper", float), ("model", float),
+                          ("error %", float)])
 
 
-def bounds_report(p: LabParameters, rtol: float = 1e-3) -> pd.DataFrame:
+def bounds_report(p: LabParameters, rtol: float = 1e-3) -> np.recarray:
     """Each parameter with its bounds; ``at_bound`` when within ``rtol`` (in log) of one.
+
+    A record array with fields ``parameter``, ``lower``, ``value``, ``upper``, ``position``
+    (0 at the lower bound, 1 at the upper, in log) and ``at_bound`` (``"lower"``, ``"upper"`` or
+    ``""``).
 
     Raises
     ------
@@ -364,7 +374,8 @@ def bounds_report(p: LabParameters, rtol: float = 1e-3) -> pd.DataFrame:
         pos = (np.log(v) - np.log(lo)) / (np.log(hi) - np.log(lo))
         at = "lower" if pos < rtol else "upper" if pos > 1 - rtol else ""
         rows.append((name, lo, v, hi, pos, at))
-    return pd.DataFrame(rows, columns=["parameter", "lower", "value", "upper", "position", "at_bound"])
+    return records(rows, [("parameter", object), ("lower", float), ("value", float), ("upper", float),
+                          ("position", float), ("at_bound", object)])
 
 
 def fit_lab_parameters(n_starts: int = 32, seed: int = 0, x0: LabParameters | None = None,
@@ -451,12 +462,13 @@ def fit_lab_parameters(n_starts: int = 32, seed: int = 0, x0: LabParameters | No
                   tuple(failed))
 
 
-def fit_sensitivity(p: LabParameters, rel_step: float = 0.05) -> pd.DataFrame:
+def fit_sensitivity(p: LabParameters, rel_step: float = 0.05) -> np.recarray:
     """How sensitive the fit is to each parameter.
 
     For each parameter, the change of the fit cost when it alone moves by ``+-rel_step``
     (relative), and the column norm of the weighted residual Jacobian in log-parameters (the
-    first-order effect of a 1 % change, in % of residual). Returns a DataFrame.
+    first-order effect of a 1 % change, in % of residual). Returns a record array with fields
+    ``parameter``, ``cost change +``, ``cost change -``, ``jacobian norm``.
 
     Raises
     ------
@@ -479,7 +491,8 @@ def fit_sensitivity(p: LabParameters, rel_step: float = 0.05) -> pd.DataFrame:
         rm = fit_residuals(v - dv, data)
         jac = (rp - rm) / (2 * dv[i])
         rows.append((name, 0.5 * rp @ rp - c0, 0.5 * rm @ rm - c0, np.linalg.norm(jac)))
-    return pd.DataFrame(rows, columns=["parameter", "cost change +", "cost change -", "jacobian norm"])
+    return records(rows, [("parameter", object), ("cost change +", float), ("cost change -", float),
+                          ("jacobian norm", float)])
 
 
 def save_lab_parameters(fit: LabFit, path: str | os.PathLike | None = None) -> None:

@@ -1,8 +1,9 @@
 """The paper's published numbers: Tables 1-5, the Fig. 5 values of Sec. V and the stated facts.
 
 Every number lives once, in ``ssclib/data/paper.json``, copied exactly as published. This module
-reads that file once and hands the numbers out as arrays and tidy tables (key columns, then
-``paper``), with the labels of the reproduction contract:
+reads that file once and hands the numbers out as arrays (the same numbers as tidy tables, key
+columns then ``paper``, are :mod:`ssclib.study.published`), with the labels of the reproduction
+contract:
 
 * Tables 2 and 3 designs: ``LQR``, ``LQG``, ``LQG 5-sensor``, ``MFDRF``, ``LQDRF``;
 * Table 4 columns: ``open loop RP``, ``open loop IP``, ``LQG full regulator RP``,
@@ -26,21 +27,26 @@ from functools import lru_cache
 from importlib import resources
 
 import numpy as np
-import pandas as pd
 
 from ..core._checks import check_bool, check_count
 
 __all__ = [
+    "FIG5_FEATURES",
+    "FIG5_QUANTITIES",
     "TABLE2_DESIGNS",
     "TABLE4_COLUMNS",
     "TABLE5_DESIGNS",
+    "column",
     "fact",
-    "facts",
-    "fig5",
+    "fact_names",
+    "fig5_unit",
+    "fig5_value",
+    "grid_points",
+    "labels",
     "mfdrf_gamma",
+    "modes",
     "open_loop_damping",
     "open_loop_roots",
-    "table",
     "table1",
     "value",
 ]
@@ -64,8 +70,10 @@ TABLE4_COLUMNS = (
 TABLE5_DESIGNS = ("LQR", "LQG full model", "LQG", "LQDRF")
 """Design labels of Table 5, in the paper's column order."""
 
-_FIG5_FEATURES = ("first peak", "second peak", "third peak", "antiresonance")
-_FIG5_QUANTITIES = ("frequency", "theory magnitude", "experiment magnitude")
+FIG5_FEATURES = ("first peak", "second peak", "third peak", "antiresonance")
+"""The Fig. 5 features quoted in Sec. V."""
+FIG5_QUANTITIES = ("frequency", "theory magnitude", "experiment magnitude")
+"""The quantities of each Fig. 5 feature."""
 _LABELS = {2: TABLE2_DESIGNS, 3: TABLE2_DESIGNS, 4: TABLE4_COLUMNS, 5: TABLE5_DESIGNS}
 
 
@@ -126,85 +134,77 @@ def table1(design: str) -> np.ndarray:
     return np.array(designs[design], dtype=float)
 
 
-def table(n: int, wide: bool = False) -> pd.DataFrame:
-    """One published table in the tidy long form of the reproduction contract.
-
-    Parameters
-    ----------
-    n : int
-        Table number, 1 to 5.
-    wide : bool, optional
-        For Tables 2-5, return the table as printed instead: index ``mode``, one column per
-        design (or Table 4 column). Table 1 is always long (use :func:`table1` for matrices).
-
-    Returns
-    -------
-    pandas.DataFrame
-        Long form: the key columns, then ``paper``.
-
-        * Table 1: ``design``, ``actuator``, ``sensor``, ``paper`` (lb-s/in);
-        * Tables 2, 3, 5: ``mode``, ``design``, ``paper`` (damping ratio; performance index with
-          Q = I, R = 0.22 I; performance index with the energy Q of Eq. (36));
-        * Table 4: ``mode``, ``column``, ``paper`` (1/s).
-
-        Rows are ordered by the first key, then the paper's column order.
-
-    Raises
-    ------
-    TypeError
-        ``n`` is not an integer, or ``wide`` not a bool.
-    ValueError
-        ``n`` is not 1 to 5.
+def labels(n: int) -> tuple[str, ...]:
+    """The column labels of Table ``n`` (2-5) in the paper's order (designs, or Table 4's
+    columns); for Table 1 its designs.
 
     Examples
     --------
-    >>> t = table(2)
-    >>> list(t.columns), len(t)
-    (['mode', 'design', 'paper'], 30)
-    >>> table(4, wide=True).shape
-    (19, 9)
+    >>> labels(5)
+    ('LQR', 'LQG full model', 'LQG', 'LQDRF')
     """
     data = _table_data(n)
-    n = int(n)
-    wide = check_bool(wide, "wide")
-    if n == 1:
-        gp = data["grid_points"]
-        rows = [
-            (design, gp[i], gp[j], float(D[i][j]))
-            for design, D in data["designs"].items()
-            for i in range(len(gp))
-            for j in range(len(gp))
-        ]
-        return pd.DataFrame(rows, columns=["design", "actuator", "sensor", "paper"])
-    labels = _LABELS[n]
-    key = "column" if n == 4 else "design"
-    modes = data["modes"]
-    cols = data["columns"]
-    if wide:
-        frame = pd.DataFrame({lab: np.asarray(cols[lab], dtype=float) for lab in labels},
-                             index=pd.Index(modes, name="mode"))
-        return frame
-    rows = [(m, lab, float(cols[lab][k])) for k, m in enumerate(modes) for lab in labels]
-    return pd.DataFrame(rows, columns=["mode", key, "paper"])
+    return tuple(data["designs"]) if int(n) == 1 else _LABELS[int(n)]
 
 
-def fig5() -> pd.DataFrame:
-    """Fig. 5 values quoted in Sec. V (MFDRF, response at grid point 6, excitation at 9).
+def modes(n: int) -> np.ndarray:
+    """The mode numbers of the rows of Table ``n`` (2-5), in the printed order."""
+    data = _table_data(n)
+    if int(n) == 1:
+        raise ValueError("Table 1 has no modes: it is the 3 x 3 gain matrices (use table1).")
+    return np.asarray(data["modes"], dtype=int)
 
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``feature`` (first peak, second peak, third peak, antiresonance), ``quantity``
-        (frequency, theory magnitude, experiment magnitude), ``paper`` and ``unit`` (Hz for the
-        frequency, in./lb for the displacement-to-force FRF magnitudes). 12 rows.
+
+def column(n: int, label: str) -> np.ndarray:
+    """One printed column of Table ``n`` (2-5) as a float array, row ``k`` for mode
+    ``modes(n)[k]``.
+
+    Raises
+    ------
+    KeyError
+        ``label`` is not a column of that table; the message lists them.
+
+    Examples
+    --------
+    >>> column(4, "open loop IP").shape
+    (19,)
+    >>> float(column(2, "MFDRF")[0])
+    0.03
     """
+    data = _table_data(n)
+    _check_name(label, "column label")
+    if int(n) == 1:
+        raise ValueError("Table 1 is the 3 x 3 gain matrices: use table1(design).")
+    if label not in _LABELS[int(n)]:
+        raise KeyError(f"Table {int(n)} has columns {_LABELS[int(n)]}; got {label!r}.")
+    return np.asarray(data["columns"][label], dtype=float)
+
+
+def grid_points() -> tuple[int, ...]:
+    """The grid points of Table 1's rows (actuators) and columns (sensors): 5, 7, 9."""
+    return tuple(_table_data(1)["grid_points"])
+
+
+def fig5_value(feature: str, quantity: str) -> float:
+    """A Fig. 5 value quoted in Sec. V: ``feature`` of :data:`FIG5_FEATURES`, ``quantity`` of
+    :data:`FIG5_QUANTITIES` (unit :func:`fig5_unit`)."""
     data = _raw()["fig5"]
-    rows = [
-        (feat, qty, float(data["features"][feat][qty]), data["units"][qty])
-        for feat in _FIG5_FEATURES
-        for qty in _FIG5_QUANTITIES
-    ]
-    return pd.DataFrame(rows, columns=["feature", "quantity", "paper", "unit"])
+    if feature not in FIG5_FEATURES or quantity not in FIG5_QUANTITIES:
+        raise KeyError(f"Fig. 5 features are {FIG5_FEATURES} and quantities {FIG5_QUANTITIES}; "
+                       f"got {feature!r}, {quantity!r}.")
+    return float(data["features"][feature][quantity])
+
+
+def fig5_unit(quantity: str) -> str:
+    """The unit of a Fig. 5 quantity (Hz for the frequency, in./lb for the magnitudes)."""
+    if quantity not in FIG5_QUANTITIES:
+        raise KeyError(f"Fig. 5 quantities are {FIG5_QUANTITIES}; got {quantity!r}.")
+    return _raw()["fig5"]["units"][quantity]
+
+
+def fact_names() -> tuple[str, ...]:
+    """The names of the facts the paper states (:func:`fact`, :func:`value`), in file order."""
+    return tuple(_raw()["values"])
 
 
 def fact(name: str) -> dict:
@@ -265,13 +265,6 @@ def value(name: str) -> float | int | str | bool | tuple:
     """
     v = fact(name)["value"]
     return tuple(v) if isinstance(v, list) else v
-
-
-def facts() -> pd.DataFrame:
-    """All stated facts: columns ``name``, ``value``, ``unit``, ``source``."""
-    values = _raw()["values"]
-    rows = [(k, value(k), d["unit"], d["source"]) for k, d in values.items()]
-    return pd.DataFrame(rows, columns=["name", "value", "unit", "source"])
 
 
 def open_loop_roots() -> np.ndarray:

@@ -82,6 +82,7 @@ import numpy as np
 import pandas as pd
 
 from ..model.lab import LabParameters
+from . import published
 from .ensemble_files import (
     EnsembleLocked,
     MemberFileWarning,
@@ -231,7 +232,7 @@ def member_entries(study: Study) -> pd.DataFrame:
     exact = "LQDRF (exact optimum)"
     for n, key in ((2, "design"), (3, "design"), (4, "column"), (5, "design")):
         df = t.compute(f"table{n}.csv")
-        keep = set(paper.table(n)[key]) | {exact, exact + " RP"}
+        keep = set(published.table(n)[key]) | {exact, exact + " RP"}
         df = df[df[key].isin(keep)]
         for mode, label, p, m in zip(df["mode"], df[key], df["paper"], df["model"]):
             rows.append((f"table{n} {label} mode {int(mode)}", p, m, pr.column(n, label, int(mode))))

@@ -146,10 +146,8 @@ def fit_log_residuals(parameters: LabParameters | None = None) -> dict[str, np.n
     from ..model.lab import lab_parameters
 
     rep = fit_report(lab_parameters() if parameters is None else parameters)
-    out = {}
-    for group, g in rep.groupby("group", sort=False):
-        out[group] = np.log(g["paper"].to_numpy(float) / g["model"].to_numpy(float))
-    return out
+    groups = dict.fromkeys(rep.group)  # in the order of the report
+    return {g: np.log(rep.paper[rep.group == g] / rep.model[rep.group == g]) for g in groups}
 
 
 def _copy_data(data: dict) -> dict:

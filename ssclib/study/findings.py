@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 
 from ..model import paper
+from . import published
 from .study import Study
 from .text import mode_numbers_text
 
@@ -88,7 +89,7 @@ def findings(study: Study) -> pd.DataFrame:
         "all 19 roots in the left half plane", worst < 0, 3)
 
     t5 = study.tables.table5().set_index(["mode", "design"])["model"]
-    p5 = paper.table(5, wide=True)
+    p5 = published.table(5, wide=True)
     r_paper = float(p5.loc[6, "LQG"] / p5.loc[6, "LQR"])
     r_model = float(t5.loc[(6, "LQG")] / t5.loc[(6, "LQR")])
     add("reduced LQG against LQR in mode 6, energy Q (Table 5)", f"{r_paper:.1f} times", f"{r_model:.2f} times",

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from ..model import paper
+from . import published
 from .study import StudyPart
 
 __all__ = ["CONTRACT_TABLES", "Tables"]
@@ -63,7 +64,7 @@ class Tables(StudyPart):
     def frequencies(self) -> pd.DataFrame:
         """Open-loop natural frequencies of the modes (rad/s): Table 4 IP beside the model."""
         w = self.study.structure().modes().omega
-        t4 = paper.table(4, wide=True)
+        t4 = published.table(4, wide=True)
         df = pd.DataFrame({"mode": np.arange(1, w.size + 1), "paper": t4["open loop IP"].to_numpy(float),
                            "model": w})
         df["error %"] = 100 * (df["model"] / df["paper"] - 1)
