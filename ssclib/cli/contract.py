@@ -1,28 +1,21 @@
 """The tables of the reproduction contract, registered for ``python -m ssclib reproduce``.
 
-Every table comes from one :class:`~ssclib.study.Study` of the book's scenario
-(:func:`book_study`, made once per process), so a design several tables share is computed once
-and the CSV files show exactly what the chapters show (``study.tables``).
+Every table is a function of the book's scenario (:class:`~ssclib.study.Scenario` ``()``) in
+:mod:`ssclib.study.tables`; the study's one cache (:mod:`ssclib.study.cache`) computes a
+design several tables share once, and the CSV files show exactly what the chapters show.
 """
 
 from __future__ import annotations
 
-import functools
-
-from ..study import CONTRACT_TABLES, Study
+from ..study import Scenario
+from ..study.tables import CONTRACT_TABLES, compute
 from .reproduce import register
 
-__all__ = ["book_study"]
-
-
-@functools.cache
-def book_study() -> Study:
-    """The book's study that the registered tables are computed from (one per process)."""
-    return Study()
+__all__: list[str] = []
 
 
 def _register(name: str) -> None:
-    register(name)(lambda: book_study().tables.compute(name))
+    register(name)(lambda: compute(Scenario(), name))
 
 
 for _name in CONTRACT_TABLES:
@@ -35,7 +28,7 @@ def _ensemble_summary():
     paper and the book's model (:func:`ssclib.study.ensemble.ensemble_summary`)."""
     from ..study.ensemble import ensemble_summary
 
-    return ensemble_summary(book_study())
+    return ensemble_summary(Scenario())
 
 
 @register("robust.csv")
@@ -45,4 +38,4 @@ def _robust():
     (:func:`ssclib.study.robust.robust_table`)."""
     from ..study.robust import robust_table
 
-    return robust_table(book_study())
+    return robust_table(Scenario())

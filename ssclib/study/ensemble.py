@@ -5,7 +5,7 @@ the parameter set that fits the published frequencies and rate-feedback roots be
 them about as well. An ensemble member is a refit of the same calibration (same parameters,
 bounds and weights, warm-started from the stored fit) to targets perturbed by their
 uncertainty, and every result of the book recomputed on it with the chapters' own code
-(:func:`member_entries`, the methods of :class:`~ssclib.study.Study`). The spread of a result
+(:func:`member_entries`, the functions of the chapters). The spread of a result
 over the members says how far it depends on the choice of the reconstruction.
 
 Perturbed targets (:class:`Perturbation`)
@@ -124,7 +124,9 @@ from .ensemble_targets import (
     member_targets,
     printed_half_units,
 )
-from .study import Study
+from . import lq, tables
+from .designs import Design
+from .scenario import Scenario
 
 __all__ = [
     "ENSEMBLE_SEED",
@@ -187,13 +189,13 @@ class _PaperRounding:
         return decimal_half_unit(v)
 
 
-def member_entries(study: Study) -> pd.DataFrame:
-    """Every result of the book that the ensemble follows, for one study: ``entry``, ``paper``,
+def member_entries(scenario: Scenario) -> pd.DataFrame:
+    """Every result of the book that the ensemble follows, for one scenario: ``entry``, ``paper``,
     ``model`` and ``paper ±`` (half a unit of the paper's last printed digit, the rounding
     of :mod:`ssclib.study.ensemble_targets`; blank without a paper value).
 
-    All from the study's own methods, the code of the chapters (``study.tables``, ``study.lq``,
-    ``study.drf``, ``study.vlab``). Entries are named after the table, the design and the mode
+    All from the study's own functions, the code of the chapters (:mod:`ssclib.study.tables`,
+    :mod:`ssclib.study.lq`). Entries are named after the table, the design and the mode
     (the reproduction contract's ``ensemble.csv``):
 
     * ``frequency mode k (Hz)``: the 19 natural frequencies (paper: Table 4 IP / 2 pi);
@@ -204,50 +206,47 @@ def member_entries(study: Study) -> pd.DataFrame:
       ``LQDRF (exact optimum) RP`` (1/s);
     * ``fig5 F Q``: the Fig. 5 features (``first peak frequency`` ...; Hz, in./lb), the
       experiment magnitude from the virtual lab's single-period measurement;
-    * ``parameter N``: every row of ``study.tables.parameters()`` (``LQR R`` is the 3 % rule's
+    * ``parameter N``: every row of :func:`ssclib.study.tables.parameters` (``LQR R`` is the 3 % rule's
       ``r``, ``LQG stabilizing higher-mode damping`` the smallest damping of modes 7-19 that
       stabilizes the reduced LQG, ``MFDRF gamma``, ``LQDRF beta`` ...);
     * ``table5 reading Q_R X, R Y: LQG/LQR mode 6``: the mode-6 ratio under each reading of
-      chapter 2 (:meth:`ssclib.study.lq_table5.LQTable5.table5_readings`);
+      chapter 2 (:func:`ssclib.study.lq.table5_readings`);
     * ``LQG RP mode k (higher modes 0.001)``: the reduced LQG's roots with the Table 3 damping
       (1/s); with zero damping they are ``table4 LQG RP mode k``.
 
     Blank (NaN) where the study has no value (an index of a loop that is unstable).
     """
-    from ..model import paper
-
     pr = _PaperRounding()
     rows = []
-    t = study.tables
     two_pi = 2 * np.pi
 
-    freq = t.frequencies()
+    freq = tables.frequencies(scenario)
     for r in freq.itertuples(index=False):
         rows.append((f"frequency mode {r.mode} (Hz)", r.paper / two_pi, r.model / two_pi,
                      pr.column(4, "open loop IP", int(r.mode)) / two_pi))
-    t1 = t.table1()
+    t1 = tables.table1(scenario)
     for r in t1.itertuples(index=False):
         rows.append((f"table1 {r.design} actuator {r.actuator} sensor {r.sensor}", r.paper, r.model,
                      pr.gain(r.design, int(r.actuator), int(r.sensor))))
     exact = "LQDRF (exact optimum)"
     for n, key in ((2, "design"), (3, "design"), (4, "column"), (5, "design")):
-        df = t.compute(f"table{n}.csv")
+        df = tables.compute(scenario, f"table{n}.csv")
         keep = set(published.table(n)[key]) | {exact, exact + " RP"}
         df = df[df[key].isin(keep)]
         for mode, label, p, m in zip(df["mode"], df[key], df["paper"], df["model"]):
             rows.append((f"table{n} {label} mode {int(mode)}", p, m, pr.column(n, label, int(mode))))
-    f5 = t.fig5()
+    f5 = tables.fig5(scenario)
     for r in f5.itertuples(index=False):
         rows.append((f"fig5 {r.feature} {r.quantity}", r.paper, r.model,
                      decimal_half_unit(pr.fig5[r.feature][r.quantity])))
-    par = t.parameters()
+    par = tables.parameters(scenario)
     for r in par.itertuples(index=False):
         rows.append((f"parameter {r.name}", r.paper, r.model, pr.parameter(r.name)))
-    rd = study.lq.table5_readings()
+    rd = lq.table5_readings(scenario)
     for q_r, r_label, ratio in zip(rd["Q_R"], rd["R"], rd["LQG/LQR mode 6"]):
         rows.append((f"table5 reading Q_R {q_r}, R {r_label}: LQG/LQR mode 6", np.nan, ratio, np.nan))
-    z3 = study.scenario.higher_mode_damping_table3
-    rp = study.lq.loop("LQG", z3).roots.real
+    z3 = scenario.higher_mode_damping_table3
+    rp = lq.loop(scenario, Design.LQG, z3).roots.real
     for k, v in enumerate(rp, start=1):
         rows.append((f"LQG RP mode {k} (higher modes {z3:g})", np.nan, v, np.nan))
     out = pd.DataFrame(rows, columns=["entry", "paper", "model", "paper ±"])
@@ -278,7 +277,7 @@ def compute_member(index: int, seed: int = ENSEMBLE_SEED, perturbation: Perturba
     The targets are :func:`member_targets` ``(index, seed, perturbation)``; the fit is
     :func:`ssclib.calibration.fit.fit_lab_parameters` with ``n_starts=0`` from the stored fit
     (``x0``), the bounds and weights of chapter 1; the results are :func:`member_entries` of
-    ``Study(Scenario(lab=fitted))``.
+    ``Scenario(lab=fitted)``.
 
     Returns
     -------
@@ -297,9 +296,6 @@ def compute_member(index: int, seed: int = ENSEMBLE_SEED, perturbation: Perturba
     """
     from ..calibration.fit import fit_lab_parameters
     from ..model.lab import LabParameters, lab_parameters
-    from .scenario import Scenario
-    from .study import Study
-
     member_seed(seed, index)  # a caller's mistake raises; only the computation's failures are rows
     if perturbation is not None and not isinstance(perturbation, Perturbation):
         raise TypeError(f"perturbation must be a Perturbation or None, got {type(perturbation).__name__}.")
@@ -323,7 +319,7 @@ def compute_member(index: int, seed: int = ENSEMBLE_SEED, perturbation: Perturba
             raise RuntimeError(f"the refit ends at cost {fit.cost:.4g}, above {max_cost_ratio:g} times the "
                                f"stored fit's ({limit:.4g}): not converged")
         stage = "study"
-        entries = member_entries(Study(Scenario(lab=fit.parameters)))
+        entries = member_entries(Scenario(lab=fit.parameters))
         row.update(zip(entries["entry"], entries["model"]))
     except KeyboardInterrupt:
         raise
@@ -376,7 +372,7 @@ def run_ensemble(out: str | os.PathLike, n: int = ENSEMBLE_SIZE, seed: int = ENS
     progress : bool
         Show a ``tqdm`` progress bar on stderr.
     reference : bool
-        Store the book's own values (:func:`member_entries` of ``Study()``) in the provenance,
+        Store the book's own values (:func:`member_entries` of ``Scenario()``) in the provenance,
         so that a later change of the book's results shows (``tests/test_ensemble.py``).
 
     Returns
@@ -497,9 +493,7 @@ def _run_locked(out: Path, n: int, seed: int, n_jobs, compute, progress: bool, r
                   "of ssclib.study.ensemble.member_entries; a blank is a value the member does not have",
     }
     if reference:
-        from .study import Study
-
-        ref = member_entries(Study())
+        ref = member_entries(Scenario())
         provenance["reference"] = {r[0]: [None if np.isnan(v) else float(v) for v in r[1:]]
                                    for r in ref[["entry", "paper", "model", "paper ±"]].itertuples(index=False)}
     shipped = members.copy()
@@ -511,17 +505,15 @@ def _run_locked(out: Path, n: int, seed: int, n_jobs, compute, progress: bool, r
     return Ensemble(shipped, provenance)
 
 
-def ensemble_summary(study: Study | None = None, ensemble: Ensemble | None = None) -> pd.DataFrame:
+def ensemble_summary(scenario: Scenario | None = None, ensemble: Ensemble | None = None) -> pd.DataFrame:
     """The ``ensemble.csv`` table of ``python -m ssclib reproduce``: :meth:`Ensemble.summary` of
-    the shipped ensemble with the book's values of ``study`` (default ``Study()``), recomputed
-    from the study, not from the ensemble. Columns ``entry``, ``paper``, ``model``, ``median``,
+    the shipped ensemble with the book's values of ``scenario`` (default ``Scenario()``),
+    recomputed from the study, not from the ensemble. Columns ``entry``, ``paper``, ``model``, ``median``,
     ``low``, ``high``, ``members``, ``paper inside``."""
-    from .study import Study
-
     if ensemble is not None and not isinstance(ensemble, Ensemble):
         raise TypeError(f"ensemble must be an Ensemble (load_ensemble) or None, got {type(ensemble).__name__}.")
-    if study is not None and not isinstance(study, Study):
-        raise TypeError(f"study must be a Study or None, got {type(study).__name__}.")
+    if scenario is not None and not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a Scenario or None, got {type(scenario).__name__}.")
     ensemble = load_ensemble() if ensemble is None else ensemble
-    study = Study() if study is None else study
-    return ensemble.summary(reference=member_entries(study))
+    scenario = Scenario() if scenario is None else scenario
+    return ensemble.summary(reference=member_entries(scenario))

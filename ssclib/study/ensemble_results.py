@@ -174,7 +174,7 @@ class Ensemble:
         ----------
         reference : pandas.DataFrame, optional
             ``entry``, ``paper``, ``model`` (and ``paper ±``) of the book
-            (:func:`member_entries` of ``Study()``); default the values stored in the
+            (:func:`member_entries` of ``Scenario()``); default the values stored in the
             provenance (:meth:`reference`).
         level : float
             Central fraction of the band (0.95: from the 2.5 % to the 97.5 % quantile).

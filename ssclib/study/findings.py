@@ -1,6 +1,6 @@
 """What the reproduction finds: each of the paper's results beside the model's, with a verdict.
 
-:func:`findings` gathers, from one :class:`~ssclib.study.Study`, the results the paper states
+:func:`findings` gathers, for one :class:`~ssclib.study.Scenario`, the results the paper states
 (Tables 1-5, the spillover modes, the stability of the rate feedback, the discretization check of
 Eq. 42, the Fig. 5 features) and the model's, each with the tolerance it is judged by and whether
 it is met. The introduction shows this table, so its summary of what is and is not reproduced is
@@ -16,7 +16,9 @@ import pandas as pd
 
 from ..model import paper
 from . import published
-from .study import Study
+from . import digital, drf, lq, tables, vlab
+from .designs import DRF_DESIGNS, Design
+from .scenario import Scenario
 from .text import mode_numbers_text
 
 __all__ = ["findings"]
@@ -32,12 +34,12 @@ def _median(df: pd.DataFrame, design: str, col: str = "error %") -> float:
     return float(e.median()) if e.notna().any() else float("nan")
 
 
-def findings(study: Study) -> pd.DataFrame:
+def findings(scenario: Scenario) -> pd.DataFrame:
     """The paper's results beside the model's, each with its tolerance and verdict.
 
     Parameters
     ----------
-    study : ssclib.study.Study
+    scenario : ssclib.study.Scenario
 
     Returns
     -------
@@ -50,26 +52,26 @@ def findings(study: Study) -> pd.DataFrame:
     def add(result, paper_text, model_text, criterion, ok, chapter):
         rows.append((result, paper_text, model_text, criterion, bool(ok), chapter))
 
-    freq = study.tables.frequencies()
+    freq = tables.frequencies(scenario)
     e6, e19 = freq["error %"].abs()[:6].max(), freq["error %"].abs().max()
     add("natural frequencies, modes 1-6", "Table 4", f"within {e6:.2f} %", "within 1 %", e6 <= 1.0, 1)
     add("natural frequencies, all 19 modes", "Table 4", f"within {e19:.2f} %", "within 3 %", e19 <= 3.0, 1)
 
-    t1 = study.tables.table1()
+    t1 = tables.table1(scenario)
     for design, tol in (("MFDRF", 0.003), ("LQDRF", 0.015)):
         d = float(t1.loc[t1["design"] == design, "difference"].abs().max())
         add(f"{design} gains (Table 1)", "Table 1", f"largest difference {d:.4f} lb-s/in",
             f"within {tol:g} lb-s/in", d <= tol, 3)
 
-    t2 = study.tables.table2()
+    t2 = tables.table2(scenario)
     for design, tol, ch in (("LQR", 8.0, 2), ("LQG", 12.0, 2), ("LQG 5-sensor", 12.0, 2), ("MFDRF", 5.0, 3),
                             ("LQDRF", 10.0, 3)):
         e = _largest(t2, design)
         add(f"{design} damping of modes 1-6 (Table 2)", "Table 2", f"within {e:.1f} %", f"within {tol:g} %",
             e <= tol, ch)
 
-    t3 = study.tables.table3()
-    z3 = study.scenario.higher_mode_damping_table3
+    t3 = tables.table3(scenario)
+    z3 = scenario.higher_mode_damping_table3
     for design, tol, ch in (("LQR", 10.0, 2), ("LQG 5-sensor", 10.0, 2), ("MFDRF", 15.0, 3), ("LQDRF", 15.0, 3)):
         e = _median(t3, design)
         add(f"{design} performance index (Table 3)", "Table 3", f"median error {e:.1f} %", f"median within {tol:g} %",
@@ -80,15 +82,15 @@ def findings(study: Study) -> pd.DataFrame:
         "the loop is stable there", lqg3.notna().all(), 2)
 
     spill_paper = tuple(int(k) for k in paper.value("LQG spillover modes"))
-    spill_model = study.lq.loop("LQG").unstable_modes
+    spill_model = lq.loop(scenario, Design.LQG).unstable_modes
     add("modes the reduced LQG destabilizes (no damping in modes 7-19)", f"modes {mode_numbers_text(spill_paper)}",
         f"modes {mode_numbers_text(spill_model)}", "the same modes", set(spill_model) == set(spill_paper), 2)
 
-    worst = max(float(np.max(study.drf.tracking(study.drf.design(d).D).roots.real)) for d in ("MFDRF", "LQDRF"))
+    worst = max(float(np.max(drf.tracking(scenario, drf.design(scenario, d).D).roots.real)) for d in DRF_DESIGNS)
     add("every mode stable under both rate feedback designs", "yes", "yes" if worst < 0 else "no",
         "all 19 roots in the left half plane", worst < 0, 3)
 
-    t5 = study.tables.table5().set_index(["mode", "design"])["model"]
+    t5 = tables.table5(scenario).set_index(["mode", "design"])["model"]
     p5 = published.table(5, wide=True)
     r_paper = float(p5.loc[6, "LQG"] / p5.loc[6, "LQR"])
     r_model = float(t5.loc[(6, "LQG")] / t5.loc[(6, "LQR")])
@@ -103,13 +105,13 @@ def findings(study: Study) -> pd.DataFrame:
     add("loss of the full-model LQG against LQR, energy Q (Table 5)", f"below {100 * bound:.0f} %",
         f"{100 * loss_full:.1f} %", f"below {100 * bound:.0f} %", loss_full < bound, 2)
 
-    digits = float(np.min(study.digital.pole_check().digits))
+    digits = float(np.min(digital.pole_check(scenario).digits))
     need = float(paper.value("discrete pole agreement"))
     add("discrete controller poles against continuous ones (Eq. 42)", f"{need:.0f} significant digits or more",
         f"{min(digits, 12.0):.0f} or more" if digits >= 12 else f"{digits:.1f}", f"at least {need:.0f}",
         digits >= need, 4)
 
-    crit = study.vlab.fig5_criteria()
+    crit = vlab.fig5_criteria(scenario)
     add("Fig. 5 features: frequencies, theory magnitudes, measurement against theory", "Sec. V",
         f"{int(crit['pass'].sum())} of {len(crit)} features within the limits", "every feature", crit["pass"].all(), 5)
     return pd.DataFrame(rows, columns=["result", "paper", "model", "criterion", "reproduced", "chapter"])

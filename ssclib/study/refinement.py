@@ -25,41 +25,41 @@ from ..core._checks import check_bool, check_count
 from ..core.statespace import TIME_UNIT_CS
 from ..model.lab import PAIRS, lab_damping_ratios
 from ..optim.multistart import OptimizationError
-from .study import Study
+from . import digital, drf, lab, lq
+from .scenario import Scenario
 
-__all__ = ["refined_study", "lab_modal_plant", "refinement"]
-
-
-
-def _check_study(study: Study) -> Study:
-    if not isinstance(study, Study):
-        raise TypeError(f"study must be an ssclib Study (ssclib.study.Study()), got {type(study).__name__}.")
-    return study
+__all__ = ["refined_scenario", "lab_modal_plant", "refinement"]
 
 
-def refined_study(study: Study, n_sub: int) -> Study:
-    """``study`` with the lab beam refined into ``n_sub`` elements per 10-in. bay.
+def _check_scenario(scenario: Scenario) -> Scenario:
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be an ssclib.study.Scenario, got {type(scenario).__name__}.")
+    return scenario
+
+
+def refined_scenario(scenario: Scenario, n_sub: int) -> Scenario:
+    """``scenario`` with the lab beam refined into ``n_sub`` elements per 10-in. bay.
 
     The controller's settings are held at the book's: the alpha shift of the Kalman filters is
-    the one the paper's rule gives on the 19-DOF model (``study.lq.kalman_alpha()``), so that
-    only the structure changes with ``n_sub``.
+    the one the paper's rule gives on the 19-DOF model (:func:`ssclib.study.lq.kalman_alpha`),
+    so that only the structure changes with ``n_sub``.
 
     Raises
     ------
     TypeError, ValueError
-        ``study`` is not a Study; ``n_sub`` is not an integer >= 1.
+        ``scenario`` is not a Scenario; ``n_sub`` is not an integer >= 1.
     """
-    study = _check_study(study)
+    scenario = _check_scenario(scenario)
     n_sub = check_count(n_sub, "n_sub", 1)
-    return study.with_changes(beam_elements_per_bay=n_sub, kalman_alpha=study.lq.kalman_alpha())
+    return scenario.replace(beam_elements_per_bay=n_sub, kalman_alpha=lq.kalman_alpha(scenario))
 
 
-def lab_modal_plant(study: Study, k: int | None = None, higher_modes: float = 0.0) -> ModalPlant:
-    """The modal plant (cs units) of the lowest ``k`` modes of the study's lab structure, with the
-    static residual of the rest when ``k`` is below the number of DOF; pairs at grid points 5, 7,
-    9; modal damping of :func:`ssclib.model.lab.lab_damping_ratios` (``higher_modes`` beyond
-    mode 6)."""
-    m = _check_study(study).models(higher_modes)
+def lab_modal_plant(scenario: Scenario, k: int | None = None, higher_modes: float = 0.0) -> ModalPlant:
+    """The modal plant (cs units) of the lowest ``k`` modes of the scenario's lab structure, with
+    the static residual of the rest when ``k`` is below the number of DOF; pairs at grid points
+    5, 7, 9; modal damping of :func:`ssclib.model.lab.lab_damping_ratios` (``higher_modes``
+    beyond mode 6)."""
+    m = lab.models(_check_scenario(scenario), higher_modes)
     n = m.structure.n
     k = n if k is None else min(check_count(k, "k", 1), n)
     zeta = lab_damping_ratios(higher_modes, n)[:k]
@@ -67,7 +67,7 @@ def lab_modal_plant(study: Study, k: int | None = None, higher_modes: float = 0.
                        time_unit=TIME_UNIT_CS)
 
 
-def refinement(study: Study, n_subs: Sequence[int] = (1, 2, 4, 8, 16, 32), n_scan: int = 200,
+def refinement(scenario: Scenario, n_subs: Sequence[int] = (1, 2, 4, 8, 16, 32), n_scan: int = 200,
                k_design: int = 24, progress: bool = False) -> pd.DataFrame:
     """The lab beam refined: frequencies, the reduced LQG's spillover and the MFDRF optimum.
 
@@ -79,7 +79,7 @@ def refinement(study: Study, n_subs: Sequence[int] = (1, 2, 4, 8, 16, 32), n_sca
 
     Parameters
     ----------
-    study : Study
+    scenario : Scenario
     n_subs : sequence of int
         Beam elements per 10-in. bay (1: the paper's eight elements).
     n_scan : int
@@ -103,7 +103,7 @@ def refinement(study: Study, n_subs: Sequence[int] = (1, 2, 4, 8, 16, 32), n_sca
         inherent damping the unstable modes would need), ``MFDRF gamma`` (lb), ``MFDRF D``
         (3 x 3, lb-s/in.), ``MFDRF start``, ``MFDRF unstable`` (count), ``seconds``.
     """
-    study = _check_study(study)
+    scenario = _check_scenario(scenario)
     if isinstance(n_subs, (str, bytes)) or not isinstance(n_subs, (Sequence, np.ndarray)):
         raise TypeError(f"n_subs must be a sequence of integers >= 1, got {type(n_subs).__name__}.")
     if len(n_subs) == 0:
@@ -115,24 +115,24 @@ def refinement(study: Study, n_subs: Sequence[int] = (1, 2, 4, 8, 16, 32), n_sca
     rows, D_prev = [], None
     for s in n_subs:
         t0 = time.perf_counter()
-        st = refined_study(study, s)
-        m = st.models(0.0)
+        st = refined_scenario(scenario, s)
+        m = lab.models(st, 0.0)
         n = m.structure.n
         scan_model = lab_modal_plant(st, n_scan)
-        lqg = spillover_scan(scan_model, st.digital.lqg_controller().controller, min(n_scan, n))
+        lqg = spillover_scan(scan_model, digital.lqg_controller(st).controller, min(n_scan, n))
         design_model = lab_modal_plant(st, k_design)
         eye = np.eye(design_model.size)
         mf, how = None, "multistart"
         if D_prev is not None:
             try:
-                mf = mfdrf(design_model.plant, eye, st.scenario.zeta_l, st.drf.modes, M=eye,
+                mf = mfdrf(design_model.plant, eye, st.zeta_l, drf.modes(st), M=eye,
                            options=DRFOptions(n_starts=1, start=D_prev))
                 how = "continuation"
             except OptimizationError:
                 mf = None
         if mf is None:
-            mf = mfdrf(design_model.plant, eye, st.scenario.zeta_l, st.drf.modes, M=eye,
-                       options=DRFOptions(n_starts=st.scenario.mfdrf_starts))
+            mf = mfdrf(design_model.plant, eye, st.zeta_l, drf.modes(st), M=eye,
+                       options=DRFOptions(n_starts=st.mfdrf_starts))
         D_prev = mf.D
         mf_scan = spillover_scan(scan_model, mf.D, min(n_scan, n))
         row = {"n_sub": int(s), "elements": 8 * int(s), "dof": n}
