@@ -90,7 +90,8 @@ from ssclib.laws.spillover import spillover_scan  # noqa: E402
 from ssclib.core.closedloop import feedback  # noqa: E402
 from ssclib.core.tracking import track_modes  # noqa: E402
 from ssclib.model.grid import GRID_ZETA, bays_for_dof, space_grid  # noqa: E402
-from ssclib.study.large import LargeSettings, large_lqg, large_mfdrf, large_modal_plant  # noqa: E402
+from ssclib.study.large import large_lqg, large_mfdrf, large_modal_plant  # noqa: E402
+from ssclib.study.large_rules import LargeSettings  # noqa: E402
 
 #: Target sizes (DOF); the platform's exact count is near each.
 SIZES = (100, 300, 1000, 2000, 5000, 10000, 30000, 100000)

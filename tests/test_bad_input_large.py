@@ -29,16 +29,14 @@ from ssclib.laws.modal_checks import dense_counterpart, modal_convergence, modal
 from ssclib.laws.placement import check_dof_labels, modal_participation, propose_pairs, translation_dofs
 from ssclib.laws.spillover import reduced_modal_lqg, spillover_scan
 from ssclib.model.grid import space_grid
+from ssclib.study.large_rules import LargeSettings, pair_reach, ray_damping
 from ssclib.study.large import (
-    LargeSettings,
     benchmark_facts,
     large_designs,
     large_lqdrf,
     large_lqg,
     large_mfdrf,
     large_modal_plant,
-    pair_reach,
-    ray_damping,
     stored_benchmark,
 )
 
@@ -615,17 +613,17 @@ def test_lowest_modes_refuses_by_name_or_answers(grid, k, sigma, rtol, sturm):
 
 @pytest.fixture(scope="module")
 def study():
-    from ssclib.study import Study
+    from ssclib.study import Scenario
 
-    return Study()
+    return Scenario()
 
 
-def test_refinement_functions_refuse_what_is_not_a_study(study):
-    from ssclib.study.large import lab_modal_plant, refined_study, refinement
+def test_refinement_functions_refuse_what_is_not_a_scenario(study):
+    from ssclib.study.refinement import lab_modal_plant, refined_scenario, refinement
 
     # once: AttributeError ('str' object has no attribute 'with_changes')
-    for call in (lambda: refined_study("study", 2), lambda: lab_modal_plant(None), lambda: refinement(3, (1,))):
-        with pytest.raises(TypeError, match="study must be an ssclib Study"):
+    for call in (lambda: refined_scenario("study", 2), lambda: lab_modal_plant(None), lambda: refinement(3, (1,))):
+        with pytest.raises(TypeError, match="scenario must be an ssclib.study.Scenario"):
             call()
 
 
@@ -634,7 +632,7 @@ def test_refinement_functions_refuse_what_is_not_a_study(study):
        n_scan=st.one_of(st.just(10), _junk), k_design=st.one_of(st.just(8), _junk),
        progress=st.one_of(st.just(False), _junk))
 def test_refinement_refuses_its_arguments_before_any_design(study, n_subs, n_scan, k_design, progress):
-    from ssclib.study.large import refinement
+    from ssclib.study.refinement import refinement
 
     valid = (isinstance(n_subs, (list, tuple)) and bool(n_subs) and all(_count(s, 1) for s in n_subs)
              and _count(n_scan, 1) and _count(k_design, 6) and isinstance(progress, bool))
@@ -649,15 +647,15 @@ def test_refinement_refuses_its_arguments_before_any_design(study, n_subs, n_sca
 @_FEW
 @given(k=st.one_of(st.none(), _junk, st.integers(1, 19)), hm=st.one_of(st.just(0.0), _junk, st.floats(0, 0.9)),
        n_sub=st.one_of(_junk, st.integers(1, 3)))
-def test_lab_modal_plant_and_refined_study_refuse_by_name(study, k, hm, n_sub):
-    from ssclib.study.large import lab_modal_plant, refined_study
+def test_lab_modal_plant_and_refined_scenario_refuse_by_name(study, k, hm, n_sub):
+    from ssclib.study.refinement import lab_modal_plant, refined_scenario
 
     out = _outcome(lambda: lab_modal_plant(study, k, hm), (k is None or _count(k, 1)) and _in(hm, 0, 1, high_open=True),
                    "k must", "higher_modes")
     if out is not None:
         assert out.n_retained == (19 if k is None else min(k, 19))
     if not _count(n_sub, 1):
-        _outcome(lambda: refined_study(study, n_sub), False, "n_sub")
+        _outcome(lambda: refined_scenario(study, n_sub), False, "n_sub")
 
 
 # ------------------------------------------------------------------ LargeDesigns: its methods' arguments

@@ -6,7 +6,8 @@ import pytest
 
 from ssclib.model.grid import bays_for_dof, space_grid
 from ssclib.robust import hinfnorm
-from ssclib.study.large import LargeSettings, large_modal_plant
+from ssclib.study.large import large_modal_plant
+from ssclib.study.large_rules import LargeSettings
 from ssclib.study.robust_large import (PlatformHinfSettings, platform_hinf, platform_performance_plant,
                                        stored_platform_hinf, write_platform_hinf)
 

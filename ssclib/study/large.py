@@ -4,7 +4,7 @@ The paper expects the advantage of direct rate feedback to be "more dramatic for
 systems for which the ratio of the numbers of modeled to unmodeled modes is much smaller"
 (Sec. III). Two ways to get there:
 
-* :func:`ssclib.study.refinement.refinement` (re-exported here): the lab beam of Sec. III refined from its eight 10-in. elements to several
+* :func:`ssclib.study.refinement.refinement`: the lab beam of Sec. III refined from its eight 10-in. elements to several
   hundred (the scenario's ``beam_elements_per_bay``), the controllers designed as in chapters 2-3
   on each refined model: the frequencies, the reduced LQG's unstable modes (Eqs. 20-24) and the
   MFDRF optimum (Eqs. 27-28) as the model approaches the continuum;
@@ -38,7 +38,7 @@ from ..laws.modal import ModalPlant, check_modal, modal_plant
 from ..laws.placement import check_dof_labels, modal_participation
 from ..laws.spillover import ReducedLQG, SpilloverScan, first_modes, reduced_modal_lqg, spillover_scan
 from ..optim._threads import one_blas_thread
-from .large_rules import (  # noqa: F401 - LargeSettings, DesignTargetError, pair_reach re-exported
+from .large_rules import (
     DesignTargetError,
     check_modes_given,
     check_structure_like,
@@ -50,13 +50,9 @@ from .large_rules import (  # noqa: F401 - LargeSettings, DesignTargetError, pai
     pair_reach,
     ray_damping,
 )
-from .refinement import lab_modal_plant, refined_study, refinement  # noqa: F401 - re-exported
 
-__all__ = ["LARGE_DESIGNS", "LargeSettings", "LargeDesigns", "DesignTargetError", "large_designs", "pair_reach",
-           "ray_damping",
-           "large_modal_plant",
-           "large_lqg", "large_mfdrf", "large_lqdrf", "refined_study", "lab_modal_plant", "refinement",
-           "stored_benchmark", "benchmark_facts"]
+__all__ = ["LARGE_DESIGNS", "LargeDesigns", "large_designs", "large_modal_plant", "large_lqg", "large_mfdrf",
+           "large_lqdrf", "stored_benchmark", "benchmark_facts"]
 
 #: The designs of :func:`large_designs`, in the order of the book's tables.
 LARGE_DESIGNS = ("LQG", "MFDRF", "LQDRF")
