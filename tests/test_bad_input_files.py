@@ -222,6 +222,7 @@ def test_written_files_round_trip_and_are_symmetric_lower(tmp_path):
 # ------------------------------------------------------------------ the ensemble's member files
 
 import ssclib.study.ensemble as E  # noqa: E402
+from ssclib.study import ensemble_files, ensemble_results, ensemble_targets  # noqa: E402
 from ssclib.cli.main import main  # noqa: E402
 
 computed: list = []
@@ -297,13 +298,13 @@ def test_an_invalid_member_file_is_named_moved_aside_and_recomputed(tmp_path, ho
     good = (tmp_path / "ensemble.csv").read_bytes()
     target = tmp_path / "members" / "member-0002.csv"
     _damage(target, how)
-    with pytest.warns(E.MemberFileWarning, match=f"member-0002.csv is invalid: .*({why})") as record:
+    with pytest.warns(ensemble_files.MemberFileWarning, match=f"member-0002.csv is invalid: .*({why})") as record:
         ens = _run(tmp_path)
     assert computed == [2]  # recomputed, the others kept
     assert len(str(record[0].message)) < 400
     assert (tmp_path / "members" / "member-0002.csv.invalid").exists()
     assert ens.members["member"].tolist() == [0, 1, 2] and (tmp_path / "ensemble.csv").read_bytes() == good
-    with pytest.warns(E.MemberFileWarning):  # a second damaged copy goes beside the first
+    with pytest.warns(ensemble_files.MemberFileWarning):  # a second damaged copy goes beside the first
         _damage(target, "empty")
         _run(tmp_path)
     assert (tmp_path / "members" / "member-0002.csv.invalid.1").exists()
@@ -312,7 +313,7 @@ def test_an_invalid_member_file_is_named_moved_aside_and_recomputed(tmp_path, ho
 def test_a_failed_member_without_reason_is_invalid(tmp_path):
     _run(tmp_path)
     _damage(tmp_path / "members" / "member-0001.csv", "set reason=")
-    with pytest.warns(E.MemberFileWarning, match="member-0001.csv is invalid: it is a failed member without a reason"):
+    with pytest.warns(ensemble_files.MemberFileWarning, match="member-0001.csv is invalid: it is a failed member without a reason"):
         _run(tmp_path)
     assert computed == [1]
 
@@ -382,7 +383,7 @@ def test_a_second_run_into_the_same_folder_is_refused(tmp_path, capsys):
         if index == 0:
             try:
                 _run(tmp_path, n=1)
-            except E.EnsembleLocked as exc:
+            except ensemble_files.EnsembleLocked as exc:
                 nested.append(str(exc))
         return quick_member(index, seed)
 
@@ -394,7 +395,7 @@ def test_a_second_run_into_the_same_folder_is_refused(tmp_path, capsys):
     live = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
     try:
         (tmp_path / ".ensemble.lock").write_text(f"{live.pid} {socket.gethostname()}\n")
-        with pytest.raises(E.EnsembleLocked, match=f"another ensemble run \\(pid {live.pid}"):
+        with pytest.raises(ensemble_files.EnsembleLocked, match=f"another ensemble run \\(pid {live.pid}"):
             _run(tmp_path / "", n=3)
         assert computed == []
         assert main(["ensemble", "--out", str(tmp_path), "--n", "3", "--n-jobs", "1"]) == 2
@@ -404,7 +405,7 @@ def test_a_second_run_into_the_same_folder_is_refused(tmp_path, capsys):
         live.wait()
     # a lock of another machine cannot be checked: refused
     (tmp_path / ".ensemble.lock").write_text("1 some-other-host\n")
-    with pytest.raises(E.EnsembleLocked, match="some-other-host"):
+    with pytest.raises(ensemble_files.EnsembleLocked, match="some-other-host"):
         _run(tmp_path, n=3)
 
 
@@ -415,16 +416,16 @@ def test_a_stale_lock_is_taken_over(tmp_path):
     lock.write_text(f"{_dead_pid()} {socket.gethostname()}\n")
     (tmp_path / "members").mkdir()
     (tmp_path / "members" / ".member-0000.csv.dead.tmp").write_text("half")  # left by a killed run
-    with pytest.warns(E.MemberFileWarning, match="took over the lock"):
+    with pytest.warns(ensemble_files.MemberFileWarning, match="took over the lock"):
         ens = _run(tmp_path)
     assert ens.size == 3 and not lock.exists()
     assert not list(tmp_path.rglob("*.tmp"))
     lock.write_text("")  # garbled by a crash, long ago
     os.utime(lock, (1e9, 1e9))
-    with pytest.warns(E.MemberFileWarning, match="took over the lock"):
+    with pytest.warns(ensemble_files.MemberFileWarning, match="took over the lock"):
         _run(tmp_path)
     lock.write_text("")  # being written right now: refused
-    with pytest.raises(E.EnsembleLocked, match="just starting"):
+    with pytest.raises(ensemble_files.EnsembleLocked, match="just starting"):
         _run(tmp_path)
 
 
@@ -860,7 +861,7 @@ def test_reproduce_with_a_folder_in_place_of_the_journal(tmp_path, capsys, monke
 
 @pytest.fixture(scope="module")
 def shipped():
-    return E.load_ensemble()
+    return ensemble_results.load_ensemble()
 
 
 def test_ensemble_results_refuse_bad_arguments(shipped, tmp_path):
@@ -872,10 +873,10 @@ def test_ensemble_results_refuse_bad_arguments(shipped, tmp_path):
     (tmp_path / "m.csv").write_text("member,seed,status,reason\n0,1,ok,\n")
     (tmp_path / "m.json").write_text("{garbled")
     cases = [
-        (lambda: E.load_ensemble(tmp_path / "empty.csv"), ValueError, "empty.csv is not an ensemble table"),
-        (lambda: E.load_ensemble(tmp_path / "other.csv"), ValueError, "lacks the columns"),
-        (lambda: E.load_ensemble(tmp_path / "m.csv"), ValueError, "m.json is not the JSON provenance"),
-        (lambda: E.load_ensemble(3), TypeError, "path must be"),
+        (lambda: ensemble_results.load_ensemble(tmp_path / "empty.csv"), ValueError, "empty.csv is not an ensemble table"),
+        (lambda: ensemble_results.load_ensemble(tmp_path / "other.csv"), ValueError, "lacks the columns"),
+        (lambda: ensemble_results.load_ensemble(tmp_path / "m.csv"), ValueError, "m.json is not the JSON provenance"),
+        (lambda: ensemble_results.load_ensemble(3), TypeError, "path must be"),
         (lambda: shipped.values(3), TypeError, "entry must be"),
         (lambda: shipped.band(entry, "0.9"), TypeError, "level"),
         (lambda: shipped.band(entry, 1.0), ValueError, "level"),
@@ -884,15 +885,15 @@ def test_ensemble_results_refuse_bad_arguments(shipped, tmp_path):
         (lambda: shipped.summary(reference=pd.DataFrame({"x": [1]})), ValueError, "reference lacks"),
         (lambda: shipped.fraction(lambda r: 1 / 0), ValueError, "condition raised ZeroDivisionError.*member 0"),
         (lambda: shipped.fraction(lambda r: "yes"), TypeError, "must return True or False"),
-        (lambda: E.entry_rows(3, "x"), TypeError, "summary must be"),
-        (lambda: E.entry_rows(shipped.summary(), 3), TypeError, "prefix"),
-        (lambda: E.inside_counts(pd.DataFrame()), ValueError, "summary lacks the columns"),
-        (lambda: E.member_targets(1, perturbation=3), TypeError, "perturbation"),
+        (lambda: ensemble_results.entry_rows(3, "x"), TypeError, "summary must be"),
+        (lambda: ensemble_results.entry_rows(shipped.summary(), 3), TypeError, "prefix"),
+        (lambda: ensemble_results.inside_counts(pd.DataFrame()), ValueError, "summary lacks the columns"),
+        (lambda: ensemble_targets.member_targets(1, perturbation=3), TypeError, "perturbation"),
         (lambda: E.compute_member(-1), ValueError, "index must be an integer >= 0"),
         (lambda: E.compute_member(0, seed=1.5), ValueError, "seed"),
         (lambda: E.compute_member(0, max_cost_ratio=-1), ValueError, "max_cost_ratio"),
         (lambda: E.compute_member(0, perturbation="x"), TypeError, "perturbation"),
-        (lambda: E.Ensemble(shipped.members, provenance=3), TypeError, "provenance"),
+        (lambda: ensemble_results.Ensemble(shipped.members, provenance=3), TypeError, "provenance"),
         (lambda: E.ensemble_summary(study=3), TypeError, "study must be"),
         (lambda: E.ensemble_summary(ensemble=3), TypeError, "ensemble must be"),
     ]

@@ -23,6 +23,7 @@ from ssclib.model import paper
 from ssclib.study import published
 from ssclib.model.lab import lab_parameters
 from ssclib.study import ensemble as E
+from ssclib.study import ensemble_files, ensemble_results, ensemble_targets
 
 
 def fake_member(index, seed):
@@ -43,7 +44,7 @@ def test_half_units_follow_the_last_printed_digit():
 
 
 def test_printed_half_units_of_the_calibration_targets():
-    h = E.printed_half_units()
+    h = ensemble_targets.printed_half_units()
     np.testing.assert_array_equal(h["omega"], np.full(19, 0.5))  # Table 4 IP: whole rad/s
     for d in ("MFDRF", "LQDRF"):
         np.testing.assert_array_equal(h["drf_rp"][d], np.full(6, 0.05))  # one decimal in Table 4
@@ -52,21 +53,21 @@ def test_printed_half_units_of_the_calibration_targets():
 
 
 def test_targets_are_seeded_and_a_member_does_not_depend_on_the_ensemble_size():
-    a, b = E.member_targets(3), E.member_targets(3)
+    a, b = ensemble_targets.member_targets(3), ensemble_targets.member_targets(3)
     for key in ("omega",):
         np.testing.assert_array_equal(a[key], b[key])
-    assert not np.array_equal(a["omega"], E.member_targets(4)["omega"])
-    assert not np.array_equal(a["omega"], E.member_targets(3, seed=7)["omega"])
-    child = np.random.SeedSequence(E.ENSEMBLE_SEED).spawn(10)[3]
-    np.testing.assert_array_equal(E.member_seed(E.ENSEMBLE_SEED, 3).generate_state(4), child.generate_state(4))
+    assert not np.array_equal(a["omega"], ensemble_targets.member_targets(4)["omega"])
+    assert not np.array_equal(a["omega"], ensemble_targets.member_targets(3, seed=7)["omega"])
+    child = np.random.SeedSequence(ensemble_targets.ENSEMBLE_SEED).spawn(10)[3]
+    np.testing.assert_array_equal(ensemble_targets.member_seed(ensemble_targets.ENSEMBLE_SEED, 3).generate_state(4), child.generate_state(4))
     with pytest.raises(ValueError, match="index must be an integer >= 0"):
-        E.member_seed(1, -1)
+        ensemble_targets.member_seed(1, -1)
 
 
 def test_rounding_stays_within_half_a_unit_and_keeps_the_gains_symmetric():
     base = calfit.calibration_data()
-    h = E.printed_half_units()
-    model = E.Perturbation(bootstrap=False)
+    h = ensemble_targets.printed_half_units()
+    model = ensemble_targets.Perturbation(bootstrap=False)
     moved = 0
     for k in range(20):
         t = model.targets(np.random.default_rng(k))
@@ -83,10 +84,10 @@ def test_rounding_stays_within_half_a_unit_and_keeps_the_gains_symmetric():
 
 def test_bootstrap_adds_the_fits_own_centred_residuals_per_group():
     base = calfit.calibration_data()
-    res = E.fit_log_residuals()
+    res = ensemble_targets.fit_log_residuals()
     assert {k: v.size for k, v in res.items()} == {"frequency 1-6": 6, "frequency 7-19": 13, "DRF root": 12,
                                                    "DRF damping": 12}
-    t = E.Perturbation(rounding=False, gains=False).targets(np.random.default_rng(0))
+    t = ensemble_targets.Perturbation(rounding=False, gains=False).targets(np.random.default_rng(0))
     centred = res["frequency 7-19"] - res["frequency 7-19"].mean()
     drawn = np.log(t["omega"][6:] / base["omega"][6:])
     assert all(np.isclose(centred, x, rtol=0, atol=1e-14).any() for x in drawn)
@@ -96,18 +97,18 @@ def test_bootstrap_adds_the_fits_own_centred_residuals_per_group():
 
 
 def test_no_perturbation_gives_the_published_targets():
-    t = E.Perturbation(rounding=False, bootstrap=False, gains=False).targets(np.random.default_rng(0))
+    t = ensemble_targets.Perturbation(rounding=False, bootstrap=False, gains=False).targets(np.random.default_rng(0))
     base = calfit.calibration_data()
     np.testing.assert_array_equal(t["omega"], base["omega"])
     np.testing.assert_array_equal(t["D"]["LQDRF"], base["D"]["LQDRF"])
     with pytest.raises(TypeError, match="rng must be a numpy.random.Generator"):
-        E.Perturbation().targets(0)
+        ensemble_targets.Perturbation().targets(0)
     with pytest.raises(TypeError, match="rounding must be True or False"):
-        E.Perturbation(rounding=1)
+        ensemble_targets.Perturbation(rounding=1)
 
 
 def test_the_fit_takes_the_perturbed_targets():
-    data = E.member_targets(0)
+    data = ensemble_targets.member_targets(0)
     r = calfit.fit_residuals(np.log(lab_parameters().to_vector()), data)
     assert 0.5 * r @ r > E._stored_fit_cost()  # the stored parameters fit them worse than the paper's
 
@@ -151,7 +152,7 @@ def test_a_member_on_the_stored_parameters_reproduces_the_books_tables(study, bo
 def test_the_shipped_ensemble_holds_the_books_current_results(book_entries):
     """If this fails, a change of the model or the designs has made the shipped ensemble stale:
     recompute it (README, "The ensemble of plausible models")."""
-    ref = E.load_ensemble().reference().set_index("entry")
+    ref = ensemble_results.load_ensemble().reference().set_index("entry")
     fresh = book_entries.set_index("entry")
     assert set(fresh.index) <= set(ref.index), sorted(set(fresh.index) - set(ref.index))
     a, b = fresh["model"].to_numpy(), ref.loc[fresh.index, "model"].to_numpy()
@@ -196,9 +197,9 @@ def test_run_ensemble_counts_failures_and_writes_one_row_per_member(tmp_path):
     assert ens.size == 4 and len(ens.ok) == 3
     assert ens.failures.to_dict("records") == [{"member": 1, "reason": "fit: RuntimeError: no start converged"}]
     prov = ens.provenance
-    assert (prov["size"], prov["members ok"], prov["members failed"], prov["seed"]) == (4, 3, 1, E.ENSEMBLE_SEED)
+    assert (prov["size"], prov["members ok"], prov["members failed"], prov["seed"]) == (4, 3, 1, ensemble_targets.ENSEMBLE_SEED)
     assert prov["failures"] == [{"member": 1, "reason": "fit: RuntimeError: no start converged"}]
-    shipped = E.load_ensemble(tmp_path)
+    shipped = ensemble_results.load_ensemble(tmp_path)
     assert shipped.members["member"].tolist() == [0, 1, 2, 3]
     assert shipped.provenance["size"] == 4
     np.testing.assert_allclose(shipped.values("table2 LQR mode 1"), [0.6, 0.62, 0.63])  # failed one left out
@@ -261,7 +262,7 @@ def test_run_ensemble_refuses_bad_arguments_before_computing(tmp_path):
             E.run_ensemble(**args)
     (tmp_path / "o" / "members").mkdir(parents=True)
     (tmp_path / "o" / "members" / "member-0003.csv").write_text("x\n1\n")
-    with pytest.warns(E.MemberFileWarning, match="member-0003.csv is invalid: its columns do not begin"):
+    with pytest.warns(ensemble_files.MemberFileWarning, match="member-0003.csv is invalid: its columns do not begin"):
         E.run_ensemble(tmp_path / "o", n=2, compute=fake_member, n_jobs=1, progress=False, reference=False)
     assert (tmp_path / "o" / "members" / "member-0003.csv.invalid").read_text() == "x\n1\n"
 
@@ -287,7 +288,7 @@ def synthetic(n=101):
         r["y"] = np.nan if r["member"] % 2 else 1.0
     members = E.combine_members(rows)
     prov = {"seed": 5, "reference": {"x": [95.0, 50.0], "y": [None, 1.0], "table2 LQR mode 1": [0.5, 0.6]}}
-    return E.Ensemble(members, prov)
+    return ensemble_results.Ensemble(members, prov)
 
 
 def test_summary_gives_median_band_and_whether_the_paper_lies_inside():
@@ -323,10 +324,10 @@ def test_fraction_answers_a_question_in_one_call():
 
 
 def test_the_shipped_ensemble_answers_the_chapters_questions():
-    ens = E.load_ensemble()
-    assert ens.size >= E.ENSEMBLE_SIZE and ens.provenance["seed"] == E.ENSEMBLE_SEED
+    ens = ensemble_results.load_ensemble()
+    assert ens.size >= E.ENSEMBLE_SIZE and ens.provenance["seed"] == ensemble_targets.ENSEMBLE_SEED
     assert ens.provenance["members failed"] == len(ens.failures) == int((ens.members.status != "ok").sum())
-    assert os.path.getsize(E.data_file("ensemble.csv")) < 1_000_000
+    assert os.path.getsize(ensemble_results.data_file("ensemble.csv")) < 1_000_000
     f = ens.unstable_fraction(12, 0.001)
     col = ens.ok["LQG RP mode 12 (higher modes 0.001)"].to_numpy(float)
     assert f.count == int((col[np.isfinite(col)] >= 0).sum())
@@ -370,7 +371,7 @@ def test_the_command_refuses_bad_usage_with_exit_2(tmp_path, capsys):
 def test_the_commands_help_states_the_books_defaults(capsys):
     assert main(["ensemble", "--help"]) == 0
     out = capsys.readouterr().out
-    assert f"the book's, {E.ENSEMBLE_SIZE})" in out and f"the book's, {E.ENSEMBLE_SEED})" in out
+    assert f"the book's, {E.ENSEMBLE_SIZE})" in out and f"the book's, {ensemble_targets.ENSEMBLE_SEED})" in out
     assert "resume" in out
 
 
@@ -380,8 +381,8 @@ def test_the_command_runs_and_resumes(tmp_path, capsys, monkeypatch):
     assert main(["ensemble", "--out", str(tmp_path), "--n", "3", "--n-jobs", "1"]) == 0
     err = capsys.readouterr().err
     assert "2 of 3 members converged, 1 failed" in err and "member 1 failed: fit: RuntimeError" in err
-    assert E.load_ensemble(tmp_path).size == 3
+    assert ensemble_results.load_ensemble(tmp_path).size == 3
     assert main(["ensemble", "--out", str(tmp_path), "--n", "3", "--n-jobs", "1"]) == 0
     assert "all were there already" in capsys.readouterr().err
-    runs = E.load_ensemble(tmp_path).provenance["runs"]
+    runs = ensemble_results.load_ensemble(tmp_path).provenance["runs"]
     assert [r["members computed"] for r in runs] == [3]  # the first run's record is kept

@@ -41,11 +41,11 @@ from ssclib.model import lab, paper
 from ssclib.study import published
 from ssclib.notebook import glue_all, mode_numbers_text, show
 from ssclib.plots import ensemble as figures
-from ssclib.study import Study, ensemble
+from ssclib.study import Study, ensemble, ensemble_results, ensemble_targets
 from ssclib.study.ensemble_results import outside_mark, paper_layout, paper_rows
 
 style.use_book_style()
-ens = ensemble.load_ensemble()
+ens = ensemble_results.load_ensemble()
 study = Study()
 book = ensemble.member_entries(study)  # the book's own values, by the chapters' code
 summary = ens.summary(reference=book).set_index("entry")
@@ -59,11 +59,11 @@ print(f"{ens.size} members, {len(ens.ok)} converged, "
 # numbers: the 19
 # open-loop frequencies of Table 4, and the real parts (Table 4) and damping ratios (Table 2) of
 # modes 1-6 under the two published gains of Table 1. Two things make those numbers uncertain
-# as targets, and {class}`ssclib.study.ensemble.Perturbation` draws both for every member:
+# as targets, and {class}`ssclib.study.ensemble_targets.Perturbation` draws both for every member:
 #
 # * **Rounding.** A printed number is known to its last digit: `0.0304` stands for anything
 #   within $\pm 0.00005$, `-2.1` for anything within $\pm 0.05$. The half unit is read from the
-#   printed value itself ({func}`~ssclib.study.ensemble.printed_half_units`; the data file keeps
+#   printed value itself ({func}`~ssclib.study.ensemble_targets.printed_half_units`; the data file keeps
 #   the paper's trailing zeros), with one reading stated: Table 4's frequencies end in `.0`
 #   throughout, as every entry of Tables 3 and 5 does (`10675.0`), which is how the recovered
 #   text writes whole numbers; they are taken as whole rad/s, $\pm 0.5$, as chapter 1 reads them.
@@ -79,9 +79,9 @@ print(f"{ens.size} members, {len(ens.ok)} converged, "
 # largest over the group):
 
 # %% tags=["remove-input"]
-half = ensemble.printed_half_units()
+half = ensemble_targets.printed_half_units()
 data = calibration.calibration_data()
-res = ensemble.fit_log_residuals()
+res = ensemble_targets.fit_log_residuals()
 d6 = ("MFDRF", "LQDRF")
 def both(key):
     return (np.concatenate([data[key][d] for d in d6]),
@@ -176,7 +176,7 @@ plt.show()
 # %% [markdown]
 # ## Tables 2-5 and Fig. 5 against the band
 #
-# For every published entry, {meth}`ssclib.study.ensemble.Ensemble.summary` gives the median of
+# For every published entry, {meth}`ssclib.study.ensemble_results.Ensemble.summary` gives the median of
 # the members and the band that holds the central 95 % of them, beside the paper and the book's
 # model. The paper *lies inside* when its value, read as the interval its printed digits allow,
 # meets the band. The count per table and design first:
@@ -196,7 +196,7 @@ counts["table"] = counts["table"].map(
     {"frequency": "frequencies (Table 4)", "fig5": "Fig. 5"}
     | {f"table{i}": f"Table {i}" for i in range(2, 6)})
 no_value = summary[summary["paper"].notna() & (summary["members"] == 0)]
-inside_all = ensemble.inside_counts(summary)
+inside_all = ensemble_results.inside_counts(summary)
 glue_all({f"in_{t}": f"{a} of {b}" for t, (a, b) in inside_all.items()})
 FULL = {"mode": "mode", "column": "design", "paper": "paper", "model": "book",
         "median": "median", "low": "2.5 %", "high": "97.5 %", "side": "paper vs band"}
@@ -294,7 +294,7 @@ in_full(5, digits=0)
 # magnitudes in in./lb; the experiment magnitude from the simulated measurement of chapter 5):
 
 # %% tags=["hide-input", "nbval-check-output"]
-fig5 = ensemble.entry_rows(summary, "fig5 ")
+fig5 = ensemble_results.entry_rows(summary, "fig5 ")
 words = fig5["entry"].str.removeprefix("fig5 ").str.split()
 cut = [2 if w[1] == "peak" else 1 for w in words]  # "first peak", ..., "antiresonance"
 fig5["feature"] = [" ".join(w[:n]) for w, n in zip(words, cut)]
@@ -554,7 +554,7 @@ glue_all({"gain_gap": gain_gap, "beta_gap": 100 * beta_gap,
 #
 # ## A question of your own
 #
-# {meth}`~ssclib.study.ensemble.Ensemble.fraction` answers "in what fraction of plausible models
+# {meth}`~ssclib.study.ensemble_results.Ensemble.fraction` answers "in what fraction of plausible models
 # ..." in one call, with the 95 % interval that the number of members allows. A condition is an
 # entry compared with a number (the entries are the names in the tables above, and
 # `ens.entries` lists them all), or any function of a member's row. In what fraction of plausible
@@ -585,7 +585,7 @@ print(ens.fraction(spills_as_in_the_paper))
 # parameters (`lab ...`) and every result, so any relation between them is one line of pandas
 # away. A new ensemble, with another seed or another uncertainty model, is
 # `ensemble.run_ensemble("results/mine", n=20, seed=7)` (a few seconds of one core per member;
-# `ensemble.compute_member(0, perturbation=ensemble.Perturbation(bootstrap=False))` computes one
+# `ensemble.compute_member(0, perturbation=ensemble_targets.Perturbation(bootstrap=False))` computes one
 # member with rounding alone).
 #
 # ## Exercises

@@ -119,10 +119,10 @@ glue("missed", "; ".join(f"{r.result} (paper: {r.paper}; model: {r.model})"
 # targets perturbed within their printed digits and the fit's misfit:
 
 # %% tags=["remove-input"]
-from ssclib.study import ensemble
+from ssclib.study import ensemble, ensemble_results
 
-ens = ensemble.load_ensemble()
-inside = ensemble.inside_counts(ens.summary(reference=ensemble.member_entries(study)))
+ens = ensemble_results.load_ensemble()
+inside = ensemble_results.inside_counts(ens.summary(reference=ensemble.member_entries(study)))
 always = [k for k in range(7, 20) if ens.unstable_fraction(k).value >= 0.995]
 ratio = ens.values("table5 LQG mode 6") / ens.values("table5 LQR mode 6")
 glue("ens_n", int(len(ens.ok)))

@@ -146,11 +146,11 @@ def _run(args) -> int:
     from pathlib import Path
 
     from ..fileio import interrupt_exit_code
-    from ..study import ensemble, ensemble_files
+    from ..study import ensemble, ensemble_files, ensemble_targets
     from .reproduce import prepare_out_dir, check_out_dir
 
     n = ensemble.ENSEMBLE_SIZE if args.n is None else args.n
-    seed = ensemble.ENSEMBLE_SEED if args.seed is None else args.seed
+    seed = ensemble_targets.ENSEMBLE_SEED if args.seed is None else args.seed
     try:
         out = check_out_dir(args.out, argument="--out")
         ensemble_files.check_layout(Path(out))  # DIR/members a file, DIR/ensemble.csv a folder

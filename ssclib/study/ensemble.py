@@ -8,7 +8,7 @@ uncertainty, and every result of the book recomputed on it with the chapters' ow
 (:func:`member_entries`, the functions of the chapters). The spread of a result
 over the members says how far it depends on the choice of the reconstruction.
 
-Perturbed targets (:class:`Perturbation`)
+Perturbed targets (:class:`~ssclib.study.ensemble_targets.Perturbation`)
 ------------------------------------------
 The uncertainty of the targets: the rounding of the published numbers (Tables 1, 2 and 4) to
 their last printed digit and a residual bootstrap of the stored fit's misfit, drawn for every
@@ -28,23 +28,23 @@ in which members finish. Each finished member is written at once as one small CS
 (``members/member-0007.csv``, under a temporary name then renamed into place), so a run that is
 stopped can be resumed: the members already in the folder are skipped. Each member file is
 checked on resume (its columns, every value a number, its status ``ok`` or ``failed``, its seed
-and the run's settings); an invalid one is named in a :class:`MemberFileWarning`, moved aside
+and the run's settings); an invalid one is named in a :class:`~ssclib.study.ensemble_files.MemberFileWarning`, moved aside
 as ``member-0007.csv.invalid`` and computed again, never counted. One run at a time writes into
-a folder: a second one is refused (:class:`EnsembleLocked`, the lock file
+a folder: a second one is refused (:class:`~ssclib.study.ensemble_files.EnsembleLocked`, the lock file
 ``DIR/.ensemble.lock`` holding the first run's process id). Then the combined
 ``ensemble.csv`` (one row per member, one column per quantity) and its provenance
 ``ensemble.json`` are written the same way. The same run goes to a cluster through joblib's Dask
 backend: ``with joblib.parallel_config(backend="dask"):`` around :func:`run_ensemble`, with a
 ``dask.distributed.Client`` connected (README, "The ensemble of plausible models").
 
-The results (:class:`Ensemble`)
+The results (:class:`~ssclib.study.ensemble_results.Ensemble`)
 -------------------------------
 The ensemble of the book ships as ``ssclib/data/ensemble.csv`` with ``ensemble.json``
-(:func:`load_ensemble`). :meth:`Ensemble.summary` gives every entry's median and central 95 %
-band beside the paper and the book's model; :meth:`Ensemble.fraction` answers a new question of
+(:func:`~ssclib.study.ensemble_results.load_ensemble`). :meth:`~ssclib.study.ensemble_results.Ensemble.summary` gives every entry's median and central 95 %
+band beside the paper and the book's model; :meth:`~ssclib.study.ensemble_results.Ensemble.fraction` answers a new question of
 the members in one call (:mod:`ssclib.study.ensemble_results`).
 
-The module is split by concern; every name is importable from here:
+The ensemble is four modules, one concern each:
 
 * :mod:`ssclib.study.ensemble_targets`: the perturbed calibration targets of a member;
 * this module: a member's entries and its computation (:func:`member_entries`,
@@ -57,7 +57,7 @@ The module is split by concern; every name is importable from here:
 
 Examples
 --------
->>> from ssclib.study.ensemble import load_ensemble
+>>> from ssclib.study.ensemble_results import load_ensemble
 >>> ens = load_ensemble()
 >>> ens.size >= 200
 True
@@ -84,8 +84,6 @@ import pandas as pd
 from ..model.lab import LabParameters
 from . import published
 from .ensemble_files import (
-    EnsembleLocked,
-    MemberFileWarning,
     check_layout,
     check_settings,
     combine_members,
@@ -104,13 +102,8 @@ from .ensemble_files import (
 )
 from .ensemble_results import (
     REQUIRED_COLUMNS,
-    ENTRY_HEADINGS,
     META_COLUMNS,
     Ensemble,
-    EnsembleFraction,
-    data_file,  # noqa: F401 - the shipped files, reached by this module's name too
-    entry_rows,
-    inside_counts,
     load_ensemble,
 )
 from .ensemble_targets import (
@@ -119,38 +112,21 @@ from .ensemble_targets import (
     decimal_half_unit,
     half_units,
     printed_paper,
-    fit_log_residuals,
     member_seed,
     member_targets,
-    printed_half_units,
 )
 from . import lq, tables
 from .designs import Design
 from .scenario import Scenario
 
 __all__ = [
-    "ENSEMBLE_SEED",
     "ENSEMBLE_SIZE",
     "MAX_COST_RATIO",
     "MAX_ENSEMBLE_SIZE",
-    "META_COLUMNS",
-    "Perturbation",
-    "printed_half_units",
-    "fit_log_residuals",
-    "member_seed",
-    "member_targets",
     "member_entries",
     "compute_member",
     "run_ensemble",
-    "MemberFileWarning",
-    "EnsembleLocked",
-    "EnsembleFraction",
-    "Ensemble",
-    "load_ensemble",
     "ensemble_summary",
-    "ENTRY_HEADINGS",
-    "entry_rows",
-    "inside_counts",
 ]
 
 #: Number of members of the book's ensemble.
@@ -274,7 +250,7 @@ def compute_member(index: int, seed: int = ENSEMBLE_SEED, perturbation: Perturba
                    max_cost_ratio: float = MAX_COST_RATIO) -> dict:
     """One member of the ensemble: its perturbed targets, its refit, every result of the book on it.
 
-    The targets are :func:`member_targets` ``(index, seed, perturbation)``; the fit is
+    The targets are :func:`~ssclib.study.ensemble_targets.member_targets` ``(index, seed, perturbation)``; the fit is
     :func:`ssclib.calibration.fit.fit_lab_parameters` with ``n_starts=0`` from the stored fit
     (``x0``), the bounds and weights of chapter 1; the results are :func:`member_entries` of
     ``Scenario(lab=fitted)``.
@@ -282,17 +258,17 @@ def compute_member(index: int, seed: int = ENSEMBLE_SEED, perturbation: Perturba
     Returns
     -------
     dict
-        The member's row: :data:`META_COLUMNS` (``status`` ``'ok'`` or ``'failed'``, ``reason``
+        The member's row: :data:`~ssclib.study.ensemble_results.META_COLUMNS` (``status`` ``'ok'`` or ``'failed'``, ``reason``
         the stage and one-line error of a failure, ``seconds`` of wall-clock time), the fitted
         parameters as ``lab <name>`` (blank if the fit failed) and every entry of
         :func:`member_entries` (blank for a failed member). A failure never raises: it is a
-        result, counted by :class:`Ensemble`. Only Ctrl-C (``KeyboardInterrupt``) propagates.
+        result, counted by :class:`~ssclib.study.ensemble_results.Ensemble`. Only Ctrl-C (``KeyboardInterrupt``) propagates.
 
     Raises
     ------
     ValueError, TypeError
         Before anything is computed: ``index`` or ``seed`` not an integer in ``[0, 2**63)``,
-        ``perturbation`` not a :class:`Perturbation`, ``max_cost_ratio`` not a finite number >= 1.
+        ``perturbation`` not a :class:`~ssclib.study.ensemble_targets.Perturbation`, ``max_cost_ratio`` not a finite number >= 1.
     """
     from ..calibration.fit import fit_lab_parameters
     from ..model.lab import LabParameters, lab_parameters
@@ -358,7 +334,7 @@ def run_ensemble(out: str | os.PathLike, n: int = ENSEMBLE_SIZE, seed: int = ENS
     n : int
         Number of members, 1 to :data:`MAX_ENSEMBLE_SIZE`.
     seed : int
-        Seed of the ensemble (:func:`member_seed`); a folder holding members of another seed is
+        Seed of the ensemble (:func:`~ssclib.study.ensemble_targets.member_seed`); a folder holding members of another seed is
         refused.
     n_jobs : int, optional
         Parallel workers of :class:`joblib.Parallel`: ``None`` uses the active
@@ -367,7 +343,7 @@ def run_ensemble(out: str | os.PathLike, n: int = ENSEMBLE_SIZE, seed: int = ENS
         with a ``dask.distributed.Client`` the members are computed on its cluster.
     compute : callable, optional
         ``compute(index, seed) -> row``, a mapping with at least ``member``, ``seed``,
-        ``status`` and ``reason`` (the other :data:`META_COLUMNS` are blank if missing); default
+        ``status`` and ``reason`` (the other :data:`~ssclib.study.ensemble_results.META_COLUMNS` are blank if missing); default
         :func:`compute_member`. It must be picklable for process-based backends.
     progress : bool
         Show a ``tqdm`` progress bar on stderr.
@@ -506,7 +482,7 @@ def _run_locked(out: Path, n: int, seed: int, n_jobs, compute, progress: bool, r
 
 
 def ensemble_summary(scenario: Scenario | None = None, ensemble: Ensemble | None = None) -> pd.DataFrame:
-    """The ``ensemble.csv`` table of ``python -m ssclib reproduce``: :meth:`Ensemble.summary` of
+    """The ``ensemble.csv`` table of ``python -m ssclib reproduce``: :meth:`~ssclib.study.ensemble_results.Ensemble.summary` of
     the shipped ensemble with the book's values of ``scenario`` (default ``Scenario()``),
     recomputed from the study, not from the ensemble. Columns ``entry``, ``paper``, ``model``, ``median``,
     ``low``, ``high``, ``members``, ``paper inside``."""
