@@ -14,11 +14,12 @@ import ssclib.study.digital
 import ssclib.study.drf
 from ssclib.laws.performance import UnstableLoopError
 from ssclib.model import paper
+from ssclib.study import Design, Scenario, lab, lq
 
 
 @pytest.fixture(scope="module")
-def models(study):
-    return study.models(0.0)
+def models(scenario):
+    return lab.models(scenario, 0.0)
 
 
 def _rel(model, published):
@@ -28,11 +29,11 @@ def _rel(model, published):
 # --- gains against python-control and scipy ---------------------------------------------------
 
 
-def test_lqr_gain_matches_python_control_and_scipy(study, models):
+def test_lqr_gain_matches_python_control_and_scipy(scenario, models):
     p = models.full
     N = p.n_states
-    R = study.scenario.lq_r * np.eye(3)
-    reg = study.lq.regulator("full")
+    R = scenario.lq_r * np.eye(3)
+    reg = lq.regulator(scenario, "full")
     K, S, _ = control.lqr(p.A, p.B, np.eye(N), R, method="scipy")
     np.testing.assert_allclose(reg.F, K, rtol=1e-7, atol=1e-9 * np.abs(K).max())
     np.testing.assert_allclose(reg.S, S, rtol=1e-7, atol=1e-9 * np.abs(S).max())
@@ -41,58 +42,58 @@ def test_lqr_gain_matches_python_control_and_scipy(study, models):
 
 
 @pytest.mark.parametrize("model", ["full", "reduced", "reduced5"])
-def test_kalman_gain_matches_python_control_on_shifted_plant(study, models, model):
+def test_kalman_gain_matches_python_control_on_shifted_plant(scenario, models, model):
     p = {"full": models.full, "reduced": models.reduced_plant, "reduced5": models.reduced_plant5}[model]
     N, ns = p.n_states, p.C.shape[0]
-    kf = study.lq.kalman(model)
-    As = p.A + study.lq.kalman_alpha() * np.eye(N)
-    L, P, _ = control.lqe(As, np.eye(N), p.C, study.scenario.kalman_w * np.eye(N), study.scenario.kalman_v * np.eye(ns), method="scipy")
+    kf = lq.kalman(scenario, model)
+    As = p.A + lq.kalman_alpha(scenario) * np.eye(N)
+    L, P, _ = control.lqe(As, np.eye(N), p.C, scenario.kalman_w * np.eye(N), scenario.kalman_v * np.eye(ns), method="scipy")
     np.testing.assert_allclose(kf.K, L, rtol=1e-6, atol=1e-9 * np.abs(L).max())
-    Pe = sla.solve_continuous_are(As.T, p.C.T, study.scenario.kalman_w * np.eye(N), study.scenario.kalman_v * np.eye(ns))
+    Pe = sla.solve_continuous_are(As.T, p.C.T, scenario.kalman_w * np.eye(N), scenario.kalman_v * np.eye(ns))
     np.testing.assert_allclose(kf.Pe, Pe, rtol=1e-6, atol=1e-9 * np.abs(Pe).max())
     # every filter pole left of -alpha
-    assert np.linalg.eigvals(p.A - kf.K @ p.C).real.max() < -study.lq.kalman_alpha()
+    assert np.linalg.eigvals(p.A - kf.K @ p.C).real.max() < -lq.kalman_alpha(scenario)
 
 
-def test_filter_poles_near_minus_40_per_second(study):
+def test_filter_poles_near_minus_40_per_second(scenario):
     """Held-out validation: the alpha shift comes from the paper's three-times rule, not from
     Table 4's filter column, which the model's filter roots then meet within 15 %."""
-    t4 = study.lq.table4()
+    t4 = lq.table4(scenario)
     rp = t4.loc[t4.column == "LQG full filter RP", "model"].to_numpy()
-    alpha_s = study.lq.kalman_alpha() / ssclib.core.TIME_UNIT_CS
+    alpha_s = lq.kalman_alpha(scenario) / ssclib.core.TIME_UNIT_CS
     assert np.all(rp < -alpha_s)
     published = paper.table(4, wide=True)["LQG full filter RP"].to_numpy()
     # near the published -40 1/s: within 15 % of every published filter root
     assert _rel(rp, published).max() < 0.15
 
 
-def test_the_alpha_shift_follows_the_papers_three_times_rule(study):
+def test_the_alpha_shift_follows_the_papers_three_times_rule(scenario):
     """The rule of Sec. III: the slowest filter real part is three times the fastest regulator's."""
     published = float(paper.value("Kalman filter to regulator real-part ratio"))
-    assert study.lq.filter_regulator_ratio() == pytest.approx(published, rel=1e-9)
-    # the rule is what sets alpha: a study with alpha given keeps it, and misses the ratio
-    other = study.with_changes(kalman_alpha=0.2)
-    assert other.lq.kalman_alpha() == 0.2
-    assert abs(other.lq.filter_regulator_ratio() - published) > 0.1
+    assert lq.filter_regulator_ratio(scenario) == pytest.approx(published, rel=1e-9)
+    # the rule is what sets alpha: a scenario with alpha given keeps it, and misses the ratio
+    other = scenario.replace(kalman_alpha=0.2)
+    assert lq.kalman_alpha(other) == 0.2
+    assert abs(lq.filter_regulator_ratio(other) - published) > 0.1
     # with little process noise the filter mirrors the lightly damped poles about -alpha
-    rp = study.lq.filter_tracking().roots.real
-    assert np.all(np.abs(rp / (-2 * study.lq.kalman_alpha()) - 1) < 0.02)
+    rp = lq.filter_tracking(scenario).roots.real
+    assert np.all(np.abs(rp / (-2 * lq.kalman_alpha(scenario)) - 1) < 0.02)
 
 
 # --- loops against their definitions ------------------------------------------------------------
 
 
 @pytest.mark.parametrize("design", ["LQG", "LQG 5-sensor"])
-def test_reduced_controller_on_reduced_plant_is_the_designed_loop(study, models, design):
+def test_reduced_controller_on_reduced_plant_is_the_designed_loop(scenario, models, design):
     """On the reduced plant, A_E has the separation-principle roots: regulator U filter."""
     from ssclib.laws.lq import reduced_lqg_matrices
 
     five = design == "LQG 5-sensor"
     pr = models.reduced_plant5 if five else models.reduced_plant
-    reg = study.lq.regulator("reduced")
-    kf = study.lq.kalman("reduced5" if five else "reduced")
+    reg = lq.regulator(scenario, "reduced")
+    kf = lq.kalman(scenario, "reduced5" if five else "reduced")
     A_E, _ = reduced_lqg_matrices(pr, pr, reg.F, kf.K,
-                                  np.eye(pr.n_states), study.scenario.lq_r * np.eye(3))
+                                  np.eye(pr.n_states), scenario.lq_r * np.eye(3))
     got = np.sort_complex(np.linalg.eigvals(A_E))
     want = np.sort_complex(np.concatenate([reg.poles, kf.poles]))
     np.testing.assert_allclose(got, want, rtol=1e-6, atol=1e-8)
@@ -107,72 +108,72 @@ def test_reduced_stiffness_gives_modal_frequencies(models):
     np.testing.assert_allclose(np.linalg.solve(mR, kR), red.MinvK, rtol=1e-7, atol=1e-6 * np.abs(red.MinvK).max())
 
 
-def test_zero_damping_reduced_lqg_index_is_an_unstable_loop_error(study):
+def test_zero_damping_reduced_lqg_index_is_an_unstable_loop_error(scenario):
     with pytest.raises(UnstableLoopError, match="not asymptotically stable"):
-        study.lq.index("LQG", 0.0)
+        lq.index(scenario, "LQG", 0.0)
 
 
-def test_lqr_index_equals_riccati_form(study, models):
-    reg = study.lq.regulator("full")
-    J = study.lq.index("LQR")
+def test_lqr_index_equals_riccati_form(scenario, models):
+    reg = lq.regulator(scenario, "full")
+    J = lq.index(scenario, "LQR")
     np.testing.assert_allclose(J, np.einsum("ik,ij,jk->k", models.x0, reg.S, models.x0), rtol=1e-8)
 
 
-def test_bad_arguments_are_value_errors(study):
+def test_bad_arguments_are_value_errors(scenario):
     with pytest.raises(ValueError, match="design must be"):
-        study.lq.loop("LQX")
+        lq.loop(scenario, "LQX")
     with pytest.raises(ValueError, match="weight must be"):
-        study.lq.loop("LQR", weight="energetic")
+        lq.loop(scenario, "LQR", weight="energetic")
     with pytest.raises(ValueError, match="control weight r"):
-        study.lq.regulator("full", r=-1.0)
+        lq.regulator(scenario, "full", r=-1.0)
 
 
-def test_stabilizing_damping_brackets_the_instability(study):
-    z = study.lq.stabilizing_higher_mode_damping("LQG")
+def test_stabilizing_damping_brackets_the_instability(scenario):
+    z = lq.stabilizing_higher_mode_damping(scenario, "LQG")
     assert 0 < z < 0.01
-    assert not study.lq.loop("LQG", 0.999 * z).tracking.is_stable
-    assert study.lq.loop("LQG", 1.001 * z).tracking.is_stable
+    assert not lq.loop(scenario, "LQG", 0.999 * z).tracking.is_stable
+    assert lq.loop(scenario, "LQG", 1.001 * z).tracking.is_stable
 
 
 # --- agreement with the paper (the chapter's 'must' thresholds) ------------------------------
 
 
-def test_rule_r_between_015_and_030(study):
-    sel = study.lq.control_weight_rule("identity")
+def test_rule_r_between_015_and_030(scenario):
+    sel = lq.control_weight_rule(scenario, "identity")
     assert 0.15 < sel.r < 0.30
-    assert sel.min_zeta == pytest.approx(study.scenario.lq_target_zeta, abs=1e-6)
+    assert sel.min_zeta == pytest.approx(scenario.lq_target_zeta, abs=1e-6)
 
 
-def test_table2_damping(study):
-    t2 = study.lq.table2()
+def test_table2_damping(scenario):
+    t2 = lq.table2(scenario)
     for design, tol in (("LQR", 0.08), ("LQG", 0.12), ("LQG 5-sensor", 0.12)):
         rows = t2[t2.design == design]
         assert len(rows) == 6
         assert _rel(rows.model, rows.paper).max() < tol, design
 
 
-def test_table4_regulator_roots_modes_1_to_6(study):
-    t4 = study.lq.table4()
+def test_table4_regulator_roots_modes_1_to_6(scenario):
+    t4 = lq.table4(scenario)
     rows = t4[(t4.column == "LQG full regulator RP") & (t4["mode"] <= 6)]
     assert _rel(rows.model, rows.paper).max() < 0.08
 
 
-def test_table3_lqr_indices(study):
-    t3 = study.lq.table3()
+def test_table3_lqr_indices(scenario):
+    t3 = lq.table3(scenario)
     rows = t3[t3.design == "LQR"]
     e = _rel(rows.model, rows.paper)
     assert np.median(e) <= 0.10 and e.max() <= 0.35
 
 
-def test_spillover_with_zero_higher_mode_damping(study):
-    loop = study.lq.loop("LQG", 0.0)
+def test_spillover_with_zero_higher_mode_damping(scenario):
+    loop = lq.loop(scenario, "LQG", 0.0)
     unstable = loop.unstable_modes
     assert unstable and all(7 <= m <= 19 for m in unstable)
     assert np.all(loop.tracking.roots[:6].real < 0)
 
 
-def test_table5_energy_weight(study):
-    t5 = study.lq.table5()
+def test_table5_energy_weight(scenario):
+    t5 = lq.table5(scenario)
     lqr = t5[t5.design == "LQR"].model.to_numpy()
     full = t5[t5.design == "LQG full model"].model.to_numpy()
     assert _rel(full, lqr).max() <= 0.06
@@ -182,8 +183,8 @@ def test_table5_energy_weight(study):
 
 @pytest.mark.xfail(reason="the reconstruction's reduced LQG with the energy weight loses only "
                           "about 3 % in mode 6, the paper about 790 % (see chapter 2)", strict=True)
-def test_table5_reduced_lqg_mode6_deteriorates(study):
-    t5 = study.lq.table5()
+def test_table5_reduced_lqg_mode6_deteriorates(scenario):
+    t5 = lq.table5(scenario)
     J6 = t5[(t5["mode"] == 6)].set_index("design").model
     assert J6["LQG"] >= 3 * J6["LQR"]
 
@@ -203,8 +204,8 @@ def test_retained_stiffness_partition_and_guyan(models):
         ssclib.core.retained_stiffness(s, kept, "modal")
 
 
-def test_table5_readings_no_stable_reading_deteriorates_like_the_paper(study):
-    t = study.lq.table5_readings()
+def test_table5_readings_no_stable_reading_deteriorates_like_the_paper(scenario):
+    t = lq.table5_readings(scenario)
     assert len(t) == len(ssclib.study.TABLE5_REDUCED_WEIGHTS) * 2
     stable = t[t.note == ""]
     assert len(stable) >= 1 and stable["LQG mode 6"].notna().all()
@@ -212,7 +213,7 @@ def test_table5_readings_no_stable_reading_deteriorates_like_the_paper(study):
     assert t.loc[t.note != "", "LQG mode 6"].isna().all()
     assert t.loc[t.note != "", "note"].str.startswith("unstable (mode").all()
     # the current reading (modal k_R, the 3 % rule's r) is the LQG model column of Table 5
-    t5 = study.lq.table5()
+    t5 = lq.table5(scenario)
     lqg = t5[t5.design == "LQG"].sort_values("mode").model.to_numpy()
     row = t[(t.Q_R == "modal") & (t.R == "3 % rule")]
     assert len(row) == 1
@@ -220,18 +221,18 @@ def test_table5_readings_no_stable_reading_deteriorates_like_the_paper(study):
     lqr6 = t5[(t5.design == "LQR") & (t5["mode"] == 6)].model.item()
     assert row["LQR mode 6"].item() == pytest.approx(lqr6, rel=1e-12)
     # the Q = I, R = 0.22 I reading is the reference of the spillover ratio
-    ref = t[(t.Q_R == "identity") & (t.R == f"{study.scenario.lq_r:g} I")]
+    ref = t[(t.Q_R == "identity") & (t.R == f"{scenario.lq_r:g} I")]
     assert ref["spillover / Q = I"].item() == pytest.approx(1.0, rel=1e-12)
 
 
-def test_table5_margin_sweep_finds_the_boundary_and_a_growing_loss(study):
+def test_table5_margin_sweep_finds_the_boundary_and_a_growing_loss(scenario):
     margins = (1e-1, 1e-3, 1e-5, 1e-6)
-    sw = study.lq.table5_margin_sweep(margins)
+    sw = lq.table5_margin_sweep(scenario, margins)
     rb = sw.attrs["r_boundary"]
-    z = study.scenario.table5_higher_modes
-    spill = lambda r: study.lq.loop("LQG", z, "energy", float(r)).roots.real[study.scenario.n_modelled:].max()
+    z = scenario.table5_higher_modes
+    spill = lambda r: lq.loop(scenario, "LQG", z, "energy", float(r)).roots.real[scenario.n_modelled:].max()
     # the boundary separates the two readings of R: unstable at 0.22, stable at the rule's r
-    assert study.scenario.lq_r < rb < study.lq.control_weight_rule("energy").r
+    assert scenario.lq_r < rb < lq.control_weight_rule(scenario, "energy").r
     assert spill(rb * (1 - 1e-6)) > 0 > spill(rb * (1 + 1e-6))
     # each row is at its margin, on the stable side of the boundary
     np.testing.assert_allclose([spill(r) for r in sw["r"]], -np.array(margins), rtol=1e-6, atol=1e-12)
@@ -244,42 +245,42 @@ def test_table5_margin_sweep_finds_the_boundary_and_a_growing_loss(study):
     # the LQR column is not the paper's anywhere in this range
     assert (sw["LQR median error %"] > 15).all()
     with pytest.raises(ValueError, match="positive"):
-        study.lq.table5_margin_sweep((1e-3, 0.0))
+        lq.table5_margin_sweep(scenario, (1e-3, 0.0))
 
 
-def test_table5_readings_returns_a_copy(study):
-    t = study.lq.table5_readings()
+def test_table5_readings_returns_a_copy(scenario):
+    t = lq.table5_readings(scenario)
     t.loc[:, "r"] = -1.0
-    assert (study.lq.table5_readings()["r"] > 0).all()
+    assert (lq.table5_readings(scenario)["r"] > 0).all()
 
 
-def test_tables_have_contract_form(study):
-    for f, key in ((study.lq.table2, "design"), (study.lq.table3, "design"), (study.lq.table4, "column"),
-                   (study.lq.table5, "design")):
-        df = f()
+def test_tables_have_contract_form(scenario):
+    for f, key in ((lq.table2, "design"), (lq.table3, "design"), (lq.table4, "column"),
+                   (lq.table5, "design")):
+        df = f(scenario)
         assert list(df.columns[:4]) == ["mode", key, "paper", "model"]
-    t4 = study.lq.table4()
+    t4 = lq.table4(scenario)
     assert set(t4.column) == set(paper.TABLE4_COLUMNS[:7]) and t4["mode"].nunique() == 19
-    pr = study.lq.parameters().set_index("name")
+    pr = lq.parameters(scenario).set_index("name")
     assert pr.loc["LQR R", "paper"] == paper.value("LQR R")
-    assert pr.loc["Kalman alpha shift", "model"] == pytest.approx(study.lq.kalman_alpha() / ssclib.core.TIME_UNIT_CS)
+    assert pr.loc["Kalman alpha shift", "model"] == pytest.approx(lq.kalman_alpha(scenario) / ssclib.core.TIME_UNIT_CS)
 
 
-def test_cached_loop_arrays_are_read_only(study):
-    loop = study.lq.loop("LQR")
+def test_cached_loop_arrays_are_read_only(scenario):
+    loop = lq.loop(scenario, "LQR")
     A0 = loop.A_cl.copy()
-    for a in (loop.A_cl, loop.Q_cl, loop.x0, study.models().x0):
+    for a in (loop.A_cl, loop.Q_cl, loop.x0, lab.models(scenario).x0):
         assert not a.flags.writeable
         with pytest.raises(ValueError):
             a[0, 0] += 1.0
-    np.testing.assert_array_equal(study.lq.loop("LQR").A_cl, A0)
+    np.testing.assert_array_equal(lq.loop(scenario, "LQR").A_cl, A0)
 
 
-def test_loop_matrices_reuse_the_cached_designs(study, models):
+def test_loop_matrices_reuse_the_cached_designs(scenario, models):
     """The cached full-order loop and the uncached path of the bisection give the same matrices."""
     for design in ("LQR", "LQG full"):
-        cached = study.lq.loop_matrices(design, models, "identity", None)
-        fresh = study.lq.loop_matrices(design, models, "identity", None, cached=False)
+        cached = lq.loop_matrices(scenario, design, models, "identity", None)
+        fresh = lq.loop_matrices(scenario, design, models, "identity", None, cached=False)
         for a, b in zip(cached, fresh):
             np.testing.assert_array_equal(a, b)
 
@@ -309,88 +310,88 @@ def test_paper_beside_model_lays_out_paper_and_model_per_label():
         paper_beside_model(tidy.drop(columns="paper"), "design")
 
 
-def test_paper_beside_model_keeps_the_published_values(study):
+def test_paper_beside_model_keeps_the_published_values(scenario):
     from ssclib.study.lq import paper_beside_model
 
-    wide = paper_beside_model(study.lq.table2(), "design")
+    wide = paper_beside_model(lq.table2(scenario), "design")
     pub = paper.table(2, wide=True)
     np.testing.assert_array_equal(wide["LQR, paper"], pub["LQR"].to_numpy())
-    np.testing.assert_array_equal(wide["LQR, model"], study.lq.loop("LQR").zeta[:6])
+    np.testing.assert_array_equal(wide["LQR, model"], lq.loop(scenario, "LQR").zeta[:6])
 
 
-def test_settings_are_the_scenarios_with_their_tags(study):
+def test_settings_are_the_scenarios_with_their_tags(scenario):
     from ssclib.study.lq import LQ_SETTINGS
 
-    t = study.lq.settings()
+    t = lq.settings(scenario)
     assert list(t.columns) == ["setting", "value", "tag", "note"]
     assert tuple(t["setting"]) == LQ_SETTINGS
     for name, tag in zip(t["setting"], t["tag"]):
-        assert tag == study.scenario.source(name)
+        assert tag == scenario.source(name)
     values = dict(zip(t["setting"], t["value"]))
     assert values["kalman_alpha"] == "None" and values["lq_r"] == "0.22"
     assert values["n_modelled"].startswith("6 ")
 
 
-def test_kalman_noise_sweep_alpha_dominates(study):
+def test_kalman_noise_sweep_alpha_dominates(scenario):
     """The rule holds the ratio at every noise level; alpha barely moves (the paper's claim)."""
-    sw = study.lq.kalman_noise_sweep((1e-2, 1.0, 1e2))
-    assert sw["W (times I)"].to_numpy() == pytest.approx(study.scenario.kalman_w * np.array([1e-2, 1.0, 1e2]))
+    sw = lq.kalman_noise_sweep(scenario, (1e-2, 1.0, 1e2))
+    assert sw["W (times I)"].to_numpy() == pytest.approx(scenario.kalman_w * np.array([1e-2, 1.0, 1e2]))
     row = sw.iloc[1]
-    assert row["alpha (1/s)"] == pytest.approx(study.lq.kalman_alpha() / ssclib.core.TIME_UNIT_CS, rel=1e-12)
-    np.testing.assert_allclose(sw["filter/regulator ratio"], study.scenario.kalman_ratio, rtol=1e-8)
+    assert row["alpha (1/s)"] == pytest.approx(lq.kalman_alpha(scenario) / ssclib.core.TIME_UNIT_CS, rel=1e-12)
+    np.testing.assert_allclose(sw["filter/regulator ratio"], scenario.kalman_ratio, rtol=1e-8)
     assert sw["alpha (1/s)"].max() / sw["alpha (1/s)"].min() - 1 < 0.02
     # every filter pole left of -alpha; more process noise, faster fastest poles
     assert (sw["slowest filter RP (1/s)"] < -sw["alpha (1/s)"]).all()
     assert np.all(np.diff(sw["fastest filter RP (1/s)"]) < 0)
     with pytest.raises(ValueError, match="factors must be positive"):
-        study.lq.kalman_noise_sweep((1.0, 0.0))
+        lq.kalman_noise_sweep(scenario, (1.0, 0.0))
 
 
-def test_table4_agreement_matches_table4(study):
-    agree = study.lq.table4_agreement().set_index(["column", "modes"])
+def test_table4_agreement_matches_table4(scenario):
+    agree = lq.table4_agreement(scenario).set_index(["column", "modes"])
     assert len(agree) == 8
-    t4 = study.lq.table4()
+    t4 = lq.table4(scenario)
     rows = t4[(t4.column == "LQG RP") & (t4["mode"] >= 7)]
     e = _rel(rows.model, rows.paper) * 100
     assert agree.loc[("LQG RP", "7-19"), "largest |error| (%)"] == pytest.approx(e.max(), rel=1e-12)
     assert agree.loc[("LQG RP", "7-19"), "median |error| (%)"] == pytest.approx(np.median(e), rel=1e-12)
 
 
-def test_spillover_summary_names_the_unstable_modes(study):
+def test_spillover_summary_names_the_unstable_modes(scenario):
     from ssclib.study import mode_numbers_text
 
-    t = study.lq.spillover_summary().set_index("design")
+    t = lq.spillover_summary(scenario).set_index("design")
     assert t.loc["LQR", "unstable modes, model"] == "none" and t.loc["LQR", "unstable modes, paper"] == "none"
-    assert t.loc["LQG", "unstable modes, model"] == mode_numbers_text(study.lq.loop("LQG").unstable_modes)
+    assert t.loc["LQG", "unstable modes, model"] == mode_numbers_text(lq.loop(scenario, "LQG").unstable_modes)
     # the signs of the paper's Table 4 column give the modes its text names
     assert t.loc["LQG", "unstable modes, paper"] == mode_numbers_text(paper.value("LQG spillover modes"))
     assert t.loc["LQG", "largest RP of 7-19, model (1/s)"] > 0 > t.loc["LQR", "largest RP of 7-19, model (1/s)"]
 
 
-def test_higher_mode_damping_sweep_crosses_zero_at_the_threshold(study):
-    sw = study.lq.higher_mode_damping_sweep()
+def test_higher_mode_damping_sweep_crosses_zero_at_the_threshold(scenario):
+    sw = lq.higher_mode_damping_sweep(scenario)
     for d in ("LQG", "LQG 5-sensor"):
         rows = sw[sw.design == d]
-        z0 = study.lq.stabilizing_higher_mode_damping(d)
+        z0 = lq.stabilizing_higher_mode_damping(scenario, d)
         assert (rows.loc[rows.damping < z0, "largest RP (1/s)"] > 0).all()
         assert (rows.loc[rows.damping > z0, "largest RP (1/s)"] < 0).all()
     # a damping ratio zeta moves the least stable root (mode 9) left by about zeta * omega_9
     rows = sw[sw.design == "LQG"]
     assert set(rows["least stable mode"]) == {9}
     slope = np.polyfit(rows.damping, rows["largest RP (1/s)"], 1)[0]
-    assert slope == pytest.approx(-study.models().modes.omega[8], rel=0.02)
+    assert slope == pytest.approx(-lab.models(scenario).modes.omega[8], rel=0.02)
     with pytest.raises(ValueError, match="dampings must be"):
-        study.lq.higher_mode_damping_sweep([0.001, -0.001])
+        lq.higher_mode_damping_sweep(scenario, [0.001, -0.001])
     with pytest.raises(ValueError, match="designs must be"):
-        study.lq.higher_mode_damping_sweep([0.001], designs=("LQX",))
+        lq.higher_mode_damping_sweep(scenario, [0.001], designs=("LQX",))
 
 
-def test_table5_other_reading_leaves_the_unstable_reduced_lqg_blank(study):
-    other = study.with_changes(table5_r="0.22").lq.table5()
+def test_table5_other_reading_leaves_the_unstable_reduced_lqg_blank(scenario):
+    other = lq.table5(scenario.replace(table5_r="0.22"))
     lqg = other[other.design == "LQG"]
     assert lqg.model.isna().all() and lqg.note.str.startswith("unstable (mode").all()
     # its LQR column is the book's extra 'R = 0.22 I' design, and the book's main one its extra
-    mine = study.lq.table5()
+    mine = lq.table5(scenario)
     a = other[other.design == "LQR"].sort_values("mode").model.to_numpy()
     b = mine[mine.design == "LQR (R = 0.22 I)"].sort_values("mode").model.to_numpy()
     np.testing.assert_allclose(a, b, rtol=1e-12)
@@ -398,14 +399,14 @@ def test_table5_other_reading_leaves_the_unstable_reduced_lqg_blank(study):
     np.testing.assert_allclose(c, mine[mine.design == "LQR"].sort_values("mode").model, rtol=1e-12)
 
 
-def test_spillover_figure_draws_each_design_in_its_style(study):
+def test_spillover_figure_draws_each_design_in_its_style(scenario):
     from matplotlib.colors import same_color
     from matplotlib.figure import Figure
 
     from ssclib import plots, style
 
     ax = Figure().subplots()
-    roots = {d: study.lq.loop(d).roots for d in ("LQR", "LQG", "LQG 5-sensor")}
+    roots = {d: lq.loop(scenario, d).roots for d in ("LQR", "LQG", "LQG 5-sensor")}
     plots.plot_s_plane_spillover(roots, ax=ax)
     lines = {ln.get_label(): ln for ln in ax.get_lines()}
     for d in roots:
@@ -416,14 +417,14 @@ def test_spillover_figure_draws_each_design_in_its_style(study):
     assert set(roots) <= set(labels) and "unstable half plane" in labels
 
 
-def test_spillover_classification_sorts_the_unmodelled_modes(study):
+def test_spillover_classification_sorts_the_unmodelled_modes(scenario):
     """Recomputed from the loops and the paper's Table 4: each class is what its name says."""
-    cls = study.lq.spillover_classification(0.05)
-    n_r = study.scenario.n_modelled
+    cls = lq.spillover_classification(scenario, 0.05)
+    n_r = scenario.n_modelled
     assert list(cls.index) == list(range(n_r + 1, 20)) and cls.attrs["clear"] == 0.05
     pub4 = paper.table(4, wide=True)
-    rp = np.column_stack([study.lq.loop("LQG").roots.real, pub4["LQG RP"],
-                          study.lq.loop("LQG 5-sensor").roots.real, pub4["LQG 5-sensor RP"]])[n_r:]
+    rp = np.column_stack([lq.loop(scenario, "LQG").roots.real, pub4["LQG RP"],
+                          lq.loop(scenario, "LQG 5-sensor").roots.real, pub4["LQG 5-sensor RP"]])[n_r:]
     np.testing.assert_array_equal(cls.iloc[:, :4].to_numpy(), rp)
     np.testing.assert_array_equal(cls["largest |RP| (1/s)"], np.abs(rp).max(axis=1))
     want = np.where((rp > 0.05).all(axis=1), "clearly unstable",
@@ -432,29 +433,29 @@ def test_spillover_classification_sorts_the_unmodelled_modes(study):
     np.testing.assert_array_equal(cls["class"], want)
     # the clearly unstable modes are unstable in the model and in the paper, with both sensor sets
     clearly = set(cls.index[cls["class"] == "clearly unstable"])
-    assert clearly and clearly <= set(study.lq.loop("LQG").unstable_modes) & set(
-        study.lq.loop("LQG 5-sensor").unstable_modes) & set(paper.value("LQG spillover modes"))
+    assert clearly and clearly <= set(lq.loop(scenario, "LQG").unstable_modes) & set(
+        lq.loop(scenario, "LQG 5-sensor").unstable_modes) & set(paper.value("LQG spillover modes"))
     # a band wider than every real part puts every mode near the axis; a narrow one none
-    wide = study.lq.spillover_classification(1.01 * np.abs(rp).max())
+    wide = lq.spillover_classification(scenario, 1.01 * np.abs(rp).max())
     assert (wide["class"] == "near the axis").all()
-    assert not (study.lq.spillover_classification(1e-6)["class"] == "near the axis").any()
+    assert not (lq.spillover_classification(scenario, 1e-6)["class"] == "near the axis").any()
     for bad in (0.0, -0.05, np.nan):
         with pytest.raises(ValueError, match="clear"):
-            study.lq.spillover_classification(bad)
+            lq.spillover_classification(scenario, bad)
 
 
-def test_modelled_mode_shift_is_the_reduced_designs_own(study, models, monkeypatch):
+def test_modelled_mode_shift_is_the_reduced_designs_own(scenario, models, monkeypatch):
     """Modes 1-6 of the reduced LQG sit at the reduced regulator's roots, not the full one's."""
     from ssclib.core import TIME_UNIT_CS
 
-    sh = study.lq.modelled_mode_shift()
+    sh = lq.modelled_mode_shift(scenario)
     assert list(sh.index) == list(range(1, 7))
     pr = models.reduced_plant
-    ev = np.linalg.eigvals(pr.A - pr.B @ study.lq.regulator("reduced").F)
+    ev = np.linalg.eigvals(pr.A - pr.B @ lq.regulator(scenario, "reduced").F)
     ev = ev[ev.imag > 0]
     np.testing.assert_allclose(sh["reduced regulator RP (1/s)"], ev[np.argsort(ev.imag)].real / TIME_UNIT_CS,
                                rtol=1e-9)
-    np.testing.assert_array_equal(sh["LQG RP, model (1/s)"], study.lq.loop("LQG").roots.real[:6])
+    np.testing.assert_array_equal(sh["LQG RP, model (1/s)"], lq.loop(scenario, "LQG").roots.real[:6])
     pub4 = paper.table(4, wide=True).loc[1:6]
     np.testing.assert_allclose(sh["LQG vs regulator, paper (%)"],
                                100 * _rel(pub4["LQG RP"], pub4["LQG full regulator RP"]), rtol=1e-12)
@@ -462,9 +463,32 @@ def test_modelled_mode_shift_is_the_reduced_designs_own(study, models, monkeypat
     assert sh["LQG vs reduced regulator (%)"].max() < 2
     assert sh["LQG vs regulator, model (%)"].max() > 10
     # a reduced regulator with a real pole cannot be matched to the modes by frequency
-    real = study.lq.regulator("reduced")
+    real = lq.regulator(scenario, "reduced")
     pairs = real.poles[real.poles.imag > 0][1:]  # one pair made two real poles
     fake = type(real)(real.F, real.S, np.concatenate([pairs, pairs.conj(), [-1.0, -2.0]]))
-    monkeypatch.setattr(study.lq, "regulator", lambda *a, **k: fake)
+    monkeypatch.setattr(lq, "regulator", lambda *a, **k: fake)
     with pytest.raises(ValueError, match="complex pole pairs"):
-        study.lq.modelled_mode_shift()
+        lq.modelled_mode_shift(scenario)
+
+
+def test_a_design_is_a_member_or_its_label(scenario):
+    """``Design.LQG`` and ``"LQG"`` are one design and one cached loop; the loop holds the member."""
+    loop = lq.loop(scenario, Design.LQG)
+    assert lq.loop(scenario, "LQG") is loop
+    assert loop.design is Design.LQG and loop.design.label == "LQG"
+    np.testing.assert_array_equal(lq.index(scenario, Design.LQR), lq.index(scenario, "LQR"))
+    sw = lq.higher_mode_damping_sweep(scenario, [0.001], designs=(Design.LQG, "LQG 5-sensor"))
+    assert list(sw["design"]) == ["LQG", "LQG 5-sensor"] and all(type(d) is str for d in sw["design"])
+    assert lq.stabilizing_higher_mode_damping(scenario, Design.LQG) == lq.stabilizing_higher_mode_damping(
+        scenario, "LQG")
+    with pytest.raises(ValueError, match="design must be one of 'LQR', 'LQG full', 'LQG', 'LQG 5-sensor'"):
+        lq.loop(scenario, Design.MFDRF)
+
+
+def test_the_study_shim_reaches_the_same_functions(scenario):
+    """Until the shim goes, ``Study().lq.X(...)`` is ``lq.X(scenario, ...)`` (the other chapters use it)."""
+    from ssclib.study import Study
+
+    study = Study(scenario)
+    assert study.lq.loop("LQG") is lq.loop(scenario, Design.LQG)
+    assert study.lq._table5_r() == lq.table5_r(scenario) == (("rule", "3 % rule"), (None, "0.22 I"))

@@ -4,8 +4,8 @@
   fitted;
 * :mod:`ssclib.study.study`: :class:`Study`, which owns the laboratory models and the cache of
   every result;
-* :mod:`ssclib.study.lq` with :mod:`ssclib.study.lq_table5` and :mod:`ssclib.study.lq_readings`
-  (chapter 2), :mod:`ssclib.study.drf` with :mod:`ssclib.study.drf_paths` and
+* :mod:`ssclib.study.lq` (chapter 2),
+  :mod:`ssclib.study.drf` with :mod:`ssclib.study.drf_paths` and
   :mod:`ssclib.study.drf_evidence` (chapter 3), :mod:`ssclib.study.digital` with
   :mod:`ssclib.study.digital_roots` and :mod:`ssclib.study.digital_tables` (chapter 4),
   :mod:`ssclib.study.vlab` (chapter 5): the designs of each chapter, reached as ``study.lq``,
@@ -33,8 +33,7 @@ from .cache import clear_cache
 from .designs import DIGITAL_DESIGNS, DRF_DESIGNS, LQ_DESIGNS, VLAB_DESIGNS, Design, LQDRFVariant
 from .digital import DigitalRoots, LQGControllerDesign
 from .lab import LabModels
-from .lq import LQ_WEIGHTS, LQLoop
-from .lq_table5 import TABLE5_REDUCED_WEIGHTS
+from .lq import LQ_WEIGHTS, TABLE5_REDUCED_WEIGHTS, LQLoop
 from .scenario import SOURCES, Scenario
 from .study import Study
 from .tables import CONTRACT_TABLES
