@@ -47,13 +47,14 @@ from ssclib.core import TIME_UNIT_CS
 from ssclib.laws import UnstableLoopError
 from ssclib.model import lab, paper
 from ssclib.notebook import below, glue, glue_all, mode_numbers_text, show
-from ssclib.study import Scenario, Study
-from ssclib.study.lq import LQ_DESIGNS, paper_beside_model
+from ssclib import study
+from ssclib.study import LQ_DESIGNS, Design, Scenario
+from ssclib.study.lq import paper_beside_model
 
 style.use_book_style()
-sc = Scenario()  # the book's settings (each tagged paper / choice / fitted)
-study = Study(sc)  # the tables of the paper, computed from the same settings
-print(f"design time unit: {TIME_UNIT_CS} s; control weight R = {sc.lq_r} I")
+scenario = Scenario()  # the book's settings (tagged paper / choice / fitted)
+print(f"design time unit: {TIME_UNIT_CS} s; "
+      f"control weight R = {scenario.lq_r} I")
 
 # %% [markdown]
 # ## The settings of this chapter
@@ -64,7 +65,7 @@ print(f"design time unit: {TIME_UNIT_CS} s; control weight R = {sc.lq_r} I")
 # table):
 
 # %% tags=["hide-output"]
-show(study.lq.settings())
+show(study.lq.settings(scenario))
 
 # %% [markdown]
 # ## Formulation
@@ -127,7 +128,7 @@ print("open-loop frequencies of modes 1-6 (rad/s):",
       np.round(track(p.A).roots.imag[:6] / TIME_UNIT_CS, 1))
 
 # %% tags=["remove-input"]
-m0 = study.models(0.0)  # the study's plants: the same matrices
+m0 = study.lab.models(scenario)  # the study's plants: the same matrices
 assert np.array_equal(m0.full.A, p.A) and np.array_equal(m0.full.C, p.C)
 glue_all({"n_plant": int(p.n_states), "n_ctrl": int(m0.reduced_plant.n_states)})
 
@@ -143,7 +144,8 @@ glue_all({"n_plant": int(p.n_states), "n_ctrl": int(m0.reduced_plant.n_states)})
 # with its checks (stabilizable plant, weights of the right kind, a stabilizing result):
 
 # %% tags=["nbval-check-output"]
-Q, R = np.eye(p.n_states), sc.lq_r * np.eye(p.B.shape[1])  # Eq. (9), in cs
+# Eq. (9), in cs
+Q, R = np.eye(p.n_states), scenario.lq_r * np.eye(p.B.shape[1])
 S = scipy.linalg.solve_continuous_are(p.A, p.B, Q, R)  # the Riccati equation
 F = np.linalg.solve(R, p.B.T @ S)  # Eq. (13): F = R^-1 B^T S
 lqr_res = laws.lqr(p, Q, R)
@@ -161,17 +163,17 @@ print(f"regulator real parts, modes 1-6: {np.round(reg_rp[:6], 2)} 1/s")
 def zeta_lqr(r):
     """Damping ratios of modes 1-6 under the full-order LQR with R = r I."""
     F_r = laws.lqr(p, Q, r * np.eye(p.B.shape[1])).F
-    return track(p.A - p.B @ F_r).zeta[:sc.n_modelled]
+    return track(p.A - p.B @ F_r).zeta[:scenario.n_modelled]
 
 
-rule = laws.select_control_weight(zeta_lqr, sc.lq_target_zeta,
+rule = laws.select_control_weight(zeta_lqr, scenario.lq_target_zeta,
                                   r_bounds=(1e-3, 1e3))
-print(f"r by the 3 % rule: {rule.r:.4f} (paper: {sc.lq_r:g})")
+print(f"r by the 3 % rule: {rule.r:.4f} (paper: {scenario.lq_r:g})")
 print("damping of modes 1-6 at that r:", np.round(rule.zeta, 4))
 
 # %% tags=["remove-input"]
-glue_all({"r_rule": rule.r, "r_rule_pct": 100 * (1 - rule.r / study.scenario.lq_r),
-          "r_rule_mode": int(np.argmin(rule.zeta) + 1), "lq_r": study.scenario.lq_r})
+glue_all({"r_rule": rule.r, "r_rule_pct": 100 * (1 - rule.r / scenario.lq_r),
+          "r_rule_mode": int(np.argmin(rule.zeta) + 1), "lq_r": scenario.lq_r})
 
 # %% [markdown]
 # The rule gives $r$ = {glue:text}`r_rule:.3f` against the paper's {glue:text}`lq_r`, a control
@@ -213,10 +215,11 @@ glue_all({"r_rule": rule.r, "r_rule_pct": 100 * (1 - rule.r / study.scenario.lq_
 # sensors), as in the paper ("the same alpha shift and system and measurement noise matrices").
 
 # %% tags=["nbval-check-output"]
-W, V = sc.kalman_w * np.eye(p.n_states), sc.kalman_v * np.eye(p.C.shape[0])
+W = scenario.kalman_w * np.eye(p.n_states)
+V = scenario.kalman_v * np.eye(p.C.shape[0])
 slowest = lambda A_f: track(A_f).roots.real.max()  # noqa: E731 (1/cs)
 alpha_cs = laws.kalman_alpha_for_ratio(p, W, V, reg_rp.min() * TIME_UNIT_CS,
-                                       sc.kalman_ratio, slowest=slowest)
+                                       scenario.kalman_ratio, slowest=slowest)
 kf = laws.kalman_alpha_shift(p, W, V, alpha_cs)  # Eq. (11): poles < -alpha
 s = 1 / TIME_UNIT_CS  # 1/cs -> 1/s
 alpha, reg = alpha_cs * s, reg_rp
@@ -231,9 +234,9 @@ print(f"slowest filter / fastest regulator: {flt.max() / reg.min():.3f}")
 # %% tags=["remove-input"]
 glue_all({"alpha_s": alpha, "alpha_cs": alpha / s, "reg_fast": reg.min(),
           "reg_fast_mode": int(reg.argmin() + 1), "flt_lo": flt.min(), "flt_hi": flt.max(),
-          "two_alpha": 2 * alpha, "ratio": study.lq.filter_regulator_ratio(),
-          "kalman_ratio": study.scenario.kalman_ratio, "kalman_w": study.scenario.kalman_w,
-          "kalman_v": study.scenario.kalman_v, "reg_fast_abs": -reg.min()})
+          "two_alpha": 2 * alpha, "ratio": study.lq.filter_regulator_ratio(scenario),
+          "kalman_ratio": scenario.kalman_ratio, "kalman_w": scenario.kalman_w,
+          "kalman_v": scenario.kalman_v, "reg_fast_abs": -reg.min()})
 
 # %% [markdown]
 # The rule gives $\alpha$ = {glue:text}`alpha_s:.1f` 1/s ({glue:text}`alpha_cs:.3f` per cs).
@@ -250,10 +253,10 @@ glue_all({"alpha_s": alpha, "alpha_cs": alpha / s, "reg_fast": reg.min(),
 #
 # The paper found that the noise hardly mattered. Scaling the process noise by 100 either way,
 # with $\alpha$ re-solved by the rule each time
-# ({meth}`ssclib.study.lq.LQDesigns.kalman_noise_sweep`):
+# ({func}`ssclib.study.lq.kalman_noise_sweep`):
 
 # %% tags=["nbval-check-output"]
-noise = study.lq.kalman_noise_sweep((1e-2, 1.0, 1e2))
+noise = study.lq.kalman_noise_sweep(scenario, (1e-2, 1.0, 1e2))
 show(noise, digits={"W (times I)": "g2", "alpha (1/s)": 2,
                     "slowest filter RP (1/s)": 2,
                     "fastest filter RP (1/s)": 2,
@@ -288,12 +291,13 @@ preg = pub4["LQG full regulator RP"]
 print(f"paper: filter real parts {pflt.min():.2f} to {pflt.max():.2f}")
 print(f"paper: slowest filter / fastest regulator: {pflt.max():.2f} / "
       f"{preg.min():.2f} = {pflt.max() / preg.min():.2f}")
-agree = study.lq.table4_agreement()  # model against paper, per column
+agree = study.lq.table4_agreement(scenario)  # model against paper, per column
 show(agree[agree.column == "LQG full filter RP"], digits=1)
 
 # %% tags=["remove-input"]
-assert np.array_equal(kf.K, study.lq.kalman().K) and np.array_equal(F, study.lq.regulator().F)
-assert np.isclose(alpha_cs, study.lq.kalman_alpha(), rtol=1e-12)
+assert np.array_equal(kf.K, study.lq.kalman(scenario).K)
+assert np.array_equal(F, study.lq.regulator(scenario).F)
+assert np.isclose(alpha_cs, study.lq.kalman_alpha(scenario), rtol=1e-12)
 f_agree = agree[agree.column == "LQG full filter RP"].set_index("modes")
 glue_all({"pflt_lo": pflt.min(), "pflt_hi": pflt.max(), "pflt_lo_mode": int(pflt.idxmin()),
           "paper_ratio": pflt.max() / preg.min(), "paper_alpha": -pflt.max() / 2,
@@ -378,11 +382,11 @@ print(f"{lam_bar.size} roots of Ā; each regulator or filter root among them:",
 # ({func}`ssclib.laws.lq.observer_controller`), and the loop is the plant closed with it:
 
 # %% tags=["nbval-check-output"]
-zeta_R = lab.lab_damping_ratios()[:sc.n_modelled]
+zeta_R = lab.lab_damping_ratios()[:scenario.n_modelled]
 red = ssclib.reduce_model(s0, lab.REDUCED_DOF, zeta_R)  # Eqs. (6)-(8)
 p_R = ssclib.reduced_plant(red, lab.PAIRS, lab.PAIRS, TIME_UNIT_CS)
 F_R = laws.lqr(p_R, np.eye(p_R.n_states), R).F  # the same Q = I, R
-W_R = sc.kalman_w * np.eye(p_R.n_states)
+W_R = scenario.kalman_w * np.eye(p_R.n_states)
 K_R = laws.kalman_alpha_shift(p_R, W_R, V, alpha_cs).K  # same alpha, noise
 ctrl = laws.observer_controller(p_R, F_R, K_R)  # Eqs. (11)-(12), reduced
 A_E = core.feedback(p, ctrl).A  # Eq. (21): full plant, reduced controller
@@ -409,7 +413,7 @@ print("unstable modes:", mode_numbers_text(unstable))
 
 # %% tags=["nbval-check-output"]
 for d in LQ_DESIGNS:
-    loop = study.lq.loop(d)
+    loop = study.lq.loop(scenario, d)
     n, content = loop.A_cl.shape[0], loop.tracking.min_content
     print(f"{d:13s} {n:3d} states, smallest modal content {content:.2f}")
 
@@ -435,7 +439,7 @@ for d in LQ_DESIGNS:
 # of 0.22:
 
 # %% tags=["nbval-check-output"]
-t2 = study.lq.table2()
+t2 = study.lq.table2(scenario)
 show(paper_beside_model(t2, "design"), digits=4, index="mode")
 
 # %% [markdown]
@@ -490,7 +494,7 @@ glue_all({
 # and five sensors ($A_E$). The open-loop roots are in chapter 1, the filter's above.
 
 # %% tags=["nbval-check-output"]
-t4 = study.lq.table4()
+t4 = study.lq.table4(scenario)
 cols = ["LQG full regulator RP", "LQG RP", "LQG 5-sensor RP"]
 t4_wide = paper_beside_model(t4, "column", "1/s", labels=cols)
 unstable_rp = {h: (lambda v: v >= 0) for h in t4_wide.columns if h != "mode"}
@@ -498,27 +502,27 @@ show(t4_wide, digits="g3", index="mode", highlight=unstable_rp)
 
 # %% [markdown]
 # How closely each column agrees, modelled and unmodelled modes apart
-# ({meth}`ssclib.study.lq.LQDesigns.table4_agreement`; open the table):
+# ({func}`ssclib.study.lq.table4_agreement`; open the table):
 
 # %% tags=["nbval-check-output", "hide-output"]
 show(agree, digits=1)
 
 # %% [markdown]
-# and which modes are unstable ({meth}`ssclib.study.lq.LQDesigns.spillover_summary`; the
+# and which modes are unstable ({func}`ssclib.study.lq.spillover_summary`; the
 # paper's from the signs of its Table 4 columns):
 
 # %% tags=["nbval-check-output"]
-show(study.lq.spillover_summary(), digits=3)
+show(study.lq.spillover_summary(scenario), digits=3)
 
 # %% tags=["remove-input"]
-assert np.array_equal(A_E, study.lq.loop("LQG").A_cl)
-cls = study.lq.spillover_classification()  # modes 7-19 of the reduced LQG, 1/s
+assert np.array_equal(A_E, study.lq.loop(scenario, Design.LQG).A_cl)
+cls = study.lq.spillover_classification(scenario)  # modes 7-19 of the reduced LQG, 1/s
 clearly = cls.index[cls["class"] == "clearly unstable"]
 near = cls[cls["class"] == "near the axis"]
-shift = study.lq.modelled_mode_shift().max()  # the largest over modes 1-6
+shift = study.lq.modelled_mode_shift(scenario).max()  # the largest over modes 1-6
 e4 = agree.set_index(["column", "modes"]).loc["LQG full regulator RP"]
-n_r = study.scenario.n_modelled
-u3, u5 = (study.lq.loop(d).unstable_modes for d in ("LQG", "LQG 5-sensor"))
+n_r = scenario.n_modelled
+u3, u5 = (study.lq.loop(scenario, d).unstable_modes for d in ("LQG", "LQG 5-sensor"))
 u_p = paper.value("LQG spillover modes")
 glue_all({
     "t4_reg6": e4.loc["1-6", "largest |error| (%)"],
@@ -546,7 +550,7 @@ glue_all({
 # {glue:text}`near_reg:.0f` % of the full-order regulator's (paper:
 # {glue:text}`near_reg_p:.0f` %), and within {glue:text}`near_red:.1f` % of those of the
 # regulator designed on the reduced model itself
-# ({meth}`ssclib.study.lq.LQDesigns.modelled_mode_shift`): the change in modes 1-6 is the
+# ({func}`ssclib.study.lq.modelled_mode_shift`): the change in modes 1-6 is the
 # reduced design's own (its $Q = I$ weights the {glue:text}`n_ctrl` states of the six-mode
 # model, not the {glue:text}`n_plant` of the structure), not an effect of the estimator or of
 # the unmodelled modes. In modes 7-19 the real parts collapse from the regulator's
@@ -560,7 +564,7 @@ glue_all({
 # flip. Only modes {glue:text}`clearly` have a real part above {glue:text}`clear:g` 1/s in
 # both models and with both sensor sets; no other root of the reduced LQG, in either model,
 # exceeds {glue:text}`others:.3f` 1/s
-# ({meth}`ssclib.study.lq.LQDesigns.spillover_classification`). The robust finding is the
+# ({func}`ssclib.study.lq.spillover_classification`). The robust finding is the
 # paper's: modes {glue:text}`clearly` clearly unstable, and the rest of the unmodelled modes
 # with almost no margin.
 #
@@ -569,10 +573,10 @@ glue_all({
 # axis are visible.
 
 # %% mystnb={"figure": {"caption": "Roots of the 19 structural modes with the paper's zero damping in modes 7-19: open loop, full-state LQR, and the reduced-model LQG on the full structure with three and five sensors. The real axis is symmetric-logarithmic (linear within 0.01 1/s of zero); the shaded right half plane is unstable. The modelled modes 1-6 lie below the dotted line: the LQR and both LQG designs move them well left. Above it, the LQR keeps the unmodelled modes well left of the axis, while the reduced LQG pulls them to the axis and some across.", "name": "fig-ch2-splane"}} tags=["hide-input"]
-ol = study.lq.open_loop().roots / TIME_UNIT_CS
+ol = study.lq.open_loop(scenario).roots / TIME_UNIT_CS
 roots = {"open loop": ol}
 for d in ("LQR", "LQG", "LQG 5-sensor"):
-    roots[d] = study.lq.loop(d).roots
+    roots[d] = study.lq.loop(scenario, d).roots
 fig, ax = plt.subplots(figsize=style.figsize(4.8))
 plots.plot_s_plane_spillover(roots, ax=ax)
 ax.axhline(np.sqrt(ol.imag[5] * ol.imag[6]), color="0.5", ls=":", lw=1)
@@ -598,18 +602,19 @@ def worst(z, controller=ctrl, sensors=lab.PAIRS):
 
 sensors5 = lab.PAIRS + lab.EXTRA_SENSORS
 p_R5 = ssclib.reduced_plant(red, lab.PAIRS, sensors5, TIME_UNIT_CS)
-K_R5 = laws.kalman_alpha_shift(p_R5, W_R, sc.kalman_v * np.eye(5), alpha_cs).K
+K_R5 = laws.kalman_alpha_shift(p_R5, W_R, scenario.kalman_v * np.eye(5),
+                               alpha_cs).K
 ctrl5 = laws.observer_controller(p_R5, F_R, K_R5)
 z3 = scipy.optimize.brentq(worst, 0.0, 0.05, xtol=1e-7)
 z5 = scipy.optimize.brentq(worst, 0.0, 0.05, xtol=1e-7, args=(ctrl5, sensors5))
-z_t3 = sc.higher_mode_damping_table3
+z_t3 = scenario.higher_mode_damping_table3
 print("smallest damping of modes 7-19 that stabilizes")
 print(f"  the 3-sensor LQG: {z3:.5f}")
 print(f"  the 5-sensor LQG: {z5:.5f}")
 print(f"the paper's Table 3 value: {z_t3:g}")
 
 # %% mystnb={"figure": {"caption": "Largest real part of all roots of the reduced-model LQG loop against the damping ratio given to modes 7-19 of the structure (the controller unchanged). Open circles: the smallest damping that stabilizes each loop; dotted line: the paper's 0.001 of Table 3, which leaves the three-sensor loop unstable in the model.", "name": "fig-ch2-damping"}} tags=["hide-input"]
-sweep_z = study.lq.higher_mode_damping_sweep()
+sweep_z = study.lq.higher_mode_damping_sweep(scenario)
 fig, ax = plt.subplots(figsize=style.figsize(3.4))
 plots.plot_damping_sweep(sweep_z, {"LQG": z3, "LQG 5-sensor": z5},
                          paper_damping=z_t3, ax=ax)
@@ -630,7 +635,7 @@ n_unstable = [int((r.real >= 0).sum()) for _, r in frames]
 print("unstable modes at each damping:", n_unstable)
 
 # %% tags=["hide-input"]
-anim = plots.lq.animate_damping_roots(frames, n_modelled=sc.n_modelled)
+anim = plots.lq.animate_damping_roots(frames, n_modelled=scenario.n_modelled)
 glue("ch2_damping_roots", anim, display=False)
 
 # %% [markdown]
@@ -647,7 +652,8 @@ glue("ch2_damping_roots", anim, display=False)
 # ```
 
 # %% tags=["remove-input"]
-assert np.isclose(z3, study.lq.stabilizing_higher_mode_damping("LQG"), rtol=1e-12)
+assert np.isclose(z3, study.lq.stabilizing_higher_mode_damping(scenario, Design.LQG),
+                  rtol=1e-12)
 zeta_meas = lab.lab_damping_ratios()[:n_r]
 k = int(cls["LQG, model (1/s)"].idxmax())  # the least stable mode
 rp_k = cls.loc[k, "LQG, model (1/s)"]
@@ -656,7 +662,8 @@ glue_all({"z3": z3, "z5": z5, "z_t3": z_t3, "zmeas_lo": zeta_meas.min(),
           "zmeas_lo_mode": int(zeta_meas.argmin() + 1), "zmeas_hi": zeta_meas.max(),
           "n_above": int((zeta_meas > z3).sum()), "k_worst": k, "rp_k": rp_k,
           "rp_k_paper": cls.loc[k, "LQG, paper (1/s)"], "omega_k": omega_k, "shift_k": z_t3 * omega_k,
-          "rp_k_t3": study.lq.loop("LQG", z_t3).roots.real[k - 1], "z_pred": rp_k / omega_k,
+          "rp_k_t3": study.lq.loop(scenario, Design.LQG, z_t3).roots.real[k - 1],
+          "z_pred": rp_k / omega_k,
           "sweep_modes": mode_numbers_text(sorted(set(sweep_z["least stable mode"])))})
 
 # %% [markdown]
@@ -705,7 +712,7 @@ glue_all({"z3": z3, "z5": z5, "z_t3": z_t3, "zmeas_lo": zeta_meas.min(),
 
 # %% tags=["nbval-check-output"]
 trans = [i for i, d in enumerate(s0.dof_labels) if d[0] != "t"]  # no rotations
-x0 = laws.mode_shape_initial_conditions(modes.Phi, trans, sc.n_modelled)
+x0 = laws.mode_shape_initial_conditions(modes.Phi, trans, scenario.n_modelled)
 J_lqr = np.einsum("ik,ij,jk->k", x0, S, x0)  # Eq. (10): x0^T S x0
 A_c, Q_c = p.A - p.B @ F, Q + F.T @ R @ F  # the loop and its weight
 P_lqr = scipy.linalg.solve_continuous_lyapunov(A_c.T, -Q_c)
@@ -737,17 +744,18 @@ print(f"smallest multiple of {z_t3:g} that stabilizes it: {z_lqg3:g}")
 # therefore leaves the model's `LQG` column blank, and adds an extra design `LQG (higher modes
 # ...)`, labelled with its damping of modes 7-19, {glue:text}`z_lqg3:g`: the smallest multiple of
 # the paper's 0.001 that stabilizes the model's loop
-# ({meth}`ssclib.study.lq.LQDesigns.table3_lqg_damping`). It is not the paper's variant, so it
+# ({func}`ssclib.study.lq.table3_lqg_damping`). It is not the paper's variant, so it
 # has no paper column; it is compared with the paper's `LQG` column below, for reading. The
 # other designs use the paper's 0.001. The index is in in²·cs (the state in inches and in./cs,
 # time in cs):
 
 # %% tags=["nbval-check-output"]
-t3 = study.lq.table3()
+t3 = study.lq.table3(scenario)
 show(paper_beside_model(t3, "design", "in²·cs"), digits=1, index="mode")
 
 # %% tags=["remove-input"]
-assert np.array_equal(x0, study.models(0.0).x0) and z_lqg3 == study.lq.table3_lqg_damping()
+assert np.array_equal(x0, study.lab.models(scenario).x0)
+assert z_lqg3 == study.lq.table3_lqg_damping(scenario)
 lqg3 = f"LQG (higher modes {z_lqg3:g})"
 J3 = t3.pivot(index="mode", columns="design", values="model")
 P3 = t3.pivot(index="mode", columns="design", values="paper")
@@ -757,7 +765,7 @@ e3x = 100 * (J3[lqg3] / P3["LQG"] - 1).abs()
 top = e3.abs().sort_values(ascending=False).index[:2]
 d53, d53p = 100 * (J3["LQG 5-sensor"] / J3[lqg3] - 1), 100 * (P3["LQG 5-sensor"] / P3["LQG"] - 1)
 obs_m, obs_p = 100 * (J3[lqg3] / J3["LQR"] - 1), 100 * (P3["LQG"] / P3["LQR"] - 1)
-J5s = [study.lq.index("LQG 5-sensor", z) for z in (z_t3, z_lqg3)]
+J5s = [study.lq.index(scenario, Design.LQG_5_SENSOR, z) for z in (z_t3, z_lqg3)]
 glue_all({
     "z_lqg3": z_lqg3, "t3_lqr_max": e3.abs().max(), "t3_lqr_med": e3.abs().median(),
     "t3_5_max": e35.max(), "t3_5_med": e35.median(), "t3_x_max": e3x.max(), "t3_x_med": e3x.median(),
@@ -847,21 +855,21 @@ glue_all({
 # > {glue:text}`desc_t5z`
 
 # %% tags=["remove-input"]
-glue_all({"desc_t5r": study.scenario.describe("table5_r"),
-          "desc_t5z": study.scenario.describe("table5_higher_modes")})
+glue_all({"desc_t5r": scenario.describe("table5_r"),
+          "desc_t5z": scenario.describe("table5_higher_modes")})
 
 # %% [markdown]
 # The rule's $r$ with the energy weight, and the damping ratios of the full-order LQR under the
 # two readings of $R$ beside those of the $Q = I$ design of Table 2:
 
 # %% tags=["nbval-check-output"]
-r_e = study.lq.control_weight_rule("energy")
+r_e = study.lq.control_weight_rule(scenario, "energy")
 print(f"r by the 3 % rule with the energy weight: {r_e.r:.3f}")
-lqr_e = {r: study.lq.loop("LQR", 0.0, "energy", r)
+lqr_e = {r: study.lq.loop(scenario, Design.LQR, 0.0, "energy", r)
          for r in ("rule", None)}
 zeta5 = pd.DataFrame({
     "mode": range(1, 7),
-    "Q = I, R = 0.22 I": study.lq.loop("LQR").zeta[:6],
+    "Q = I, R = 0.22 I": study.lq.loop(scenario, Design.LQR).zeta[:6],
     f"Eq. 36, r = {r_e.r:.3f}": lqr_e["rule"].zeta[:6],
     "Eq. 36, R = 0.22 I": lqr_e[None].zeta[:6]})
 show(zeta5, digits=4, index="mode")
@@ -869,7 +877,7 @@ show(zeta5, digits=4, index="mode")
 # %% tags=["remove-input"]
 glue_all({"r_energy": r_e.r, "r_energy_mode": int(np.argmin(r_e.zeta) + 1),
           "z022_min": zeta5["Eq. 36, R = 0.22 I"].min(),
-          "z022_x": zeta5["Eq. 36, R = 0.22 I"].min() / study.scenario.lq_target_zeta,
+          "z022_x": zeta5["Eq. 36, R = 0.22 I"].min() / scenario.lq_target_zeta,
           "n_rule_lower": int((zeta5.iloc[:, 2] < zeta5.iloc[:, 1]).sum()),
           "n_022_higher": int((zeta5.iloc[:, 3] > zeta5.iloc[:, 1]).sum())})
 
@@ -888,12 +896,12 @@ glue_all({"r_energy": r_e.r, "r_energy_mode": int(np.argmin(r_e.zeta) + 1),
 # ### The comparison with the paper
 #
 # Table 5 with the reading chosen above, the rule's $r$, beside the paper
-# ({meth}`ssclib.study.lq_table5.LQTable5.table5`, damping {glue:text}`t5_z:g` in modes 7-19).
+# ({func}`ssclib.study.lq.table5`, damping {glue:text}`t5_z:g` in modes 7-19).
 # With $Q$ of Eq. (36) the index is in lb·in·cs (twice the strain energy in lb·in, integrated
 # over time in cs):
 
 # %% tags=["nbval-check-output"]
-t5 = study.lq.table5()
+t5 = study.lq.table5(scenario)
 chosen = ["LQR", "LQG full model", "LQG"]
 t5_wide = paper_beside_model(t5, "design", "lb·in·cs", labels=chosen)
 show(t5_wide, digits=1, index="mode")
@@ -923,17 +931,19 @@ e5 = (100 * (J5["LQR"] / t5_pub["LQR"] - 1)).abs()
 loss5 = 100 * (J5["LQG full model"] / J5["LQR"] - 1)
 loss5_022 = 100 * (J5["LQG full model (R = 0.22 I)"] / J5["LQR (R = 0.22 I)"] - 1)
 det_p = t5_pub["LQG"] / t5_pub["LQR"]
-u022 = {z: study.lq.loop("LQG", z, "energy").unstable_modes for z in (0.0, study.scenario.table5_higher_modes)}
+u022 = {z: study.lq.loop(scenario, Design.LQG, z, "energy").unstable_modes
+        for z in (0.0, scenario.table5_higher_modes)}
 glue_all({
-    "t5_z": study.scenario.table5_higher_modes, "t5_lqr_med": e5.median(), "t5_lqr_max": e5.max(),
+    "t5_z": scenario.table5_higher_modes, "t5_lqr_med": e5.median(), "t5_lqr_max": e5.max(),
     "t5_worst_mode": int(e5.idxmax()), "t5_loss_max": loss5.max(), "t5_loss022_max": loss5_022.max(),
     "t5_ratio6": J5.loc[6, "LQG"] / J5.loc[6, "LQR"], "det_p_lo": 100 * (det_p.loc[3:5].min() - 1),
     "det_p_hi": 100 * (det_p.loc[3:5].max() - 1), "det_p_6": det_p[6],
     "red_full": 100 * (J5["LQG"] / J5["LQG full model"] - 1).abs().max(),
     "r022_lo": (J5["LQR (R = 0.22 I)"] / t5_pub["LQR"]).min(),
     "r022_hi": (J5["LQR (R = 0.22 I)"] / t5_pub["LQR"]).max(),
-    "u022_0": mode_numbers_text(u022[0.0]), "u022_t5": mode_numbers_text(u022[study.scenario.table5_higher_modes]),
-    "rule_spill0": study.lq.loop("LQG", 0.0, "energy", "rule").roots.real[6:].max()})
+    "u022_0": mode_numbers_text(u022[0.0]), "u022_t5": mode_numbers_text(u022[scenario.table5_higher_modes]),
+    "rule_spill0": study.lq.loop(scenario, Design.LQG, 0.0, "energy", "rule")
+    .roots.real[6:].max()})
 
 # %% [markdown]
 # With the reading chosen above, the LQR column agrees with a median error of
@@ -958,13 +968,13 @@ glue_all({
 # The reduced weight $Q_R$ is the other open choice. Each of the four $Q_R$ with each of the two
 # readings of $R$ (the same $R$ in the LQR, the reduced design and the indices), with the filter
 # as designed and damping {glue:text}`t5_z:g` in modes 7-19
-# ({meth}`ssclib.study.lq_table5.LQTable5.table5_readings`). The spillover column is the largest real
+# ({func}`ssclib.study.lq.table5_readings`). The spillover column is the largest real
 # part of the roots of modes 7-19, divided by that of the $Q = I$ design of Tables 2-4 with the
 # same damping ({glue:text}`t5r_ref:.3f` 1/s, mode {glue:text}`t5r_ref_modes` unstable), so a
 # negative ratio means all unmodelled modes are stable:
 
 # %% tags=["nbval-check-output", "hide-output"]
-readings = study.lq.table5_readings()
+readings = study.lq.table5_readings(scenario)
 heads = {"Q_R": "Q_R", "R": "R", "r": "r",
          "LQG/LQR mode 6": "LQG/LQR, mode 6",
          "spillover RP 1/s": "largest RP of 7-19 (1/s)",
@@ -977,13 +987,13 @@ show(readings, heads, digits={"r": 3, "LQG/LQR, mode 6": 2,
 stable_r = readings[readings.note == ""]
 best_r = stable_r.loc[stable_r["LQG/LQR mode 6"].idxmax()]
 larger = readings[readings["spillover / Q = I"] > 1 + 1e-9]  # more spillover than Q = I
-ref_loop = study.lq.loop("LQG", study.scenario.table5_higher_modes)
+ref_loop = study.lq.loop(scenario, Design.LQG, scenario.table5_higher_modes)
 glue_all({
     "t5r_n": len(readings), "t5r_n_stable": len(stable_r), "t5r_best": best_r["LQG/LQR mode 6"],
     "t5r_best_qr": str(best_r["Q_R"]), "t5r_best_r": str(best_r["R"]), "t5r_n_larger": len(larger),
     "t5r_larger_all_unstable": "all" if (larger.note != "").all() else "not all",
     "t5r_larger_lo": larger["spillover / Q = I"].min(), "t5r_larger_hi": larger["spillover / Q = I"].max(),
-    "t5r_ref": ref_loop.roots.real[study.scenario.n_modelled:].max(),
+    "t5r_ref": ref_loop.roots.real[scenario.n_modelled:].max(),
     "t5r_ref_modes": mode_numbers_text(ref_loop.unstable_modes)})
 
 # %% [markdown]
@@ -1005,13 +1015,13 @@ glue_all({
 # initial condition that excites it, even slightly, has a large index. With damping
 # {glue:text}`t5_z:g` in modes 7-19 as above, and for stability margins (largest real part of
 # modes 7-19 equal to minus the margin) from {glue:text}`t5m_mhi:.0e` down to
-# {glue:text}`t5m_mlo:.0e` 1/s, {meth}`ssclib.study.lq_table5.LQTable5.table5_margin_sweep` finds the
+# {glue:text}`t5m_mlo:.0e` 1/s, {func}`ssclib.study.lq.table5_margin_sweep` finds the
 # $r$, the LQR column's median error against the paper (`LQR |error|`), and the ratio of the
 # reduced-LQG index to the LQR index for the initial condition in the shape of each mode
 # (`mode 1` to `mode 6`):
 
 # %% tags=["nbval-check-output", "hide-output"]
-sweep = study.lq.table5_margin_sweep()
+sweep = study.lq.table5_margin_sweep(scenario)
 print(f"stability boundary at r = {sweep.attrs['r_boundary']:.4f}")
 ratio_cols = {f"LQG/LQR mode {i}": f"mode {i}" for i in range(1, 7)}
 heads = {"margin 1/s": "margin (1/s)", "r": "r",
@@ -1056,8 +1066,8 @@ glue_all({
 # Two ways in. The cells that call `laws.` and `core.` are the method itself: run them with other
 # inputs (`laws.lqr(p, Q, 0.5 * np.eye(3))`, another alpha in `laws.kalman_alpha_shift`, another
 # plant from `plant_with(z)`), as the exercises' solutions below do. And every number above
-# follows from the study's scenario, and a changed scenario is one call
-# away: `study.with_changes(field=value)` is a new study (with an empty cache) in which every
+# follows from the study's scenario, and a changed scenario is one call away:
+# `scenario.replace(field=value)` is a new scenario (its results computed anew) in which every
 # design and table of this chapter is recomputed. The settings of this chapter (the table at the
 # top, with their tags):
 #
@@ -1069,12 +1079,14 @@ glue_all({
 # * `higher_mode_damping_table3` (`paper`), the damping of modes 7-19 in Table 3;
 #   `table5_higher_modes` and `table5_r` (`choice`) for Table 5.
 #
-# The methods take arguments too: `study.lq.loop(design, higher_modes, weight, r)` is any of
-# the four loops with any damping of modes 7-19, $Q = I$ or Eq. (36) (`weight="energy"`) and
-# any $r$ (`"rule"` for the 3 % rule); `study.lq.higher_mode_damping_sweep(dampings)`,
-# `study.lq.kalman_noise_sweep(factors)` and `study.lq.table5_margin_sweep(margins)` repeat
-# the sweeps of this chapter on other grids, and `study.lq.spillover_classification(clear)`
-# sorts the unmodelled modes with a wider or narrower band `clear` (1/s) around the axis.
+# The functions take arguments too: `study.lq.loop(scenario, design, higher_modes, weight, r)`
+# is any of the four loops with any damping of modes 7-19, $Q = I$ or Eq. (36)
+# (`weight="energy"`) and any $r$ (`"rule"` for the 3 % rule);
+# `study.lq.higher_mode_damping_sweep(scenario, dampings)`,
+# `study.lq.kalman_noise_sweep(scenario, factors)` and
+# `study.lq.table5_margin_sweep(scenario, margins)` repeat the sweeps of this chapter on other
+# grids, and `study.lq.spillover_classification(scenario, clear)` sorts the unmodelled modes
+# with a wider or narrower band `clear` (1/s) around the axis.
 #
 # ## Exercises
 #
@@ -1082,7 +1094,7 @@ glue_all({
 # :label: ex-ch2-alpha
 #
 # Bypass the rule and set the alpha shift to 0.3 per cs (30 1/s):
-# `study.with_changes(kalman_alpha=0.3)`. Before computing, predict the real parts of the
+# `scenario.replace(kalman_alpha=0.3)`. Before computing, predict the real parts of the
 # full-order filter's roots and the filter-to-regulator ratio. Then check.
 # ```
 #
@@ -1108,7 +1120,7 @@ print(f"filter / regulator: {rp.max() / reg_rp.min():.2f}")
 # :label: ex-ch2-ratio
 #
 # The paper says "about three times". Apply the rule with a factor of two
-# (`study.with_changes(kalman_ratio=2.0)`). Predict the new alpha shift from the $-2\alpha$
+# (`scenario.replace(kalman_ratio=2.0)`). Predict the new alpha shift from the $-2\alpha$
 # picture, and guess whether the reduced-model LQG (three sensors, no damping in modes 7-19)
 # will have more or fewer unstable modes. Then compute both.
 # ```
@@ -1143,8 +1155,8 @@ print(f"unstable modes {tuple(unstable2.tolist())}, largest real part "
 # A damping ratio $\zeta$ moves a lightly damped root of frequency $\omega$ left by about
 # $\zeta\omega$. From the real part and the frequency of the most unstable mode of the
 # three-sensor LQG (Table 4), predict the damping of modes 7-19 that makes the loop just stable,
-# then compare with `study.lq.stabilizing_higher_mode_damping("LQG")` and look at the roots of
-# `study.lq.loop("LQG", z)` just below and above it.
+# then compare with `study.lq.stabilizing_higher_mode_damping(scenario, Design.LQG)` and look
+# at the roots of `study.lq.loop(scenario, Design.LQG, z)` just below and above it.
 # ```
 #
 # ```{solution-start} ex-ch2-zeta
@@ -1172,7 +1184,7 @@ for z in (0.95 * exact, 1.05 * exact):
 # ```{exercise} A cheaper regulator
 # :label: ex-ch2-r
 #
-# Raise the control weight to $R = 0.5\,I$ (`study.with_changes(lq_r=0.5)`). Predict what
+# Raise the control weight to $R = 0.5\,I$ (`scenario.replace(lq_r=0.5)`). Predict what
 # happens to the damping of modes 1-6, to the alpha shift (which the rule ties to the fastest
 # regulator root) and to the spillover of the three-sensor reduced LQG. Then check.
 # ```
@@ -1190,7 +1202,7 @@ R5 = 0.5 * np.eye(3)
 F5 = laws.lqr(p, Q, R5).F
 print("damping of modes 1-6:", np.round(track(p.A - p.B @ F5).zeta[:6], 3))
 fastest = track(p.A - p.B @ F5).roots.real.min()
-a5 = laws.kalman_alpha_for_ratio(p, W, V, fastest, sc.kalman_ratio,
+a5 = laws.kalman_alpha_for_ratio(p, W, V, fastest, scenario.kalman_ratio,
                                  slowest=slowest)
 print(f"alpha {a5 / TIME_UNIT_CS:.1f} 1/s")
 ctrl_5 = laws.observer_controller(p_R, laws.lqr(p_R, np.eye(12), R5).F,
@@ -1205,7 +1217,7 @@ print("reduced LQG, unstable modes:", tuple(unstable.tolist()))
 # ```{exercise} The other reading of Table 5
 # :label: ex-ch2-table5
 #
-# Make the $R = 0.22\,I$ reading the main one (`study.with_changes(table5_r="0.22")`) and
+# Make the $R = 0.22\,I$ reading the main one (`scenario.replace(table5_r="0.22")`) and
 # recompute Table 5. Which of its columns can have numbers, and why? Compare the LQR column
 # with the paper's. Does anything in this chapter decide between the two readings?
 # ```
@@ -1222,7 +1234,7 @@ print("reduced LQG, unstable modes:", tuple(unstable.tolist()))
 # damping ratios" speaks for this reading. Neither reading reproduces the reduced LQG's loss.
 
 # %%
-alt = study.with_changes(table5_r="0.22").lq.table5()
+alt = study.lq.table5(scenario.replace(table5_r="0.22"))
 main = alt[alt.design.isin(["LQR", "LQG full model", "LQG"])]
 alt_wide = paper_beside_model(main, "design", "lb·in·cs")
 show(alt_wide, digits=1, index="mode")
