@@ -1,11 +1,13 @@
 """The results of the sampled-data loops of chapter 4: their roots per mode, the reduced LQG
-controller, the names of the three laws (Sec. IV; Eqs. 11-13, 21, 37-42).
+controller, and the checks of the laws' names and the loop settings (Sec. IV; Eqs. 11-13, 21,
+37-42).
 
 :class:`DigitalRoots` holds the roots of the sampled loop of the full structure and the
 PC-1000 per structural mode, unfolded from ``z`` to the s plane (1/s);
 :class:`LQGControllerDesign` the reduced LQG controller the PC-1000 runs (Eqs. 11-13, 21).
-Made by :class:`ssclib.study.digital.DigitalDesigns` (``study.digital``), which also
-re-exports every name of this module.
+Made by the functions of :mod:`ssclib.study.digital` (:func:`ssclib.study.digital.loop`,
+:func:`ssclib.study.digital.lqg_controller`), which also re-exports the result classes. The
+three laws are :data:`ssclib.study.designs.DIGITAL_DESIGNS`.
 """
 
 from __future__ import annotations
@@ -22,27 +24,36 @@ from ..core.closedloop import Controller
 from ..core.statespace import Plant
 from ..digital.discretize import MAX_DELAY_STEPS
 from ..digital.sampled import SampledClosedLoop
+from .designs import DIGITAL_DESIGNS, Design
 
-__all__ = ["DIGITAL_DESIGNS", "HOLD_LAG_STEPS", "LQGControllerDesign", "DigitalRoots"]
+__all__ = ["HOLD_LAG_STEPS", "LQGControllerDesign", "DigitalRoots"]
 
-#: The three laws run on the PC-1000 (labels of the ``pc1000_<design>.csv`` files).
-DIGITAL_DESIGNS = ("MFDRF", "LQDRF", "LQG")
 #: Average lag of a zero-order hold, in sampling periods (the alternative reading of the paper's
 #: 1.35 dt as the total equivalent lag is a transport delay of ``1.35 - HOLD_LAG_STEPS``).
 HOLD_LAG_STEPS = 0.5
 
 
-def check_digital_design(design: str) -> None:
-    check_choice(design, "design", DIGITAL_DESIGNS)
+def _labels(designs: Sequence) -> tuple[str, ...]:
+    return tuple(str(d) for d in designs)  # a Design's str() is its label
+
+
+def check_digital_design(design: Design | str) -> Design:
+    """``design`` (one of :data:`~ssclib.study.designs.DIGITAL_DESIGNS` or its label) as a
+    :class:`~ssclib.study.designs.Design`; ``ValueError`` naming the three laws otherwise."""
+    check_choice(design, "design", _labels(DIGITAL_DESIGNS))
+    return Design(design)
 
 
 def check_designs(designs: Sequence, allowed: Sequence = DIGITAL_DESIGNS) -> tuple:
-    """A sequence of design names (a single name is refused: it would be read letter by letter)."""
+    """A sequence of designs (members or labels of ``allowed``) as a tuple of
+    :class:`~ssclib.study.designs.Design` members (a single name is refused: it would be read
+    letter by letter)."""
+    labels = _labels(allowed)
     if isinstance(designs, str) or not isinstance(designs, Sequence):
-        raise TypeError(f"designs must be a sequence of design names from {allowed}, got {designs!r}.")
+        raise TypeError(f"designs must be a sequence of design names from {labels}, got {designs!r}.")
     for d in designs:
-        check_choice(d, "designs entries", allowed)
-    return tuple(designs)
+        check_choice(d, "designs entries", labels)
+    return tuple(Design(d) for d in designs)
 
 
 def check_corner(value: Any, default: float | None, name: str) -> float | None:
@@ -89,7 +100,7 @@ class DigitalRoots:
 
     Attributes
     ----------
-    design : str
+    design : Design
     dt, delay : float
         Sampling period and transport delay, s.
     sensor_fc_hz, output_fc_hz : float or None
@@ -116,7 +127,7 @@ class DigitalRoots:
         motion and are not assigned to a mode (:attr:`roots`).
     """
 
-    design: str
+    design: Design
     dt: float
     delay: float
     sensor_fc_hz: float | None
