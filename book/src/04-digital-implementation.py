@@ -40,18 +40,18 @@ import pandas as pd
 from scipy.linalg import expm
 from scipy.signal import cont2discrete
 
-from ssclib import digital, plots, style
+from ssclib import digital, plots, study, style
 from ssclib.core import TIME_UNIT_CS
 from ssclib.model import paper
 from ssclib.notebook import below, glue_all, mode_numbers_text, show
-from ssclib.study import DIGITAL_DESIGNS, DRF_DESIGNS, Study
+from ssclib.study import DIGITAL_DESIGNS, DRF_DESIGNS, Scenario
 
 style.use_book_style()
-study = Study()
-sc = study.scenario  # the settings of the study
-models = study.models()  # chapter 1's structure, modes 7-19 undamped
-D = {d: study.drf.gain(d) for d in DRF_DESIGNS}  # chapter 3's gains, lb-s/in.
-lqg = study.digital.lqg_controller()  # chapter 2's reduced LQG, cs units
+scenario = Scenario()  # the book's settings; every result is a function of them
+sc = scenario  # short name for reading the settings
+models = study.lab.models(scenario)  # chapter 1's structure, modes 7-19 undamped
+D = {d: study.drf.gain(scenario, d) for d in DRF_DESIGNS}  # chapter 3's gains, lb-s/in.
+lqg = study.digital.lqg_controller(scenario)  # chapter 2's reduced LQG, cs units
 
 
 def rel_diff(X, Y):  # relative difference of two matrices (Frobenius norm)
@@ -88,7 +88,7 @@ glue_all({
     "n_matrix": digital.PC1000_INPUTS + digital.PC1000_STATES, "n_pairs": len(models.full.actuators),
     "pair_points": mode_numbers_text(grid_points(models.full.actuators)),
     "amp_gain": sc.sensor_amplifier, "cs": TIME_UNIT_CS, "n_dof": models.structure.n, "n_ctrl": n6,
-    "first_unmod": n6 + 1, "kalman_ratio": sc.kalman_ratio, "alpha_s": study.lq.kalman_alpha() / TIME_UNIT_CS,
+    "first_unmod": n6 + 1, "kalman_ratio": sc.kalman_ratio, "alpha_s": study.lq.kalman_alpha(scenario) / TIME_UNIT_CS,
     "alpha_source": sc.source("kalman_alpha"),
 })
 
@@ -123,11 +123,11 @@ glue_all({
 # coefficient matrix were zero": $F_{11} = -D$ in the corner of channels
 # 1-{glue:text}`n_pairs` (grid points {glue:text}`pair_points`), built by
 # {meth}`ssclib.digital.pc1000.PC1000.from_rate_gain`.
-# {meth}`ssclib.study.digital.DigitalDesigns.pc1000` programs the three laws:
+# {func}`ssclib.study.digital.pc1000` programs the three laws:
 
 # %%
-controllers = {d: study.digital.pc1000(d) for d in DIGITAL_DESIGNS}
-show(study.digital.controllers_table(),
+controllers = {d: study.digital.pc1000(scenario, d) for d in DIGITAL_DESIGNS}
+show(study.digital.controllers_table(scenario),
      {"design": "design", "law": "program", "rate": "rate (samples/s)",
       "inputs": "inputs used", "outputs": "outputs used",
       "states": "state slots used", "nonzero": "non-zero entries"}, digits=0)
@@ -158,7 +158,7 @@ for d in DRF_DESIGNS:
 # that the matrix holds the design gains themselves.
 #
 # The DRF laws run with this book's optimum gains of chapter 3
-# ({meth}`ssclib.study.drf.DRFDesigns.design`), which are the gains written into the controller
+# ({func}`ssclib.study.drf.design`), which are the gains written into the controller
 # files; the published gains of Table 1 are shown beside them (rows: actuators; columns:
 # sensors, by grid point), and used where the difference matters:
 
@@ -175,7 +175,7 @@ heads |= {c: f"{c[:-2]}, sensor {c[-1]} (lb-s/in.)" for c in entries}
 show(gains, heads, digits=4)
 
 # %% tags=["remove-input"]
-glue_all({f"gain_ratio_{d}": study.digital.gain_norm_ratio(d) for d in DRF_DESIGNS})
+glue_all({f"gain_ratio_{d}": study.digital.gain_norm_ratio(scenario, d) for d in DRF_DESIGNS})
 glue_all({"n_obs": controllers["LQG"].n_states})
 
 # %% [markdown]
@@ -305,7 +305,7 @@ brk = {k.split()[0]: e.dt[e.plain > 1e-10].min() for k, e in errors.items()}
 glue_all({"break_dt_controller": brk["controller"], "break_dt_structure": brk["structure"],
           "ctrl_norm": ctrl.norm[0], "ctrl_radius": ctrl.radius[0], "plant_radius": plant_.radius[0],
           "plant_norm": plant_.norm[0], "plant_err": plant_.plain[0], "w_top": models.modes.omega[-1],
-          "ctrl_peak": int(np.argmax(study.digital.series_term_norms(sc.lqg_dt, sc.series_terms, "controller")))})
+          "ctrl_peak": int(np.argmax(study.digital.series_term_norms(scenario, sc.lqg_dt, sc.series_terms, "controller")))})
 
 # %% [markdown]
 # At the paper's step the series is as good as the exponential can be for the controller:
@@ -355,7 +355,7 @@ digits = {h: 3 for h in heads.values()} | {"digits RP": 0, "digits IP": 0}
 show(poles, heads, digits=digits)
 
 # %% tags=["remove-input"]
-chk, chk_expm = study.digital.pole_check(), study.digital.pole_check(method="expm")
+chk, chk_expm = study.digital.pole_check(scenario), study.digital.pole_check(scenario, method="expm")
 glue_all({"check_digits": int(np.floor(min(chk.min_digits_parts, CAP))),
           "check_digits_expm": int(np.floor(min(chk_expm.min_digits_parts, CAP))), "digit_cap": CAP,
           "check_paper": paper.value("discrete pole agreement"), "check_rad": np.abs(chk.continuous).max(),
@@ -404,7 +404,7 @@ glue_all({"check_digits": int(np.floor(min(chk.min_digits_parts, CAP))),
 # $z$ are assigned to the {glue:text}`n_dof` structural modes by their eigenvectors
 # ({func}`ssclib.core.tracking.associate_roots`) and mapped to the s plane on the branch of
 # $\ln z / \Delta t$ nearest each mode's continuous root; the real part $\ln|z|/\Delta t$ does
-# not depend on the branch. {meth}`ssclib.study.digital.DigitalDesigns.loop` assembles this loop
+# not depend on the branch. {func}`ssclib.study.digital.loop` assembles this loop
 # for each law and returns the root of every mode ({class}`ssclib.study.digital.DigitalRoots`).
 #
 # The hold first, in sight: {func}`ssclib.digital.discretize.zoh` against
@@ -470,7 +470,7 @@ glue_all({"f6hz": f6, "fc_ratio": sc.sensor_filter_hz / f6, "lag6_fc": np.degree
 # structure, against the continuous reduced LQG of chapter 2 and the paper's Table 4:
 
 # %% tags=["nbval-check-output"]
-ideal_lqg = study.digital.ideal_lqg_table()
+ideal_lqg = study.digital.ideal_lqg_table(scenario)
 show(ideal_lqg, {"mode": "mode", "paper RP": "Table 4 RP (1/s)",
                  "continuous RP": "continuous RP (1/s)",
                  "sampled RP": "sampled RP (1/s)",
@@ -490,7 +490,7 @@ glue_all({"lqg6_c": ideal_lqg["vs continuous %"].abs().max(), "lqg6_p": ideal_lq
 #
 # ## What the delay and the filters do
 #
-# {meth}`ssclib.study.digital.DigitalDesigns.roots_wide` gives the real part of the root of every
+# {func}`ssclib.study.digital.roots_wide` gives the real part of the root of every
 # mode for one law: the continuous loop (the paper's Table 4 column beside it), the ideal sampled
 # loop, the loop with the {glue:text}`delay_steps:.2f` $\Delta t$ delay, with the alternative
 # reading of {glue:text}`delay_alt:.2f` $\Delta t$, and each delay with the sensor filters
@@ -502,23 +502,23 @@ glue_all({"lqg6_c": ideal_lqg["vs continuous %"].abs().max(), "lqg6_p": ideal_lq
 
 # %% tags=["hide-output"]
 root_cols = {"mode": "mode", "paper": "Table 4 (1/s)"}
-root_cols |= {c: f"{c} (1/s)" for c in ["continuous", *study.digital.cases]}
+root_cols |= {c: f"{c} (1/s)" for c in ["continuous", *study.digital.cases(scenario)]}
 red = {h: (lambda v: v >= 0) for h in list(root_cols.values())[1:]}
 for d in DIGITAL_DESIGNS:
-    display(show(study.digital.roots_wide(d), root_cols, digits=3, index="mode",
-                 highlight=red))
+    display(show(study.digital.roots_wide(scenario, d), root_cols, digits=3,
+                 index="mode", highlight=red))
 
 # %% [markdown]
 # (A root with a real part of zero or more is unstable.) The unstable modes of each loop, with modes {glue:text}`first_unmod`-{glue:text}`n_dof` undamped as in the paper's
 # analysis:
 
 # %% tags=["nbval-check-output"]
-unstable = study.digital.unstable_modes()
+unstable = study.digital.unstable_modes(scenario)
 show(unstable.map(mode_numbers_text).reset_index(), index="design")
 
 # %% tags=["remove-input"]
-cases = ["continuous", *study.digital.cases]
-wide = {d: study.digital.roots_wide(d).set_index("mode") for d in DIGITAL_DESIGNS}
+cases = ["continuous", *study.digital.cases(scenario)]
+wide = {d: study.digital.roots_wide(scenario, d).set_index("mode") for d in DIGITAL_DESIGNS}
 key = {c: c.replace(" + ", "_").replace(" ", "").replace(".", "") for c in cases}
 glue_all({f"unst_{d}_{key[c]}": mode_numbers_text(unstable.loc[d, c]) for d in DIGITAL_DESIGNS for c in cases})
 chg = {d: (100 * (wide[d]["delay + filters"] / wide[d]["continuous"] - 1)).abs().iloc[:n6] for d in DIGITAL_DESIGNS}
@@ -537,11 +537,11 @@ glue_all({"stable_cases": ", ".join(f"{d} {c}" for d in DIGITAL_DESIGNS for c in
 # ### A lag rule for rate feedback
 #
 # For the DRF laws a simple rule explains which modes are lost. A lag $\varphi$ of the chain at a
-# mode's frequency ({meth}`ssclib.study.digital.DigitalDesigns.phase_lag_deg`: the delay, the
+# mode's frequency ({func}`ssclib.study.digital.phase_lag_deg`: the delay, the
 # hold's half step and the filters) turns the rate feedback's damping force into one scaled by
 # about $\cos\varphi$ (plus a stiffness-like part), so the feedback removes energy from a mode
 # where the lag is below 90 degrees and feeds energy into it where the lag lies between 90 and
-# 270 degrees ({meth}`ssclib.study.digital.DigitalDesigns.rate_feedback_destabilized`). The lag
+# 270 degrees ({func}`ssclib.study.digital.rate_feedback_destabilized`). The lag
 # at each mode at {glue:text}`drf_rate:.0f` samples/s, in sight:
 
 # %%
@@ -553,11 +553,11 @@ band = (lag_deg % 360 > 90) & (lag_deg % 360 < 270)  # the feedback feeds energy
 print("modes the rule gives up:", mode_numbers_text(np.flatnonzero(band) + 1))
 
 # %% [markdown]
-# The same lag from {meth}`~ssclib.study.digital.DigitalDesigns.phase_lag_deg`, with the delay
+# The same lag from {func}`~ssclib.study.digital.phase_lag_deg`, with the delay
 # alone and with the filters:
 
 # %% tags=["hide-output"]
-lag = study.digital.lag_table()
+lag = study.digital.lag_table(scenario)
 show(lag, {"mode": "mode", "frequency": "frequency (Hz)",
            "lag delay": "lag, delay and hold (degrees)",
            "lag filters": "lag, with the filters (degrees)",
@@ -569,7 +569,7 @@ show(lag, {"mode": "mode", "frequency": "frequency (Hz)",
 # The rule against the eigenvalues of the sampled DRF loops, configuration by configuration:
 
 # %% tags=["nbval-check-output"]
-rule = study.digital.lag_rule_check()
+rule = study.digital.lag_rule_check(scenario)
 modes = ("lag rule", "MFDRF", "LQDRF")
 show(rule.assign(**{c: rule[c].map(mode_numbers_text) for c in modes}),
      {"case": "configuration", "lag rule": "lag rule: unstable",
@@ -577,13 +577,13 @@ show(rule.assign(**{c: rule[c].map(mode_numbers_text) for c in modes}),
       "agree": "rule = both loops"})
 
 # %% tags=["remove-input"]
-dt_drf, omega = study.digital.dt("MFDRF"), models.modes.omega
+dt_drf, omega = study.digital.dt(scenario, "MFDRF"), models.modes.omega
 corners = (sc.sensor_filter_hz, sc.output_filter_hz)
 m_d = min(unstable.loc["MFDRF", "delay"])  # lowest mode lost to the delay alone
-glue_all({"lag_ms": 1e3 * (steps + HOLD_LAG_STEPS) * dt_drf, "f90": study.digital.lag_crossing_hz(dt_drf, 90),
-          "f90_filt": study.digital.lag_crossing_hz(dt_drf, 90, corners_hz=corners),
-          "f270_filt": study.digital.lag_crossing_hz(dt_drf, 270, corners_hz=corners), "m_d": m_d,
-          "w_md": omega[m_d - 1], "lag_md": study.digital.phase_lag_deg(omega[m_d - 1], dt_drf),
+glue_all({"lag_ms": 1e3 * (steps + HOLD_LAG_STEPS) * dt_drf, "f90": study.digital.lag_crossing_hz(scenario, dt_drf, 90),
+          "f90_filt": study.digital.lag_crossing_hz(scenario, dt_drf, 90, corners_hz=corners),
+          "f270_filt": study.digital.lag_crossing_hz(scenario, dt_drf, 270, corners_hz=corners), "m_d": m_d,
+          "w_md": omega[m_d - 1], "lag_md": study.digital.phase_lag_deg(scenario, omega[m_d - 1], dt_drf),
           "n_match": int(rule["agree"].sum()), "n_cases": len(rule),
           "beyond_modes": mode_numbers_text(lag.loc[lag["lag filters"] > 270, "mode"])})
 
@@ -638,18 +638,18 @@ glue_all({"t4_unst_LQG": mode_numbers_text(t4_unst), "lqg_by_sampling": mode_num
 # The structure in the laboratory was stable under all three laws. The uncontrolled modes had
 # some inherent damping, which the analysis left out because it could not be measured. The
 # smallest uniform damping ratio of modes {glue:text}`first_unmod`-{glue:text}`n_dof` that makes
-# each loop stable ({meth}`ssclib.study.digital.DigitalDesigns.stabilizing_higher_mode_damping`,
+# each loop stable ({func}`ssclib.study.digital.stabilizing_higher_mode_damping`,
 # bisection on $\max|z| = 1$; the continuous LQG value is chapter 2's):
 
 # %% tags=["nbval-check-output"]
-need_tab = study.digital.stabilizing_damping_table()
+need_tab = study.digital.stabilizing_damping_table(scenario)
 show(need_tab.reset_index(), digits="g2", index="design")
 
 # %% tags=["remove-input"]
 zeta_t3 = sc.higher_mode_damping_table3
 z_df = need_tab["delay + filters"]
 drf_max = z_df[list(DRF_DESIGNS)].max()
-last = {d: study.digital.last_modes_to_stabilize(d) for d in DIGITAL_DESIGNS}
+last = {d: study.digital.last_modes_to_stabilize(scenario, d) for d in DIGITAL_DESIGNS}
 filters_effect = need_tab["delay + filters"] - need_tab["delay"]
 half_step_effect = need_tab["delay + filters"] - need_tab["delay 0.85 + filters"]
 glue_all({f"zeta_{d}": z_df[d] for d in DIGITAL_DESIGNS})
@@ -690,7 +690,7 @@ glue_all({
 # the continuous loop):
 
 # %% tags=["nbval-check-output"]
-cmp_df = study.digital.drf_source_comparison()
+cmp_df = study.digital.drf_source_comparison(scenario)
 show(cmp_df.assign(unstable=cmp_df["unstable"].map(mode_numbers_text)),
      {"design": "design", "D": "gain", "unstable": "unstable (delay + filters)",
       "change": f"change of modes 1-{sc.n_modelled} (%)",
@@ -724,12 +724,12 @@ glue_all({"cmp_same": ("the same modes as with the book's gains: which modes are
 LINTHRESH = {"MFDRF": 0.1, "LQDRF": 0.1, "LQG": 0.01}  # 1/s: linear part of real axis
 fig, axes = plt.subplots(3, 1, figsize=style.figsize(8.4), sharey=True)
 for ax, d in zip(axes, DIGITAL_DESIGNS):
-    s, dt_d = style.design_style(d), study.digital.dt(d)
+    s, dt_d = style.design_style(d), study.digital.dt(scenario, d)
     plots.plot_root_migration(
-        study.digital.migration_stages(d), ax=ax, linthresh=LINTHRESH[d],
+        study.digital.migration_stages(scenario, d), ax=ax, linthresh=LINTHRESH[d],
         title=f"{d} at {1 / dt_d:.0f} samples/s", nyquist=np.pi / dt_d,
         color=s["color"], marker=s["marker"])
-axes[0].set_ylim(8, 1.3 * np.pi / study.digital.dt("MFDRF"))
+axes[0].set_ylim(8, 1.3 * np.pi / study.digital.dt(scenario, "MFDRF"))
 fig.tight_layout()
 plt.show()
 
@@ -739,13 +739,13 @@ plt.show()
 # {numref}`fig-ch4-filter` gives the decay rates of modes 1-{glue:text}`n_ctrl` and the damping
 # the higher modes need for stability against the sensor filter corner, with the
 # {glue:text}`delay_steps:.2f` $\Delta t$ delay and the {glue:text}`fo:.0f` Hz output filters
-# ({meth}`ssclib.study.digital.DigitalDesigns.sensor_filter_decay` and
-# {meth}`~ssclib.study.digital.DigitalDesigns.stabilizing_damping_vs_sensor_filter`).
+# ({func}`ssclib.study.digital.sensor_filter_decay` and
+# {func}`~ssclib.study.digital.stabilizing_damping_vs_sensor_filter`).
 
 # %% mystnb={"figure": {"caption": "Top two rows: the decay rate of each controlled mode as a share of the continuous loop's (100 %, dash-dotted line; 0 % is the stability limit) against the sensor filter corner, one line per law in its colour, marker and line style (MFDRF blue circles, LQDRF green diamonds, LQG vermilion triangles, dashed). Bottom: the damping ratio the unmodelled modes need for a stable loop, with the paper's low estimate of Table 3 (dashed grey). The dotted vertical line is the corner used in the rest of the chapter.", "name": "fig-ch4-filter"}} tags=["hide-input"]
 FC_SWEEP = np.array([20.0, 30.0, 50.0, 100.0, 200.0, 500.0])  # sensor corners, Hz
-decay_fc = study.digital.sensor_filter_decay(FC_SWEEP)
-need_fc = study.digital.stabilizing_damping_vs_sensor_filter(FC_SWEEP)
+decay_fc = study.digital.sensor_filter_decay(scenario, FC_SWEEP)
+need_fc = study.digital.stabilizing_damping_vs_sensor_filter(scenario, FC_SWEEP)
 fc, z3 = sc.sensor_filter_hz, sc.higher_mode_damping_table3
 chosen = dict(chosen=fc, chosen_label=f"corner used: {fc:g} Hz")
 fig = plt.figure(figsize=style.figsize(8.0), layout="constrained")
@@ -787,7 +787,7 @@ LOSS_MARK = 100 / 3  # %: "a third of its decay rate"
 lo, fcv, hi = FC_SWEEP[0], sc.sensor_filter_hz, FC_SWEEP[-1]
 share = decay_fc.pivot_table(index=["design", "mode"], columns="fc", values="percent")
 up = {d: (100 * (share.loc[d][hi] / share.loc[d][fcv] - 1)).abs().max() for d in DIGITAL_DESIGNS}
-f90_lo = study.digital.lag_crossing_hz(dt_drf, 90, corners_hz=(lo, sc.output_filter_hz))
+f90_lo = study.digital.lag_crossing_hz(scenario, dt_drf, 90, corners_hz=(lo, sc.output_filter_hz))
 k90 = int(np.searchsorted(omega, 2 * np.pi * f90_lo))  # modes 1..k90 lie below the 90-degree frequency
 drf_need_max, lqg_need_min = need_fc[list(DRF_DESIGNS)].max().max(), need_fc["LQG"].min()
 glue_all({f"loss6_lo_{d}": 100 - share.loc[(d, n6), lo] for d in DIGITAL_DESIGNS})
@@ -852,11 +852,11 @@ glue_all({
 # With the delay scaled to {glue:text}`delay_steps:.2f` sampling periods at every rate and the
 # filters in place, {numref}`fig-ch4-rate` gives the decay rates of the controlled modes against
 # the rate (the LQG controller rediscretized at each rate by Eqs. 38-41;
-# {meth}`ssclib.study.digital.DigitalDesigns.sampling_rate_decay`).
+# {func}`ssclib.study.digital.sampling_rate_decay`).
 
 # %% mystnb={"figure": {"caption": "The decay rate of each controlled mode as a share of the continuous loop's (100 %, dash-dotted; below 0 % the mode is unstable) against the sampling rate, with the measured delay (in sampling periods) and the filters, one line per law in its colour, marker and line style (MFDRF blue circles, LQDRF green diamonds, LQG vermilion triangles, dashed). The dotted vertical line is the DRF laws' rate; the paper ran LQG at a lower one.", "name": "fig-ch4-rate"}} tags=["hide-input"]
 RATES = np.array([250.0, 500.0, 1000.0, 2000.0])  # samples/s
-decay_rate = study.digital.sampling_rate_decay(RATES)
+decay_rate = study.digital.sampling_rate_decay(scenario, RATES)
 fig, axes = plt.subplots(2, 3, figsize=style.figsize(5.2), sharex=True, sharey=True,
                          layout="constrained")
 handles, labels = plots.plot_decay_panels(
@@ -870,7 +870,7 @@ plt.show()
 
 # %% [markdown]
 # The modes above the Nyquist frequency $\pi / \Delta t$ at each rate
-# ({meth}`ssclib.study.digital.DigitalDesigns.aliased_modes`):
+# ({func}`ssclib.study.digital.aliased_modes`):
 
 # %% tags=["nbval-check-output"]
 omega = models.modes.omega  # rad/s
@@ -889,8 +889,8 @@ al = aliased.set_index("rate")["modes"]
 al_lqg = np.array(al[1 / sc.lqg_dt], int)
 re6_lo = {d: rs.loc[(d, n6), r0] for d in DIGITAL_DESIGNS}
 glue_all({f"re6_lo_{d}": re6_lo[d] for d in DIGITAL_DESIGNS})
-glue_all({f"re6_cont_{d}": study.digital.continuous_roots(d).real[n6 - 1] for d in DIGITAL_DESIGNS})
-kept = {d: 100 * re6_lo[d] / study.digital.continuous_roots(d).real[n6 - 1] for d in DIGITAL_DESIGNS}
+glue_all({f"re6_cont_{d}": study.digital.continuous_roots(scenario, d).real[n6 - 1] for d in DIGITAL_DESIGNS})
+kept = {d: 100 * re6_lo[d] / study.digital.continuous_roots(scenario, d).real[n6 - 1] for d in DIGITAL_DESIGNS}
 glue_all({f"kept6_lo_{d}": kept[d] for d in DRF_DESIGNS})
 glue_all({"lo_share_word": "most of" if max(kept.values()) < 50 else "part of"})
 glue_all({
@@ -898,7 +898,7 @@ glue_all({
     "rate_lo": r0, "rate_2": RATES[-2], "rate_1": RATES[-1], "delay_lo_ms": 1e3 * steps / r0,
     "hold_lo_ms": 1e3 * HOLD_LAG_STEPS / r0, "nyq_drf": np.pi * sc.drf_rate_hz,
     "lqg6_lo_text": ("where the mode is no longer damped at all" if re6_lo["LQG"] >= 0 else
-                     f"which keeps {100 * re6_lo['LQG'] / study.digital.continuous_roots('LQG').real[n6 - 1]:.0f} % of it"),
+                     f"which keeps {100 * re6_lo['LQG'] / study.digital.continuous_roots(scenario, 'LQG').real[n6 - 1]:.0f} % of it"),
     "alias_modes": mode_numbers_text(al_lqg),
     "alias_w": " and ".join(f"{w:.0f}" for w in omega[al_lqg - 1]),
     "alias_w_paper": " and ".join(f"{w:.0f}" for w in t4["open loop IP"].to_numpy(float)[al_lqg - 1]),
@@ -926,7 +926,7 @@ glue_all({
 # the same rate (both with the delay and the filters):
 
 # %% tags=["nbval-check-output"]
-top = study.digital.aliasing_table()
+top = study.digital.aliasing_table(scenario)
 heads = {"mode": "mode", "open loop": "open loop (rad/s)",
          "apparent": "seen by the controller (rad/s)", "aliased": "aliased"}
 roots = {c: f"{c.replace(' ', ' RP ')} (1/s)" for c in top.columns[4:]}
@@ -936,16 +936,16 @@ show(top, heads | roots, index="mode",
      | {h: "g2" for h in roots.values()})
 
 # %% tags=["remove-input"]
-dl_mf = study.digital.loop("MFDRF", dt=sc.lqg_dt)
+dl_mf = study.digital.loop(scenario, "MFDRF", dt=sc.lqg_dt)
 w_grid = np.logspace(0, 4, 401)  # rad/s
-gains_w = study.digital.lqg_controller_gain(w_grid)
-lag_top = study.digital.phase_lag_deg(top["open loop"].to_numpy(), sc.lqg_dt, corners_hz=corners) % 360
-rule_1000 = np.flatnonzero(study.digital.rate_feedback_destabilized(omega, sc.lqg_dt, corners_hz=corners)) + 1
+gains_w = study.digital.lqg_controller_gain(scenario, w_grid)
+lag_top = study.digital.phase_lag_deg(scenario, top["open loop"].to_numpy(), sc.lqg_dt, corners_hz=corners) % 360
+rule_1000 = np.flatnonzero(study.digital.rate_feedback_destabilized(scenario, omega, sc.lqg_dt, corners_hz=corners)) + 1
 top_unst = [m for m in dl_mf.unstable_modes if m in set(top["mode"])]
 glue_all({
     "lqg_top_re": top["LQG sampled"].abs().max(), "w_fold_min": top["apparent"].min(),
     "fold_ratio": top["apparent"].min() / np.abs(chk.continuous).max(),
-    "fold_gain_pct": 100 * study.digital.lqg_controller_gain(top["apparent"].min())[0] / gains_w.max(),
+    "fold_gain_pct": 100 * study.digital.lqg_controller_gain(scenario, top["apparent"].min())[0] / gains_w.max(),
     "w_gain_peak": w_grid[np.argmax(gains_w)],
     "lqg_top_shift": (top["LQG sampled"] - top["LQG continuous"]).abs().max(),
     "lag_top_min": lag_top.min(), "lag_top_max": lag_top.max(),
@@ -962,7 +962,7 @@ glue_all({
 # For LQG little happens there: the largest controller pole, {glue:text}`check_rad:.0f` 1/s, is
 # {glue:text}`fold_ratio:.0f` times below the lowest folded frequency
 # ({glue:text}`w_fold_min:.0f` rad/s), where the controller's gain
-# ({meth}`~ssclib.study.digital.DigitalDesigns.lqg_controller_gain`) is
+# ({func}`~ssclib.study.digital.lqg_controller_gain`) is
 # {glue:text}`fold_gain_pct:.0f` % of its largest (at {glue:text}`w_gain_peak:.0f` rad/s), and the
 # top modes move by at most {glue:text}`lqg_top_shift:.1g` 1/s from their continuous real parts,
 # within {glue:text}`lqg_top_re:.1g` 1/s of the imaginary axis. A DRF law run at
@@ -1013,24 +1013,24 @@ show(pd.DataFrame(files), {"file": "file", "shape": "rows x columns",
 # %% [markdown]
 # ## Try it
 #
-# Every setting of the table at the top of the chapter is a field of `study.scenario`; a study
-# with another value is `study.with_changes(sensor_filter_hz=50.0)` (the settings tagged
+# Every setting of the table at the top of the chapter is a field of `scenario`; a scenario
+# with another value is `scenario.replace(sensor_filter_hz=50.0)` (the settings tagged
 # `paper` are the paper's, `choice` ones are this book's, see
-# {meth}`ssclib.study.scenario.Scenario.describe`). A new study recomputes what it needs,
-# including chapter 3's DRF optimization (a few seconds); `drf_source="paper"` uses the published
-# gains of Table 1 instead and skips it. For a quick look the methods of `study.digital` take the
-# settings as arguments of the same loop:
+# {meth}`ssclib.study.scenario.Scenario.describe`). The results of a new scenario are computed
+# when first asked for, including chapter 3's DRF optimization (a few seconds);
+# `drf_source="paper"` uses the published gains of Table 1 instead and skips it. For a quick look
+# the functions of `study.digital` take the settings as arguments of the same loop:
 #
-# * {meth}`~ssclib.study.digital.DigitalDesigns.loop`: `dt` (s), `delay_steps` (sampling
+# * {func}`~ssclib.study.digital.loop`: `dt` (s), `delay_steps` (sampling
 #   periods), `sensor_fc_hz` and `output_fc_hz` (Hz, `None` for no filter), `drf_source`,
 #   `higher_modes` (damping ratio of modes {glue:text}`first_unmod`-{glue:text}`n_dof`),
 #   `method` (`"series"` or `"expm"` for the LQG exponential); its result has `roots`,
 #   `unstable_modes`, `is_stable`, `aliased`;
-# * {meth}`~ssclib.study.digital.DigitalDesigns.stabilizing_higher_mode_damping` with the same
+# * {func}`~ssclib.study.digital.stabilizing_higher_mode_damping` with the same
 #   delay and filter arguments;
-# * {meth}`~ssclib.study.digital.DigitalDesigns.phase_lag_deg`,
-#   {meth}`~ssclib.study.digital.DigitalDesigns.lag_crossing_hz` and
-#   {meth}`~ssclib.study.digital.DigitalDesigns.rate_feedback_destabilized` for the lag rule;
+# * {func}`~ssclib.study.digital.phase_lag_deg`,
+#   {func}`~ssclib.study.digital.lag_crossing_hz` and
+#   {func}`~ssclib.study.digital.rate_feedback_destabilized` for the lag rule;
 # * {func}`ssclib.digital.series.series_error` for the series, with any matrix, steps and
 #   number of terms.
 #
@@ -1043,7 +1043,7 @@ show(pd.DataFrame(files), {"file": "file", "shape": "rows x columns",
 # delay $d$ = {glue:text}`delay_steps:.2f` periods and $\Delta t$ = 1/{glue:text}`drf_rate:.0f` s.
 # By hand: at which frequency (Hz) does the lag reach 90 degrees, and at
 # which 270? Which modes of the structure lie between the two? Check with
-# {meth}`~ssclib.study.digital.DigitalDesigns.lag_crossing_hz` and the unstable modes of the loop
+# {func}`~ssclib.study.digital.lag_crossing_hz` and the unstable modes of the loop
 # with the delay alone.
 # ```
 #
@@ -1063,7 +1063,7 @@ hz = models.modes.hz
 between = np.flatnonzero((hz > f90) & (hz < f270)) + 1
 print(f"90 degrees at {f90:.0f} Hz, 270 at {f270:.0f} Hz")
 print("modes between:", mode_numbers_text(between))
-alone = study.digital.loop("MFDRF", sensor_fc_hz=None, output_fc_hz=None)
+alone = study.digital.loop(scenario, "MFDRF", sensor_fc_hz=None, output_fc_hz=None)
 print("unstable with the delay alone:", mode_numbers_text(alone.unstable_modes))
 
 # %% [markdown]
@@ -1075,8 +1075,8 @@ print("unstable with the delay alone:", mode_numbers_text(alone.unstable_modes))
 #
 # Keep the two filters but remove the transport delay (`delay_steps=0.0`), so that only the
 # hold's half step and the filters lag. Predict with the lag rule whether the DRF loops keep all
-# modes stable at {glue:text}`drf_rate:.0f` samples/s, then check with `study.digital.loop("MFDRF",
-# delay_steps=0.0).unstable_modes`.
+# modes stable at {glue:text}`drf_rate:.0f` samples/s, then check with `study.digital.loop(scenario,
+# "MFDRF", delay_steps=0.0).unstable_modes`.
 # ```
 #
 # ```{solution-start} ex-ch4-no-delay
@@ -1090,9 +1090,9 @@ print("unstable with the delay alone:", mode_numbers_text(alone.unstable_modes))
 # %%
 omega = models.modes.omega
 corners = (sc.sensor_filter_hz, sc.output_filter_hz)
-hit = study.digital.rate_feedback_destabilized(omega, dt, 0.0, corners)
+hit = study.digital.rate_feedback_destabilized(scenario, omega, dt, 0.0, corners)
 print("lag rule, no delay:", mode_numbers_text(np.flatnonzero(hit) + 1))
-no_delay = study.digital.loop("MFDRF", delay_steps=0.0)
+no_delay = study.digital.loop(scenario, "MFDRF", delay_steps=0.0)
 print("MFDRF loop, no delay:", mode_numbers_text(no_delay.unstable_modes))
 
 # %% [markdown]
@@ -1102,7 +1102,7 @@ print("MFDRF loop, no delay:", mode_numbers_text(no_delay.unstable_modes))
 # ```{exercise} A lower sensor corner, through the scenario
 # :label: ex-ch4-corner
 #
-# Make a study with a sensor filter corner of 50 Hz, `study.with_changes(sensor_filter_hz=50.0)`,
+# Make a scenario with a sensor filter corner of 50 Hz, `scenario.replace(sensor_filter_hz=50.0)`,
 # and run the MFDRF loop with the published gains (`drf_source="paper"`, which skips the
 # optimization). Before computing: does the band of lost modes move up or down, and does the
 # damping the higher modes need grow or shrink? Compare with the {glue:text}`fc:.0f` Hz corner.
@@ -1117,11 +1117,11 @@ print("MFDRF loop, no delay:", mode_numbers_text(no_delay.unstable_modes))
 # read from {numref}`fig-ch4-filter` as well.
 
 # %%
-s50 = study.with_changes(sensor_filter_hz=50.0)
-for s in (study, s50):
-    r = s.digital.loop("MFDRF", drf_source="paper")
-    need = s.digital.stabilizing_higher_mode_damping("MFDRF", drf_source="paper")
-    print(f"f_c = {s.scenario.sensor_filter_hz:g} Hz: unstable modes "
+s50 = scenario.replace(sensor_filter_hz=50.0)
+for s in (scenario, s50):
+    r = study.digital.loop(s, "MFDRF", drf_source="paper")
+    need = study.digital.stabilizing_higher_mode_damping(s, "MFDRF", drf_source="paper")
+    print(f"f_c = {s.sensor_filter_hz:g} Hz: unstable modes "
           f"{mode_numbers_text(r.unstable_modes)}, damping needed {need:.2g}")
 
 # %% [markdown]
@@ -1142,7 +1142,7 @@ for s in (study, s50):
 # The check maps the eigenvalues of $F_{22}$ only, and $F_{22}$ is unchanged: it passes with the
 # same digits. The spoiled $F_{21}$ changes how the measurements enter the observer, which only
 # a check with the plant in the loop sees: the roots of the sampled loop
-# ({meth}`~ssclib.study.digital.DigitalDesigns.loop` with a
+# ({func}`~ssclib.study.digital.loop` with a
 # {class}`~ssclib.digital.pc1000.PC1000` built by
 # {meth}`~ssclib.digital.pc1000.PC1000.from_blocks`), or a simulated response against the
 # continuous controller's.
