@@ -1,11 +1,11 @@
 """Tests of the virtual laboratory (ssclib.experiment, chapter 5) on a small structure."""
 
+import functools
+
 import numpy as np
 import pytest
 
 import ssclib
-import ssclib.study.digital
-import ssclib.study.drf
 from ssclib.core import plant
 from ssclib.digital import PC1000
 from ssclib.experiment import (
@@ -17,6 +17,8 @@ from ssclib.experiment import (
     frf_theory,
     virtual_lab,
 )
+from ssclib.study import DIGITAL_DESIGNS, DRF_DESIGNS, VLAB_DESIGNS, Design, digital, drf, lq, vlab
+from ssclib.study import lab as study_lab
 
 
 def _beam(cantilever, n_el=4, zeta=0.02):
@@ -26,10 +28,10 @@ def _beam(cantilever, n_el=4, zeta=0.02):
 
 
 @pytest.fixture(scope="module")
-def paper_chain(study):
+def paper_chain(scenario):
     """The paper's signal chain (gain 6 and its calibration, RC filters, 1.35 dt delay):
     ``paper_chain(**changes)``."""
-    return study.vlab.chain
+    return functools.partial(vlab.chain, scenario)
 
 
 @pytest.fixture(scope="module")
@@ -151,25 +153,25 @@ THEORY_AIM = 1.1
 
 
 @pytest.fixture(scope="module")
-def fig5_features(study):
+def fig5_features(scenario):
     from ssclib.model import paper
 
-    comp = study.vlab.feature_comparison("MFDRF", "w6", "single", drf_source="model").set_index("feature")
+    comp = vlab.feature_comparison(scenario, "MFDRF", "w6", "single", drf_source="model").set_index("feature")
     quoted = paper.fig5().pivot(index="feature", columns="quantity", values="paper")
     return comp, quoted
 
 
-def test_drf_source_selects_the_gain_of_the_theory(study):
+def test_drf_source_selects_the_gain_of_the_theory(scenario):
     """The published Table 1 gain and the model's optimum give different DFRFs; the model's
     theory is that of its own gain."""
     f = np.linspace(1.0, 25.0, 60)
-    H_model = study.vlab.dfrf_theory("MFDRF", f)  # the chapter's default source
-    H_paper = study.vlab.dfrf_theory("MFDRF", f, drf_source="paper")
+    H_model = vlab.dfrf_theory(scenario, "MFDRF", f)  # the chapter's default source
+    H_paper = vlab.dfrf_theory(scenario, "MFDRF", f, drf_source="paper")
     assert np.max(frf_error(H_paper, H_model)) > 1e-3
-    p = study.models(study.scenario.vlab_higher_mode_damping).full
-    A = p.A - p.B @ p.rate_gain(study.drf.gain("MFDRF", "model")) @ p.C
-    k = list(ssclib.model.lab.PAIRS).index(study.scenario.vlab_excitation)
-    H_own = frf_theory((A, p.B[:, [k]], p.displacement_rows(study.scenario.vlab_probes)), f, time_unit=ssclib.core.TIME_UNIT_CS)[:, :, 0]
+    p = study_lab.models(scenario, scenario.vlab_higher_mode_damping).full
+    A = p.A - p.B @ p.rate_gain(drf.gain(scenario, "MFDRF", "model")) @ p.C
+    k = list(ssclib.model.lab.PAIRS).index(scenario.vlab_excitation)
+    H_own = frf_theory((A, p.B[:, [k]], p.displacement_rows(scenario.vlab_probes)), f, time_unit=ssclib.core.TIME_UNIT_CS)[:, :, 0]
     np.testing.assert_allclose(H_model, H_own, rtol=1e-10)
 
 
@@ -189,44 +191,44 @@ def test_fig5_theory_magnitudes_against_the_paper(fig5_features):
     assert (ratio <= THEORY_AIM).all(), ratio.to_dict()
 
 
-def test_fig5_measurement_within_15_percent_of_theory(study, fig5_features):
+def test_fig5_measurement_within_15_percent_of_theory(scenario, fig5_features):
     comp, _ = fig5_features
     err = (comp["measured |H|"] / comp["theory |H|"] - 1).abs()
     assert (err <= MEASUREMENT_TOL).all(), err.to_dict()
     # each measured peak lies within a bin of the lab's exact one (the broad, noisy minimum of
     # the antiresonance is located less sharply)
     peaks = comp[comp["kind"] == "max"]
-    assert ((peaks["measured f"] - peaks["lab exact f"]).abs() <= study.scenario.vlab_resolution_hz).all()
+    assert ((peaks["measured f"] - peaks["lab exact f"]).abs() <= scenario.vlab_resolution_hz).all()
 
 
-def test_fig5_table_and_criteria_agree_with_the_features(study, fig5_features):
+def test_fig5_table_and_criteria_agree_with_the_features(scenario, fig5_features):
     from ssclib.model import paper
 
     comp, quoted = fig5_features
-    t = study.vlab.fig5_table().set_index(["feature", "quantity"])
+    t = vlab.fig5_table(scenario).set_index(["feature", "quantity"])
     pub = paper.fig5().set_index(["feature", "quantity"])
     np.testing.assert_array_equal(t.loc[pub.index, "paper"], pub["paper"])
     for f in comp.index:
         assert t.loc[(f, "frequency"), "model"] == comp.loc[f, "theory f"]
         assert t.loc[(f, "experiment magnitude"), "model"] == comp.loc[f, "measured |H|"]
-    crit = study.vlab.fig5_criteria()
+    crit = vlab.fig5_criteria(scenario)
     assert crit["pass"].all()
     # the criteria of the library are no looser than the acceptance above
-    assert study.scenario.fig5_frequency_tol <= FREQUENCY_TOL and study.scenario.fig5_measurement_tol <= MEASUREMENT_TOL
-    assert all(dict(study.scenario.fig5_theory_tol)[f] <= v for f, v in THEORY_RATIO.items())
+    assert scenario.fig5_frequency_tol <= FREQUENCY_TOL and scenario.fig5_measurement_tol <= MEASUREMENT_TOL
+    assert all(dict(scenario.fig5_theory_tol)[f] <= v for f, v in THEORY_RATIO.items())
 
 
-def test_virtual_lab_damping_stabilizes_every_law(study):
+def test_virtual_lab_damping_stabilizes_every_law(scenario):
     """The spillover answer: the lab's higher-mode damping exceeds every stability threshold,
     and the digital LQG loop needs more than the continuous one."""
-    z_c = study.lq.stabilizing_higher_mode_damping("LQG")
-    z_d = {d: study.digital.stabilizing_higher_mode_damping(d, drf_source=study.scenario.vlab_drf_source)
-           for d in ssclib.study.DIGITAL_DESIGNS}
+    z_c = lq.stabilizing_higher_mode_damping(scenario, "LQG")
+    z_d = {d: digital.stabilizing_higher_mode_damping(scenario, d, drf_source=scenario.vlab_drf_source)
+           for d in DIGITAL_DESIGNS}
     assert 0 < z_c < z_d["LQG"]
     assert max(z_d["MFDRF"], z_d["LQDRF"]) < z_d["LQG"]
-    assert study.scenario.vlab_higher_mode_damping > max(z_d.values())
-    for d in ssclib.study.VLAB_DESIGNS:
-        assert study.vlab.lab(d).is_stable()
+    assert scenario.vlab_higher_mode_damping > max(z_d.values())
+    for d in VLAB_DESIGNS:
+        assert vlab.lab(scenario, d).is_stable()
 
 
 # ---------------------------------------------------------------------------------------------
@@ -234,63 +236,63 @@ def test_virtual_lab_damping_stabilizes_every_law(study):
 # ---------------------------------------------------------------------------------------------
 
 
-def test_damping_multiples_are_of_the_measured_damping(study):
+def test_damping_multiples_are_of_the_measured_damping(scenario):
     from ssclib.model import paper
 
-    measured = paper.open_loop_damping()[: study.scenario.n_modelled]
-    np.testing.assert_allclose(study.vlab.damping_multiples(0.02), 0.02 / measured, rtol=1e-14)
+    measured = paper.open_loop_damping()[: scenario.n_modelled]
+    np.testing.assert_allclose(vlab.damping_multiples(scenario, 0.02), 0.02 / measured, rtol=1e-14)
     # Table 4: RP -0.05 at 12 rad/s for mode 1, so its damping ratio is about 0.42 %
-    assert study.vlab.damping_multiples(0.02)[0] == pytest.approx(0.02 / (0.05 / np.hypot(0.05, 12.0)))
+    assert vlab.damping_multiples(scenario, 0.02)[0] == pytest.approx(0.02 / (0.05 / np.hypot(0.05, 12.0)))
     for bad in (-0.01, np.nan):
         with pytest.raises(ValueError, match="zeta"):
-            study.vlab.damping_multiples(bad)
+            vlab.damping_multiples(scenario, bad)
 
 
 @pytest.fixture(scope="module")
-def thresholds(study):
-    return study.vlab.stability_thresholds().set_index("design")
+def thresholds(scenario):
+    return vlab.stability_thresholds(scenario).set_index("design")
 
 
-def test_stability_thresholds_agree_with_the_loops(study, thresholds):
+def test_stability_thresholds_agree_with_the_loops(scenario, thresholds):
     """Each threshold separates an unstable loop (just below) from a stable one (just above)."""
     t = thresholds
-    assert t.loc["LQG", "continuous"] == study.lq.stabilizing_higher_mode_damping("LQG")
-    src = study.scenario.vlab_drf_source
-    for d in ssclib.study.DIGITAL_DESIGNS:
-        assert t.loc[d, "virtual lab"] == study.digital.stabilizing_higher_mode_damping(d, drf_source=src)
+    assert t.loc["LQG", "continuous"] == lq.stabilizing_higher_mode_damping(scenario, "LQG")
+    src = scenario.vlab_drf_source
+    for d in DIGITAL_DESIGNS:
+        assert t.loc[d, "virtual lab"] == digital.stabilizing_higher_mode_damping(scenario, d, drf_source=src)
         z = t.loc[d, "virtual lab"]
         assert z > 0
-        assert not study.vlab.lab(d, higher_modes=z * (1 - 1e-3)).is_stable()
-        assert study.vlab.lab(d, higher_modes=z * (1 + 1e-3)).is_stable()
-    for d in ssclib.study.DRF_DESIGNS:
+        assert not vlab.lab(scenario, d, higher_modes=z * (1 - 1e-3)).is_stable()
+        assert vlab.lab(scenario, d, higher_modes=z * (1 + 1e-3)).is_stable()
+    for d in DRF_DESIGNS:
         # positive definite colocated rate feedback: the continuous loop is stable without damping
         assert t.loc[d, "continuous"] == 0.0
-        assert np.linalg.eigvals(study.vlab.theory_loop(d, 0.0).A).real.max() < 0
+        assert np.linalg.eigvals(vlab.theory_loop(scenario, d, 0.0).A).real.max() < 0
     with pytest.raises(ValueError, match="design"):
-        study.vlab.stability_thresholds(designs=("open loop",))
+        vlab.stability_thresholds(scenario, designs=("open loop",))
 
 
-def test_stability_by_damping_matches_the_thresholds(study, thresholds):
+def test_stability_by_damping_matches_the_thresholds(scenario, thresholds):
     z_lqg = thresholds.loc["LQG", "virtual lab"]
-    z_drf = thresholds.loc[list(ssclib.study.DRF_DESIGNS), "virtual lab"].max()
+    z_drf = thresholds.loc[list(DRF_DESIGNS), "virtual lab"].max()
     zetas = [0.0, 0.5 * (z_drf + z_lqg), 2 * z_lqg]
-    t = study.vlab.stability_by_damping(zetas)
+    t = vlab.stability_by_damping(scenario, zetas)
     assert list(t["higher_modes"]) == zetas
     assert list(t["unstable"]) == ["MFDRF, LQDRF, LQG", "LQG", ""]
     for row in t.itertuples():
-        for d in ssclib.study.DIGITAL_DESIGNS:
-            lab = study.vlab.lab(d, higher_modes=row.higher_modes)
+        for d in DIGITAL_DESIGNS:
+            lab = vlab.lab(scenario, d, higher_modes=row.higher_modes)
             assert getattr(row, d) == pytest.approx(np.log(lab.spectral_radius()) / lab.dt, rel=1e-12)
             assert (getattr(row, d) < 0) == lab.is_stable()
-    mult = study.vlab.damping_multiples(zetas[-1])
+    mult = vlab.damping_multiples(scenario, zetas[-1])
     assert t["least x measured"].iloc[-1] == mult.min() and t["most x measured"].iloc[-1] == mult.max()
 
 
-def test_fig5_by_damping_column_of_the_scenario_is_the_fig5_table(study):
-    z = study.scenario.vlab_higher_mode_damping
-    t = study.vlab.fig5_by_damping([0.0, z]).set_index(["feature", "quantity"])
-    fig5 = study.vlab.fig5_table().set_index(["feature", "quantity"])
-    comp = study.vlab.feature_comparison("MFDRF", "w6").set_index("feature")
+def test_fig5_by_damping_column_of_the_scenario_is_the_fig5_table(scenario):
+    z = scenario.vlab_higher_mode_damping
+    t = vlab.fig5_by_damping(scenario, [0.0, z]).set_index(["feature", "quantity"])
+    fig5 = vlab.fig5_table(scenario).set_index(["feature", "quantity"])
+    comp = vlab.feature_comparison(scenario, "MFDRF", "w6").set_index("feature")
     col = f"{z:g}"
     for feature in comp.index:
         assert t.loc[(feature, "frequency"), col] == fig5.loc[(feature, "frequency"), "model"]
@@ -298,16 +300,18 @@ def test_fig5_by_damping_column_of_the_scenario_is_the_fig5_table(study):
         # the noise-free measurement: the lab's exact DFRF, located on the same fine grid
         assert t.loc[(feature, "experiment magnitude"), col] == pytest.approx(comp.loc[feature, "lab exact |H|"])
     # without damping the virtual lab's MFDRF loop is unstable: nothing to measure
-    assert not study.vlab.lab("MFDRF", higher_modes=0.0).is_stable()
+    assert not vlab.lab(scenario, "MFDRF", higher_modes=0.0).is_stable()
     assert t.xs("experiment magnitude", level="quantity")["0"].isna().all()
     assert t.xs("theory magnitude", level="quantity")["0"].notna().all()
     np.testing.assert_array_equal(t["paper"].to_numpy(), fig5["paper"].loc[t.index].to_numpy())
 
 
-def test_estimator_errors_are_the_measurements_errors(study):
-    errors = study.vlab.estimator_errors(designs=("MFDRF",)).set_index("estimator")
+def test_estimator_errors_are_the_measurements_errors(scenario):
+    errors = vlab.estimator_errors(scenario, designs=("MFDRF",)).set_index("estimator")
     for method in ("single", "h1"):
-        m = study.vlab.measurement("MFDRF", method)
+        m = vlab.measurement(scenario, "MFDRF", method)
+        assert vlab.measurement(scenario, Design.MFDRF, method) is m  # a member and its label: one result
+        assert m.design == "MFDRF" and type(m.design) is str
         e = m.error("exact")[:, 1]
         assert errors.loc[method, "median vs exact %"] == pytest.approx(100 * np.median(e))
         assert errors.loc[method, "95th pct vs exact %"] == pytest.approx(100 * np.percentile(e, 95))
@@ -315,15 +319,15 @@ def test_estimator_errors_are_the_measurements_errors(study):
     # the averaged H1 takes the longer record
     assert errors.loc["h1", "record s"] > errors.loc["single", "record s"]
     with pytest.raises(KeyError, match="probe"):
-        study.vlab.estimator_errors(probe="w5")
+        vlab.estimator_errors(scenario, probe="w5")
 
 
-def test_settling_errors_fall_with_settling(study):
-    t = study.vlab.settling_errors((0, 1))
+def test_settling_errors_fall_with_settling(scenario):
+    t = vlab.settling_errors(scenario, (0, 1))
     err = t["median vs exact %"].to_numpy()
     assert list(t["settling periods"]) == [0, 1, "steady state"]
     assert err[0] > err[1] > err[2]
     assert np.isnan(t["settling s"].iloc[-1])
     for bad in (-1, 1.5, True):
         with pytest.raises(ValueError, match="settle_periods"):
-            study.vlab.settling_errors((bad,))
+            vlab.settling_errors(scenario, (bad,))

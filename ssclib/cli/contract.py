@@ -45,4 +45,4 @@ def _robust():
     (:func:`ssclib.study.robust.robust_table`)."""
     from ..study.robust import robust_table
 
-    return robust_table(book_study())
+    return robust_table(book_study().scenario)

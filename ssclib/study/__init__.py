@@ -13,6 +13,9 @@
 * :mod:`ssclib.study.large` with :mod:`ssclib.study.refinement`: the paper's methods beyond the
   laboratory, the lab beam refined and the three designs on a structure of any size by the
   modal path (chapter 6);
+* :mod:`ssclib.study.robust` with :mod:`ssclib.study.robust_designs` and
+  :mod:`ssclib.study.robust_large` (chapter 8): today's robustness measures of the book's designs
+  and of two tuned by structured H-infinity, functions of the scenario;
 * :mod:`ssclib.study.tables`: the tables of the reproduction contract (``study.tables``);
 * :mod:`ssclib.study.ensemble` with :mod:`ssclib.study.ensemble_targets`,
   :mod:`ssclib.study.ensemble_files` and :mod:`ssclib.study.ensemble_results`: an ensemble of

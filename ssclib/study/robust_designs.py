@@ -1,6 +1,7 @@
 """The paper's two controller structures tuned by structured H-infinity (chapter 8).
 
-Both designs minimize the same performance channel, stated once (:func:`performance_channel`):
+Both designs minimize the same performance channel, stated once
+(:func:`ssclib.study.robust.performance_channel`):
 
 * disturbance ``w``: a unit *modal* force on each of modes 1-6, the force distribution
   ``f = M Phi_6 w`` (it excites mode ``k`` alone: ``eta_k'' + ... = w_k``, and none of modes
@@ -35,115 +36,54 @@ Then
   damping of mode 4 against the robustness channel.)
 
 Optimizing takes about half a minute; :func:`tune` computes both and
-``ssclib/data/robust_tuned.json`` ships the result (:func:`load_tuned`), which chapter 8 checks
-in sight. ``tests/test_study_robust.py`` retunes (slow) and compares.
+``ssclib/data/robust_tuned.json`` ships the result (:func:`ssclib.study.robust.load_tuned`; the
+measures of :mod:`ssclib.study.robust` take the designs from it), which chapter 8 checks in
+sight. ``tests/test_study_robust.py`` retunes (slow) and compares.
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass
-from importlib import resources
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 
-from ..core._checks import check_choice, check_positive
-from ..core.closedloop import Controller
+from ..core._checks import check_positive
 from ..robust.certificates import modal_velocity_system
-from .study import Study
+from . import drf, lab, robust
+from .designs import Design
+from .robust import TUNED_DESIGNS, TunedSettings, performance_channel
+from .scenario import Scenario
 
 __all__ = [
-    "TUNED_DESIGNS",
-    "TunedSettings",
-    "performance_channel",
     "rate_gain_plant",
     "order_plant",
     "robust_weight_rule",
     "order_closed_loop",
     "tune",
-    "load_tuned",
     "write_tuned",
-    "tuned_controller",
 ]
 
-#: Names of the two tuned designs in tables and figures.
-TUNED_DESIGNS = ("H∞ rate gain", "H∞ 12-state")
-_DATA = "data/robust_tuned.json"
 
-
-@dataclass(frozen=True)
-class TunedSettings:
-    """The choices of the two tuned designs (each with its reason in the module docstring).
-
-    Attributes
-    ----------
-    rate_structure : {'symmetric', 'diagonal'}
-        The pattern of ``D`` in (a): symmetric as the paper's MFDRF gains, or decentralized.
-    robust_weight : float or None
-        ``w_r``, the high-frequency level of ``W(s)`` in (b), in (in./s)/lb like the
-        uncertainty: ``||W M||_inf < 1`` asks ``sigma_max(M) < 1 / w_r`` above ``omega_c``.
-        ``None``: by :func:`robust_weight_rule`, the largest peak of ``sigma_max(Delta)`` of
-        modes 7-19 damped ``robust_zeta``, with 10 % to spare, so that a design with
-        ``||W M||_inf < 1`` passes the small-gain test at the peaks of every unmodelled mode.
-    robust_zeta : float
-        The damping of modes 7-19 the robustness channel is sized for: 0.01, about what the
-        reduced LQG needs with the PC-1000's delay and filters (chapter 4, 0.011). The paper's
-        low estimate 0.001 (Table 3) asks a ten times smaller ``M`` above mode 6, which a
-        12-state controller tuned on six modes does not reach (the norm stays near 10).
-    order : int
-        Order of the controller (b): the reduced LQG's 12.
-    n_starts, seed, maxit : int
-        Starts of :func:`ssclib.robust.hinfstruct.hinfstruct` (start 0 from the paper's design: MFDRF's gain for
-        (a), the reduced LQG for (b)), their seed and the iterations per start.
-    margin : float
-        Spectral abscissa every closed loop must be below, 1/s.
-    """
-
-    rate_structure: str = "symmetric"
-    robust_weight: float | None = None
-    robust_zeta: float = 0.01
-    order: int = 12
-    n_starts: int = 2
-    seed: int = 1
-    maxit: int = 300
-    margin: float = 1e-3
-
-    def __post_init__(self):
-        check_choice(self.rate_structure, "rate_structure", ("symmetric", "diagonal"))
-        if self.robust_weight is not None:
-            check_positive(self.robust_weight, "robust_weight")
-
-
-def performance_channel(study: Study) -> tuple[np.ndarray, np.ndarray]:
-    """``(B1, C1)`` of the performance channel on the full plant in seconds (module docstring):
-    ``B1 = [M^-1 M Phi_6; 0] = [Phi_6; 0]`` (38 x 6) and ``C1 = [0, Omega_6^2 Phi_6^T M]`` (6 x 38)."""
-    m = study.models(0.0)
-    n, k = m.full.n_dof, study.scenario.n_modelled
-    Phi, wn, M = m.modes.Phi[:, :k], m.modes.omega[:k], m.structure.M
-    B1 = np.vstack([Phi, np.zeros((n, k))])
-    C1 = np.hstack([np.zeros((k, n)), (wn**2)[:, None] * (Phi.T @ M)])
-    return B1, C1
-
-
-def rate_gain_plant(study: Study, higher_modes: float = 0.0) -> tuple:
+def rate_gain_plant(scenario: Scenario, higher_modes: float = 0.0) -> tuple:
     """The generalized plant of design (a): the full plant in seconds, ``w`` modal forces,
     ``z`` scaled modal displacements, ``y`` the colocated velocities, ``u = K y`` (``K = -D``)."""
-    ps = study.models(higher_modes).full.in_time_unit(1.0)
-    B1, C1 = performance_channel(study)
+    ps = lab.models(scenario, higher_modes).full.in_time_unit(1.0)
+    B1, C1 = performance_channel(scenario)
     k = B1.shape[1]
     return ps.A, B1, ps.B, C1, ps.C, np.zeros((k, k)), np.zeros((k, 3)), np.zeros((3, k))
 
 
-def order_plant(study: Study, robust_weight: float) -> tuple:
+def order_plant(scenario: Scenario, robust_weight: float) -> tuple:
     """The generalized plant of design (b) on the six-mode modal model (module docstring).
 
     States ``[eta'; eta]`` of modes 1-6 and the 2 x 3 states of ``W``; ``w = [modal forces (6);
     w_Delta (3)]``, ``z = [omega^2 eta (6); W u (3)]``, ``y = velocities + w_Delta``.
     """
     wr = check_positive(robust_weight, "robust_weight")
-    k = study.scenario.n_modelled
-    wn, z, b = study.robust.modal_data(0.0)
+    k = scenario.n_modelled
+    wn, z, b = robust.modal_data(scenario, 0.0)
     A6, B6, C6 = modal_velocity_system(wn[:k], z[:k], b[:k])
     wc = float(np.sqrt(wn[k - 1] * wn[k]))
     Aw1 = np.array([[0.0, 1.0], [-wc**2, -np.sqrt(2) * wc]])
@@ -176,29 +116,29 @@ def order_closed_loop(plant: tuple, order: dict) -> tuple:
     return Acl, Bcl, Ccl, D11 + D12 @ Dk @ D21
 
 
-def robust_weight_rule(study: Study, zeta: float | None = None, spare: float = 1.1) -> float:
+def robust_weight_rule(scenario: Scenario, zeta: float | None = None, spare: float = 1.1) -> float:
     """``spare`` times the largest ``sigma_max(Delta(j omega))`` of modes 7-19 with damping
     ``zeta`` (default the paper's Table 3 value), on a grid that holds every mode's frequency."""
-    zeta = study.scenario.higher_mode_damping_table3 if zeta is None else zeta
-    wn, _, _ = study.robust.modal_data(zeta)
-    k = study.scenario.n_modelled
+    zeta = scenario.higher_mode_damping_table3 if zeta is None else zeta
+    wn, _, _ = robust.modal_data(scenario, zeta)
+    k = scenario.n_modelled
     w = np.unique(np.concatenate([np.geomspace(wn[k - 1], 2 * wn[-1], 4000), wn[k:]]))
-    _, Dl = study.robust.split(w, zeta)
+    _, Dl = robust.split(scenario, w, zeta)
     return float(spare * np.linalg.norm(Dl, ord=2, axis=(1, 2)).max())
 
 
-def tune(study: Study, settings: TunedSettings | None = None, n_jobs: int | None = 1) -> dict:
+def tune(scenario: Scenario, settings: TunedSettings | None = None, n_jobs: int | None = 1) -> dict:
     """Both designs by :func:`ssclib.robust.hinfstruct.hinfstruct` (about half a minute): name -> result."""
     from ..robust.hinfstruct import Order, StaticGain, hinfstruct
 
     s = TunedSettings() if settings is None else settings
     mask = None if s.rate_structure == "symmetric" else np.eye(3, dtype=bool)
-    a = hinfstruct(*rate_gain_plant(study), structure=StaticGain(3, 3, symmetric=True, mask=mask),
-                   n_starts=s.n_starts, seed=s.seed, init=-study.drf.gain("MFDRF"), n_jobs=n_jobs,
+    a = hinfstruct(*rate_gain_plant(scenario), structure=StaticGain(3, 3, symmetric=True, mask=mask),
+                   n_starts=s.n_starts, seed=s.seed, init=-drf.gain(scenario, Design.MFDRF), n_jobs=n_jobs,
                    margin=s.margin, maxit=s.maxit)
-    _, Kc = study.robust.controller("LQG")
-    wr = robust_weight_rule(study, s.robust_zeta) if s.robust_weight is None else s.robust_weight
-    b = hinfstruct(*order_plant(study, wr), structure=Order(s.order), n_starts=s.n_starts,
+    _, Kc = robust.controller(scenario, Design.LQG)
+    wr = robust_weight_rule(scenario, s.robust_zeta) if s.robust_weight is None else s.robust_weight
+    b = hinfstruct(*order_plant(scenario, wr), structure=Order(s.order), n_starts=s.n_starts,
                    seed=s.seed, init=(Kc.A, Kc.B, -Kc.C, -Kc.D), n_jobs=n_jobs, margin=s.margin, maxit=s.maxit)
     return {TUNED_DESIGNS[0]: a, TUNED_DESIGNS[1]: b, "settings": s, "robust_weight": wr}
 
@@ -215,26 +155,3 @@ def write_tuned(results: dict, path: str | Path) -> None:
                   "hinf": b.hinf, "peak_frequency": b.peak_frequency, "stopped": b.stopped},
     }
     Path(path).write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
-
-
-def load_tuned() -> dict:
-    """The shipped tuned designs: ``settings`` (a :class:`TunedSettings`), the ``robust_weight``
-    used, ``rate`` (``D`` in
-    lb-s/in., ``hinf``) and ``order`` (``Ak, Bk, Ck, Dk`` in seconds, ``u = Ck xk + Dk y``)."""
-    raw = json.loads(resources.files("ssclib").joinpath(_DATA).read_text(encoding="utf-8"))
-    rate = dict(raw["rate"], D=np.array(raw["rate"]["D"]))
-    order = dict(raw["order"], **{k: np.array(raw["order"][k]) for k in ("Ak", "Bk", "Ck", "Dk")})
-    return {"settings": TunedSettings(**raw["settings"]), "robust_weight": raw["robust_weight"],
-            "rate": rate, "order": order}
-
-
-def tuned_controller(design: str) -> np.ndarray | Controller:
-    """The negative-feedback controller of a tuned design in seconds: ``D`` (lb-s/in.) for the
-    rate gain, a :class:`~ssclib.core.closedloop.Controller` ``(Ak, Bk, -Ck, -Dk)`` for the
-    12-state controller."""
-    check_choice(design, "design", TUNED_DESIGNS)
-    t = load_tuned()
-    if design == TUNED_DESIGNS[0]:
-        return t["rate"]["D"]
-    o = t["order"]
-    return Controller(o["Ak"], o["Bk"], -o["Ck"], -o["Dk"])

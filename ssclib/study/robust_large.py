@@ -3,7 +3,7 @@
 The same tuning as chapter 8's design (a) (:mod:`ssclib.study.robust_designs`): a symmetric
 colocated rate gain, the MFDRF structure of Eqs. (25)-(28), ``u = -D y``, tuned by
 :func:`ssclib.robust.hinfstruct.hinfstruct` against the disturbance-to-displacement objective of
-:func:`ssclib.study.robust_designs.performance_channel`, here on the lattice platform of chapter 6
+:func:`ssclib.study.robust.performance_channel`, here on the lattice platform of chapter 6
 (:func:`ssclib.model.grid.space_grid`, about 10^4 DOF, its six ports as the colocated pairs) by
 the modal path of :mod:`ssclib.laws.modal`:
 
@@ -200,7 +200,7 @@ def platform_performance_plant(model: ModalPlant, n_performance: int = 6) -> tup
         A modal plant (:func:`ssclib.study.large.large_modal_plant`), state ``[eta'; eta]``.
     n_performance : int
         Modes of the performance channel: ``w`` a unit modal force on each, ``z_k = omega_k^2
-        eta_k`` (chapter 8's channel, :func:`ssclib.study.robust_designs.performance_channel`).
+        eta_k`` (chapter 8's channel, :func:`ssclib.study.robust.performance_channel`).
 
     Returns
     -------
