@@ -42,22 +42,24 @@ import pandas as pd
 from myst_nb import glue
 from scipy.signal import csd, welch
 
-from ssclib import laws, plots, style
+from ssclib import laws, plots, study, style
 from ssclib.core import TIME_UNIT_CS
 from ssclib.experiment import (band_limited_noise, dfrf_single_period, frf_error,
                                frf_h1, frf_theory, samples_for_resolution)
 from ssclib.model import paper
 from ssclib.model.lab import PAIRS, grid_points
 from ssclib.notebook import below, glue_all, mode_numbers_text, show
-from ssclib.study import DRF_DESIGNS, VLAB_DESIGNS, Study
+from ssclib.study import DRF_DESIGNS, VLAB_DESIGNS, Design, Scenario
 
 style.use_book_style()
-study = Study()
-sc = study.scenario  # the settings
-m_lab = study.models(sc.vlab_higher_mode_damping)  # modes 7-19 damped as in the lab
-D = {d: study.drf.gain(d, sc.vlab_drf_source) for d in DRF_DESIGNS}  # lb-s/in.
-m0 = study.models(0.0)  # the paper's analysis: modes 7-19 undamped
-A_lqg = study.lq.loop("LQG", 0.0).A_cl  # Eq. (21) on m0: chapter 2's reduced LQG, cs
+scenario = sc = Scenario()  # the settings (sc for short)
+# modes 7-19 damped as in the lab
+m_lab = study.lab.models(scenario, sc.vlab_higher_mode_damping)
+D = {d: study.drf.gain(scenario, d, sc.vlab_drf_source)  # lb-s/in.
+     for d in DRF_DESIGNS}
+m0 = study.lab.models(scenario, 0.0)  # the paper's analysis: modes 7-19 undamped
+# Eq. (21) on m0: chapter 2's reduced LQG, cs
+A_lqg = study.lq.loop(scenario, Design.LQG, 0.0).A_cl
 print(f"virtual lab: probes at {', '.join(sc.vlab_probes)}, excitation at "
       f"{sc.vlab_excitation}, modes 7-19 damped {sc.vlab_higher_mode_damping:g}")
 
@@ -97,8 +99,8 @@ glue_all({f"tag_{n}": sc.source(n) for n in try_fields})
 #
 # {func}`ssclib.experiment.vlab.virtual_lab` closes the loop of a continuous structure, the signal
 # chain and a digital controller, exactly in discrete time
-# ({func}`ssclib.digital.sampled.sampled_closed_loop`), and `study.vlab.lab(design)` applies it to
-# the lab:
+# ({func}`ssclib.digital.sampled.sampled_closed_loop`), and `study.vlab.lab(scenario, design)`
+# applies it to the lab:
 #
 # * the {glue:text}`n_dof`-degree-of-freedom structure of chapter 1 with the measured damping of
 #   modes {glue:text}`lo_modes` (Table 4) and a damping ratio of modes {glue:text}`hi_modes` that
@@ -142,7 +144,7 @@ show(settings, {"name": "setting", "value": "value", "unit": "unit",
 # part of its roots, $\ln(\max|z|)/\Delta t$, negative for a stable loop:
 
 # %% tags=["nbval-check-output"]
-labs = {d: study.vlab.lab(d) for d in VLAB_DESIGNS}
+labs = {d: study.vlab.lab(scenario, d) for d in VLAB_DESIGNS}
 loops = pd.DataFrame({
     "loop": list(labs),
     "samples/s": [lab.fs for lab in labs.values()],
@@ -223,7 +225,7 @@ candidates = {"paper's analysis": 0.0,
               "paper's Table 3": sc.higher_mode_damping_table3,
               "best-damped mode 1-6": float(zeta_ol.max()),
               "book's choice": sc.vlab_higher_mode_damping}
-alt = study.vlab.stability_by_damping(list(candidates.values()))
+alt = study.vlab.stability_by_damping(scenario, list(candidates.values()))
 alt.insert(0, "candidate", list(candidates))
 show(alt, {"candidate": "candidate", "higher_modes": "damping ratio",
            "least x measured": "x measured (least)",
@@ -241,7 +243,7 @@ show(alt, {"candidate": "candidate", "higher_modes": "damping ratio",
 # to measure). Frequencies in Hz, magnitudes in in./lb (the table opens on a click):
 
 # %% tags=["nbval-check-output", "hide-output"]
-by_zeta = study.vlab.fig5_by_damping(list(candidates.values()))
+by_zeta = study.vlab.fig5_by_damping(scenario, list(candidates.values()))
 heads = {"feature": "feature", "quantity": "quantity", "paper": "paper"}
 heads |= {f"{z:g}": f"{name} ({z:.3g})" for name, z in candidates.items()}
 show(by_zeta, heads, digits="g4")
@@ -285,7 +287,7 @@ glue_all({
 #
 # ## The DRF gains
 #
-# The DRF gains are this book's designs of chapter 3 ({meth}`ssclib.study.drf.DRFDesigns.design`):
+# The DRF gains are this book's designs of chapter 3 ({func}`ssclib.study.drf.design`):
 #
 # > {glue:text}`describe_drf_source`
 #
@@ -298,7 +300,8 @@ gp = mode_numbers_text(grid_points(PAIRS))
 for d in DRF_DESIGNS:
     print(f"{d} D (lb-s/in.), rows and columns at grid points {gp}:")
     print(np.round(D[d], 4) + 0.0)
-book, table1 = study.vlab.fig5_table("model"), study.vlab.fig5_table("paper")
+book = study.vlab.fig5_table(scenario, "model")
+table1 = study.vlab.fig5_table(scenario, "paper")
 change = 100 * (book["model"] / table1["model"] - 1)
 gains = book[["feature", "quantity", "unit"]].assign(
     book=book["model"], table1=table1["model"], change=change.round(2) + 0.0)
@@ -316,7 +319,7 @@ glue_all({"gain_effect_max": change.abs().max()})
 #
 # The theoretical DFRF is that of the continuous full-order closed loop, from the excitation
 # force at grid point {glue:text}`exc_gp` to the displacements
-# ({meth}`ssclib.study.vlab.VirtualLabStudy.dfrf_theory`, {func}`ssclib.experiment.frf.frf_theory`):
+# ({func}`ssclib.study.vlab.dfrf_theory`, {func}`ssclib.experiment.frf.frf_theory`):
 # the plant for the open loop, $A - BDC$ for the DRF laws (Eq. 31), and $A_E$ of Eq. (21) for
 # the reduced LQG on the full structure,
 #
@@ -359,7 +362,7 @@ print(f"against frf_theory: {below(np.abs(H_th - ref).max(), 1e-10)} in./lb")
 
 # %% tags=["nbval-check-output"]
 n_period = samples_for_resolution(sc.drf_rate_hz, sc.vlab_resolution_hz)
-single = {d: study.vlab.measurement(d, "single") for d in VLAB_DESIGNS}
+single = {d: study.vlab.measurement(scenario, d, "single") for d in VLAB_DESIGNS}
 seconds = sum(m.seconds for m in single.values())
 print(f"{len(single)} single-period measurements of {n_period} samples: "
       f"{seconds:.1f} s simulated")
@@ -423,7 +426,7 @@ plt.show()
 # {glue:text}`f_step:.3f` Hz grid), the experiment magnitude from the simulated single-period
 # measurement (on its {glue:text}`df:.4f` Hz grid, the extremum refined by a parabola through
 # three bins in dB). This is `fig5.csv` of `python -m ssclib reproduce`
-# ({meth}`ssclib.study.vlab.VirtualLabStudy.fig5_table`).
+# ({func}`ssclib.study.vlab.fig5_table`).
 
 # %% tags=["nbval-check-output"]
 fig5 = book  # the Fig. 5 table with the book's gains, computed above
@@ -434,7 +437,7 @@ show(fig5, {"feature": "feature", "quantity": "quantity", "unit": "unit",
 
 # %% [markdown]
 # The acceptance criteria of the reconstruction
-# ({meth}`ssclib.study.vlab.VirtualLabStudy.fig5_criteria`, in the dropdown): each feature's
+# ({func}`ssclib.study.vlab.fig5_criteria`, in the dropdown): each feature's
 # frequency within {glue:text}`tol_f:.0f` % of the paper's; the theory magnitude within a ratio
 # of {glue:text}`tol_th` of the paper's ({glue:text}`tol_th2:.0f` at the second peak, see
 # below); the simulated measurement within {glue:text}`tol_meas:.0f` % of this book's theory.
@@ -442,8 +445,8 @@ show(fig5, {"feature": "feature", "quantity": "quantity", "unit": "unit",
 # ({glue:text}`crit_tags`), fixed as the acceptance of the reconstruction before the
 # comparison.
 
-# %% tags=["nbval-check-output", "hide-output"]
-crit = study.vlab.fig5_criteria()
+# %% tags=["nbval-check-output", "hide-output", "remove-input"]
+crit = study.vlab.fig5_criteria(scenario)
 show(crit, {"feature": "feature",
             "frequency error %": "frequency vs paper (%)",
             "theory ratio": "theory magnitude ratio",
@@ -454,11 +457,11 @@ show(crit, {"feature": "feature",
 
 # %% tags=["remove-input"]
 tol = dict(sc.fig5_theory_tol)
-loop1 = study.vlab.theory_loop("MFDRF", 0.0)
+loop1 = study.vlab.theory_loop(scenario, Design.MFDRF, 0.0)
 lam = np.linalg.eigvals(loop1.A) / loop1.time_unit
 lam1 = min(lam[lam.imag > 0], key=abs)  # mode 1 under MFDRF, 1/s
 fn1, z1, f1q = abs(lam1) / (2 * np.pi), -lam1.real / abs(lam1), quoted.loc["first peak", "frequency"]
-models = study.models()
+models = study.lab.models(scenario)
 phi2 = models.modes.Phi[models.structure.index([f"w{g}" for g in range(1, 10)]), 1]
 t4 = paper.table(4)
 failed = crit.loc[~crit["pass"], "feature"].tolist()
@@ -535,7 +538,7 @@ glue_all({
 # ## Where the simulated measurement departs from theory, and why
 #
 # Three curves take the measurement apart
-# ({meth}`ssclib.study.vlab.VirtualLabStudy.feature_comparison`): the continuous theory, the
+# ({func}`ssclib.study.vlab.feature_comparison`): the continuous theory, the
 # *exact* DFRF of the virtual lab (the discrete loop's frequency response,
 # {meth}`ssclib.experiment.vlab.VirtualLab.frf`: what a noise-free, settled, perfectly resolved
 # measurement gives), and the estimate. Theory to exact is the hardware: hold, delay and filters
@@ -544,7 +547,7 @@ glue_all({
 # magnitudes in in./lb:
 
 # %% tags=["nbval-check-output"]
-comp = study.vlab.feature_comparison("MFDRF", "w6")
+comp = study.vlab.feature_comparison(scenario, Design.MFDRF, "w6")
 hardware = 100 * (comp["lab exact |H|"] / comp["theory |H|"] - 1)
 estimator = comp["measured vs exact %"]
 shown = comp.assign(hardware=hardware.round(1) + 0.0,  # no "-0.0"
@@ -589,7 +592,7 @@ glue_all({
 # alone against theory, at grid point 6:
 
 # %% tags=["nbval-check-output"]
-errors = study.vlab.estimator_errors()
+errors = study.vlab.estimator_errors(scenario)
 heads = {"law": "loop", "median vs exact %": "median vs exact (%)",
          "95th pct vs exact %": "95th percentile vs exact (%)",
          "median vs theory %": "median vs theory (%)",
@@ -603,7 +606,9 @@ worst_bins = e >= np.percentile(e, 95)
 f_lag = float(c.loc["antiresonance", "theory f"])
 lag = {}
 for key, dt in (("lag_drf", 1 / sc.drf_rate_hz), ("lag_lqg", sc.lqg_dt)):
-    ratio = study.vlab.lab("open loop", dt=dt).frf([f_lag])[0, 1] / study.vlab.dfrf_theory("open loop", [f_lag])[0, 1]
+    open_lab = study.vlab.lab(scenario, Design.OPEN_LOOP, dt=dt)
+    theory = study.vlab.dfrf_theory(scenario, Design.OPEN_LOOP, [f_lag])
+    ratio = open_lab.frf([f_lag])[0, 1] / theory[0, 1]
     lag[key] = -np.degrees(np.angle(ratio))
 e_row = errors.set_index(["law", "estimator"]).loc[("MFDRF", "single")]
 glue_all({
@@ -667,7 +672,8 @@ print(f"{n_seg} segments: median error {100 * err:.0f} %, "
       f"median coherence {np.median(coh[band]):.2f}")
 
 # %% mystnb={"figure": {"caption": "The two estimators on the MFDRF loop at grid point 6: the paper's single period without a window (MFDRF's colour), the averaged H1 estimate with a Hann window (light blue) and the theory (thin black); below, the coherence of the H1 estimate, low where the estimate cannot be trusted.", "name": "fig-ch5-h1"}} tags=["hide-input"]
-h1 = study.vlab.measurement("MFDRF", "h1")  # the full record: dfrf_h1_averaged
+# the full record: dfrf_h1_averaged
+h1 = study.vlab.measurement(scenario, Design.MFDRF, "h1")
 m = single["MFDRF"]
 fig, (ax, axc) = plt.subplots(2, 1, figsize=style.figsize(4.8), sharex=True,
                               height_ratios=(3, 1))
@@ -782,17 +788,18 @@ glue_all({"settle_err4": settling["median vs exact %"].iloc[2], "settle_s4": t_s
 # happened, which the paper ascribed to the real structure's damping of these modes. The
 # observation is an inequality on the damping nobody measured: it must have been at least the
 # smallest uniform damping ratio of modes {glue:text}`hi_modes` that stabilizes the loop. The
-# thresholds ({meth}`ssclib.study.vlab.VirtualLabStudy.stability_thresholds`), for the continuous
+# thresholds ({func}`ssclib.study.vlab.stability_thresholds`), for the continuous
 # loop of Eqs. (21) and (31) and for the virtual lab's sampled loop with the delay and the
 # filters, as damping ratios and as multiples of the measured damping of modes
 # {glue:text}`lo_modes`:
 
 # %% tags=["nbval-check-output"]
-thr = study.vlab.stability_thresholds()
+thr = study.vlab.stability_thresholds(scenario)
 zetas = np.concatenate([np.linspace(0.0, 1e-3, 6), np.geomspace(1.25e-3, 0.03, 16)])
-sweep = study.vlab.stability_sweep(zetas)  # largest real parts for the figure below
+# largest real parts for the figure below
+sweep = study.vlab.stability_sweep(scenario, zetas)
 for loop in ("continuous", "virtual lab"):
-    x = [study.vlab.damping_multiples(z) for z in thr[loop]]
+    x = [study.vlab.damping_multiples(scenario, z) for z in thr[loop]]
     thr[f"{loop} x"] = ["–" if k.max() == 0
                         else f"{k.min():.2f}-{k.max():.2f}" for k in x]
 show(thr, {"design": "law", "continuous": "continuous",
@@ -805,9 +812,9 @@ show(thr, {"design": "law", "continuous": "continuous",
 t = thr.set_index("design")
 lqg_c, lqg_v = t.loc["LQG", "continuous"], t.loc["LQG", "virtual lab"]
 drf_v = t.loc[list(DRF_DESIGNS), "virtual lab"]
-no_delay = study.digital.stabilizing_higher_mode_damping("LQG", delay_steps=0.0, drf_source=sc.vlab_drf_source)
-no_filter = study.digital.stabilizing_higher_mode_damping("LQG", sensor_fc_hz=None, drf_source=sc.vlab_drf_source)
-mult_v = study.vlab.damping_multiples(lqg_v)
+no_delay = study.digital.stabilizing_higher_mode_damping(scenario, Design.LQG, delay_steps=0.0, drf_source=sc.vlab_drf_source)
+no_filter = study.digital.stabilizing_higher_mode_damping(scenario, Design.LQG, sensor_fc_hz=None, drf_source=sc.vlab_drf_source)
+mult_v = study.vlab.damping_multiples(scenario, lqg_v)
 glue_all({
     "thr_lqg_c": lqg_c, "thr_lqg_v": lqg_v, "thr_mfdrf_v": t.loc["MFDRF", "virtual lab"],
     "thr_lqdrf_v": t.loc["LQDRF", "virtual lab"], "thr_drf_c_max": t.loc[list(DRF_DESIGNS), "continuous"].max(),
@@ -816,7 +823,7 @@ glue_all({
     "thr_no_delay": no_delay, "thr_no_filter": no_filter,
     "thr_mult_lo": mult_v.min(), "thr_mult_hi": mult_v.max(),
     "choice_vs_thr": sc.vlab_higher_mode_damping / t["virtual lab"].max(),
-    "kalman_alpha_per_s": study.lq.kalman_alpha() / loop1.time_unit,
+    "kalman_alpha_per_s": study.lq.kalman_alpha(scenario) / loop1.time_unit,
 })
 
 # %% [markdown]
@@ -855,7 +862,7 @@ plt.show()
 # second of the record to that in the first:
 
 # %% tags=["nbval-check-output"]
-pulse = {z: study.vlab.free_response("LQG", higher_modes=z, seconds=10.0)
+pulse = {z: study.vlab.free_response(scenario, Design.LQG, higher_modes=z, seconds=10.0)
          for z in (0.0, sc.vlab_higher_mode_damping)}
 for z, (t_s, dsp) in pulse.items():
     n = t_s.size // 10  # one second
@@ -933,26 +940,27 @@ glue("anim-ch5-impulse", anim, display=False)
 #
 # ## Try it
 #
-# Every setting of the table at the top of the chapter is a field of `study.scenario`;
-# `study.with_changes(field=value)` is a new study with it changed, on which every method of
+# Every setting of the table at the top of the chapter is a field of `scenario`;
+# `scenario.replace(field=value)` is a new scenario with it changed, on which every function of
 # `study.vlab` recomputes (with the designs of chapters 2-4 it needs).
 # The ones to try:
 #
 # * `vlab_higher_mode_damping` ({glue:text}`tag_vlab_higher_mode_damping`): the damping ratio
-#   of modes 7-19, `study.with_changes(vlab_higher_mode_damping=0.01)`. Most methods also
-#   take `higher_modes=` for one call: `study.vlab.lab("LQG", higher_modes=0.01).is_stable()`.
+#   of modes 7-19, `scenario.replace(vlab_higher_mode_damping=0.01)`. Most functions also
+#   take `higher_modes=` for one call:
+#   `study.vlab.lab(scenario, Design.LQG, higher_modes=0.01).is_stable()`.
 # * `vlab_drf_source` ({glue:text}`tag_vlab_drf_source`): `'paper'` runs the published Table 1
-#   gains in the lab; most methods take `drf_source=` too.
+#   gains in the lab; most functions take `drf_source=` too.
 # * The measurement: `vlab_probe_noise_rms` ({glue:text}`tag_vlab_probe_noise_rms`),
 #   `vlab_excitation_rms` ({glue:text}`tag_vlab_excitation_rms`), `vlab_seed`
 #   ({glue:text}`tag_vlab_seed`), `vlab_h1_averages` ({glue:text}`tag_vlab_h1_averages`);
-#   `study.vlab.measurement(design, method, probe_noise_rms=..., seed=..., settle_periods=...)`
-#   changes them for one measurement.
+#   `study.vlab.measurement(scenario, design, method, probe_noise_rms=..., seed=...,
+#   settle_periods=...)` changes them for one measurement.
 # * The signal chain: `pc1000_delay_steps` ({glue:text}`tag_pc1000_delay_steps`),
 #   `sensor_filter_hz` ({glue:text}`tag_sensor_filter_hz`), `output_filter_hz`
 #   ({glue:text}`tag_output_filter_hz`); or, for one lab,
-#   `study.vlab.lab(design, chain=study.vlab.chain(delay_steps=0.0))`, and
-#   `study.vlab.lab(design, dt=...)` for another sampling period.
+#   `study.vlab.lab(scenario, design, chain=study.vlab.chain(scenario, delay_steps=0.0))`, and
+#   `study.vlab.lab(scenario, design, dt=...)` for another sampling period.
 #
 # ## Exercises
 #
@@ -991,7 +999,7 @@ print(f"half-power band of mode 1: {band:.4f} Hz = "
 #
 # Take a damping ratio of modes 7-19 of 0.008 and one of 0.015. From the threshold table, predict
 # for each which of the three laws is stable in the virtual lab. Then check with
-# `study.vlab.stability_by_damping([0.008, 0.015])`.
+# `study.vlab.stability_by_damping(scenario, [0.008, 0.015])`.
 # ```
 #
 # ```{solution-start} ex-ch5-between
@@ -1002,7 +1010,7 @@ print(f"half-power band of mode 1: {band:.4f} Hz = "
 # only 0.015 lies above its LQG threshold, so the LQG loop is unstable at 0.008.
 
 # %%
-show(study.vlab.stability_by_damping([0.008, 0.015]),
+show(study.vlab.stability_by_damping(scenario, [0.008, 0.015]),
      {"higher_modes": "damping ratio", "MFDRF": "MFDRF (1/s)",
       "LQDRF": "LQDRF (1/s)", "LQG": "LQG (1/s)", "unstable": "unstable"},
      digits=3, highlight=RED)
@@ -1019,7 +1027,7 @@ show(study.vlab.stability_by_damping([0.008, 0.015]),
 # periods and the hold's lag are halved in time. With a damping ratio of modes 7-19 of 0.008
 # (unstable at {glue:text}`fs_lqg:.0f` samples/s, previous exercise), predict
 # whether the LQG loop of the virtual lab becomes stable, then check with
-# `study.vlab.lab("LQG", higher_modes=0.008, dt=0.0005)`.
+# `study.vlab.lab(scenario, Design.LQG, higher_modes=0.008, dt=0.0005)`.
 # ```
 #
 # ```{solution-start} ex-ch5-rate
@@ -1031,7 +1039,7 @@ show(study.vlab.stability_by_damping([0.008, 0.015]),
 
 # %%
 for dt in (sc.lqg_dt, sc.lqg_dt / 2):
-    lab = study.vlab.lab("LQG", higher_modes=0.008, dt=dt)
+    lab = study.vlab.lab(scenario, Design.LQG, higher_modes=0.008, dt=dt)
     rate = np.log(lab.spectral_radius()) / dt
     print(f"{1 / dt:.0f} samples/s: largest real part {rate:+.2f} 1/s")
 
@@ -1044,7 +1052,7 @@ for dt in (sc.lqg_dt, sc.lqg_dt / 2):
 #
 # Raise the probes' noise tenfold, to 1 mil rms. Which of the four Fig. 5 features will the
 # single-period measurement get most wrong, and why? Check with
-# `study.vlab.feature_comparison("MFDRF", "w6", probe_noise_rms=1e-3)`.
+# `study.vlab.feature_comparison(scenario, Design.MFDRF, "w6", probe_noise_rms=1e-3)`.
 # ```
 #
 # ```{solution-start} ex-ch5-noise
@@ -1055,7 +1063,8 @@ for dt in (sc.lqg_dt, sc.lqg_dt / 2):
 # responses many times larger, hardly change.
 
 # %%
-noisy = study.vlab.feature_comparison("MFDRF", "w6", probe_noise_rms=1e-3)
+noisy = study.vlab.feature_comparison(scenario, Design.MFDRF, "w6",
+                                     probe_noise_rms=1e-3)
 show(noisy, {"feature": "feature",
              "measured vs exact %": "measured vs exact (%)"}, digits=1)
 

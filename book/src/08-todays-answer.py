@@ -29,22 +29,23 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ssclib import hinfstruct, plots, style
+from ssclib import hinfstruct, plots, study, style
 from ssclib.core import TIME_UNIT_CS
 from ssclib.notebook import below, glue_all, mode_numbers_text, show
 from ssclib.robust import StaticGain, hinfnorm
 from ssclib.robust.certificates import modal_velocity_response, passivity_check
 from ssclib.robust.certificates import small_gain_test
 from ssclib.robust.margins import disk_margins, loop_at_input
-from ssclib.study import Study
+from ssclib.study import Design, Scenario
 from ssclib.study import robust_designs as rd
 from ssclib.study.robust import robust_table, robust_wide
 
 style.use_book_style()
-study = Study()
+scenario = Scenario()
 r = study.robust  # the robustness measures of the book's designs
-wn, zeta, b = r.modal_data(0.0)  # 19 modes: rad/s, damping, shapes at the 3 pairs
-n_r = study.scenario.n_modelled
+# 19 modes: rad/s, damping, shapes at the 3 pairs
+wn, zeta, b = r.modal_data(scenario, 0.0)
+n_r = scenario.n_modelled
 print(f"{wn.size} modes, {b.shape[1]} colocated pairs, modes 1-{n_r} modelled")
 
 # %% [markdown]
@@ -64,10 +65,12 @@ print(f"{wn.size} modes, {b.shape[1]} colocated pairs, modes 1-{n_r} modelled")
 # space, in seconds. Closed by $u = -Lu$, it must be the loop of chapter 2 (Eq. 21):
 
 # %% tags=["nbval-check-output"]
-(A, B, C), K = r.controller("LQG")  # full plant and observer-controller, seconds
+# full plant and observer-controller, seconds
+(A, B, C), K = r.controller(scenario, Design.LQG)
 loop = loop_at_input((A, B, C), K)
 ours = np.sort_complex(np.linalg.eigvals(loop.closed_loop_matrix()))
-ch2 = np.sort_complex(np.linalg.eigvals(study.lq.loop("LQG").A_cl) / TIME_UNIT_CS)
+A_E = study.lq.loop(scenario, Design.LQG).A_cl  # Eq. (21), cs
+ch2 = np.sort_complex(np.linalg.eigvals(A_E) / TIME_UNIT_CS)
 diff = np.abs(ours - ch2).max() / np.abs(ch2).max()
 print(f"{loop.A.shape[0]} states; eigenvalues as A_E's (Eq. 21), relative difference "
       f"{below(diff, 1e-12)}")
@@ -100,11 +103,11 @@ print(f"{loop.A.shape[0]} states; eigenvalues as A_E's (Eq. 21), relative differ
 # *together*. A loop with $\mathrm{Re}\,L \ge 0$ (passive) has $\alpha \ge 2$: every positive gain
 # and 90°. The computation is python-control's `disk_margins` (the test suite compares the two),
 # on a frequency grid that resolves each lightly damped pole
-# ({meth}`ssclib.study.robust.RobustStudy.grid`):
+# ({func}`ssclib.study.robust.grid`):
 
 # %% tags=["nbval-check-output"]
-loop = r.input_loop("MFDRF")
-dm = disk_margins(loop, r.grid(loop))  # sigma = 0
+loop = r.input_loop(scenario, Design.MFDRF)
+dm = disk_margins(loop, r.grid(scenario, loop))  # sigma = 0
 g_lo, g_hi, phi = dm.gain_phase()
 print(f"MFDRF, {dm.omega.size} frequencies: multiloop disk {dm.multiloop:.3f}")
 print(f"  gain factors {g_lo:.3f} to {g_hi:.2f}, phase +-{phi:.1f} deg, together")
@@ -112,12 +115,12 @@ print("  one loop at a time:", np.round(dm.loops, 3))
 
 # %% [markdown]
 # The same for every design of the book, on the full plant with the paper's undamped modes 7-19
-# ({meth}`~ssclib.study.robust.RobustStudy.margins`; the LQG also with 0.5 % damping in modes
+# ({func}`~ssclib.study.robust.margins`; the LQG also with 0.5 % damping in modes
 # 7-19, which chapter 2 found enough to stabilize it):
 
 # %% tags=["nbval-check-output"]
-designs = {d: r.margins(d) for d in ("LQR", "LQG", "MFDRF", "LQDRF")}
-designs["LQG (zeta 7-19 = 0.005)"] = r.margins("LQG", 0.005)
+designs = {d: r.margins(scenario, d) for d in ("LQR", "LQG", "MFDRF", "LQDRF")}
+designs["LQG (zeta 7-19 = 0.005)"] = r.margins(scenario, Design.LQG, 0.005)
 for d, m in designs.items():
     if not m.stable:
         print(f"{d:24s} unstable: no margin")
@@ -165,14 +168,16 @@ plt.show()
 # Chapter 4 runs the laws on the PC-1000 with a transport delay of 1.35 sampling periods, the
 # zero-order hold and RC filters. The loop broken at the controller output $u_k$ is then a
 # discrete system, and the disk margins are evaluated on the unit circle, $z = e^{j\omega T}$, up
-# to the Nyquist frequency ({meth}`~ssclib.study.robust.RobustStudy.sampled_loop`). With undamped
+# to the Nyquist frequency ({func}`~ssclib.study.robust.sampled_loop`). With undamped
 # modes 7-19 no sampled loop of chapter 4 is stable; with the paper's low estimate of their
 # damping (0.001, Table 3), the two rate feedbacks are; the LQG needs more (chapter 4):
 
 # %% tags=["nbval-check-output"]
-z3 = study.scenario.higher_mode_damping_table3
-sampled = {f"{d} (sampled)": r.sampled_margins(d, None, z3) for d in ("MFDRF", "LQDRF")}
-sampled["LQG (sampled, zeta 7-19 = 0.02)"] = r.sampled_margins("LQG", None, 0.02)
+z3 = scenario.higher_mode_damping_table3
+sampled = {f"{d} (sampled)": r.sampled_margins(scenario, d, None, z3)
+           for d in ("MFDRF", "LQDRF")}
+sampled["LQG (sampled, zeta 7-19 = 0.02)"] = r.sampled_margins(scenario, Design.LQG,
+                                                               None, 0.02)
 for d, m in sampled.items():
     f = int(np.argmin(np.abs(wn - m.multiloop_frequency))) + 1
     print(f"{d:32s} disk {m.multiloop:.3f} near mode {f}")
@@ -241,7 +246,8 @@ w = np.unique(np.concatenate([w, wn * (1 + 1e-9)]))  # every mode's peak
 zh = np.where(np.arange(19) < 6, zeta, z3)  # modes 7-19 damped 0.001
 G6 = modal_velocity_response(w, wn[:6], zh[:6], b[:6])
 Delta = modal_velocity_response(w, wn[6:], zh[6:], b[6:])
-M, stable = r.seen_by_delta("LQG", w)  # M = K (I + G_6 K)^-1, (G_6, K) stable?
+# M = K (I + G_6 K)^-1, and whether (G_6, K) is stable
+M, stable = r.seen_by_delta(scenario, Design.LQG, w)
 sg = small_gain_test(Delta, M, w, stable)
 print(f"nominal loop (G_6, K) stable: {'yes' if stable else 'no'}")
 print(f"peak of sigma(Delta) sigma(M): {sg.peak:.1f} at {sg.peak_frequency:.0f} rad/s")
@@ -249,23 +255,23 @@ print(f"certified: {'yes' if sg.certified else 'no'}")
 
 # %% [markdown]
 # The same test for every design, and the smallest damping of modes 7-19 from which it would
-# certify each ({meth}`~ssclib.study.robust.RobustStudy.small_gain_threshold`, a bisection):
+# certify each ({func}`~ssclib.study.robust.small_gain_threshold`, a bisection):
 
 # %% tags=["nbval-check-output"]
 for d in ("LQG", "MFDRF", "LQDRF"):
-    t = r.small_gain(d, z3)
+    t = r.small_gain(scenario, d, z3)
     print(f"{d:6s} peak {t.peak:6.1f}   certified from zeta 7-19 = "
-          f"{r.small_gain_threshold(d):.3f}")
+          f"{r.small_gain_threshold(scenario, d):.3f}")
 
 # %% mystnb={"figure": {"caption": "The small-gain product of the largest singular values of the unmodelled modes 7-19 (damped 0.001) and of the controller seen from them, against frequency. It must stay below the dashed level 1 for a certificate; every design exceeds it at the unmodelled modes, most at mode 8.", "name": "fig-ch8-smallgain"}} tags=["hide-input"]
 fig, ax = plt.subplots(figsize=style.figsize(3.4))
-tests = {d: r.small_gain(d, z3) for d in ("LQG", "MFDRF", "LQDRF")}
+tests = {d: r.small_gain(scenario, d, z3) for d in ("LQG", "MFDRF", "LQDRF")}
 plots.plot_small_gain(tests, wn, ax=ax)
 plt.show()
 
 # %% tags=["remove-input"]
-th = {d: r.small_gain_threshold(d) for d in ("LQG", "MFDRF", "LQDRF")}
-z_lqg = study.lq.stabilizing_higher_mode_damping("LQG")
+th = {d: r.small_gain_threshold(scenario, d) for d in ("LQG", "MFDRF", "LQDRF")}
+z_lqg = study.lq.stabilizing_higher_mode_damping(scenario, Design.LQG)
 glue_all({"sg_lqg": th["LQG"], "sg_mf": th["MFDRF"], "sg_lq": th["LQDRF"],
           "z_lqg": z_lqg,
           "sg_factor": th["LQG"] / z_lqg, "sg_peak": sg.peak})
@@ -291,10 +297,10 @@ glue_all({"sg_lqg": th["LQG"], "sg_mf": th["MFDRF"], "sg_lq": th["LQDRF"],
 # ({func}`ssclib.robust.certificates.first_order_mode_roots`). The mode goes unstable when
 # $\mathrm{Re}\,(b_k^T M b_k) < -2\zeta_k\omega_k$: the sign of a real part, where small gain
 # asks $|b_k^T M b_k| < 2\zeta_k\omega_k$. For the reduced LQG, beside the roots of chapter 2
-# ({meth}`~ssclib.study.robust.RobustStudy.mode_by_mode`):
+# ({func}`~ssclib.study.robust.mode_by_mode`):
 
 # %% tags=["nbval-check-output"]
-mm = r.mode_by_mode("LQG")
+mm = r.mode_by_mode(scenario, Design.LQG)
 show(mm, {"mode": "mode", "omega (rad/s)": "omega (rad/s)", "Re c M b": "Re bMb (1/s)",
           "first-order RP (1/s)": "first order RP (1/s)",
           "closed-loop RP (1/s)": "chapter 2 RP (1/s)"},
@@ -306,9 +312,9 @@ show(mm, {"mode": "mode", "omega (rad/s)": "omega (rad/s)", "Re c M b": "Re bMb 
 # %% tags=["remove-input"]
 pred = mm["mode"][mm["first-order RP (1/s)"] > 0]
 err = (mm["first-order RP (1/s)"] - mm["closed-loop RP (1/s)"]).abs().max()
-mf_mm = r.mode_by_mode("MFDRF")
+mf_mm = r.mode_by_mode(scenario, Design.MFDRF)
 glue_all({"pred_modes": mode_numbers_text(pred),
-          "ch2_modes": mode_numbers_text(study.lq.loop("LQG").unstable_modes),
+          "ch2_modes": mode_numbers_text(study.lq.loop(scenario, Design.LQG).unstable_modes),
           "pred_err": err,
           "mf_all_left": "every" if (mf_mm["Re c M b"] > 0).all() else "not every"})
 
@@ -336,7 +342,7 @@ glue_all({"pred_modes": mode_numbers_text(pred),
 
 # %% tags=["nbval-check-output"]
 for sensors in (None, ("w3", "w5", "w7")):
-    chk = r.passivity(sensors)
+    chk = r.passivity(scenario, sensors)
     name = "colocated (5, 7, 9)" if sensors is None else "sensors at 3, 5, 7"
     low = max(chk.relative.min(), 0.0) if chk.passive else chk.relative.min()
     print(f"{name:20s} positive real: {'yes' if chk.passive else 'no '}  "
@@ -379,7 +385,7 @@ print(f"{len(platform.dof_labels)} DOF, {len(ports)} ports, 100 modes: "
 # over a controller of fixed structure
 # ($u = Ky$, positive feedback; a stabilization phase first, then nonsmooth BFGS on the exact norm
 # from several seeded starts). Both designs below share one performance channel
-# ({func}`ssclib.study.robust_designs.performance_channel`), each part a stated choice:
+# ({func}`ssclib.study.robust.performance_channel`), each part a stated choice:
 #
 # * **disturbance** $w$: a unit modal force on each of modes 1-6 (force distribution $M\Phi_6 w$).
 #   Forces at the actuators themselves would be cancelled by a large colocated gain, which would
@@ -393,12 +399,12 @@ print(f"{len(platform.dof_labels)} DOF, {len(ports)} ports, 100 modes: "
 # **(a) The MFDRF structure.** A symmetric $3\times3$ rate gain ($K = -D$) on the full 19-mode
 # plant, modes 7-19 undamped, so that all 19 modes must be stable in the optimization
 # (spectral abscissa below $-10^{-3}$ 1/s). The optimization takes tens of seconds; the result ships
-# with the package ({func}`~ssclib.study.robust_designs.load_tuned`) and is checked here by the
+# with the package ({func}`~ssclib.study.robust.load_tuned`) and is checked here by the
 # exact norm of its closed loop ({func}`ssclib.robust.hinfnorm`):
 
 # %% tags=["nbval-check-output"]
-P = rd.rate_gain_plant(study)  # A, B1, B2, C1, C2, D11, D12, D21 (19 modes)
-tuned = rd.load_tuned()
+P = rd.rate_gain_plant(scenario)  # A, B1, B2, C1, C2, D11, D12, D21 (19 modes)
+tuned = r.load_tuned()
 D_h = tuned["rate"]["D"]  # lb-s/in.
 Acl, Bcl, Ccl, Dcl = (P[0] - P[2] @ D_h @ P[4], P[1], P[3], P[5])
 h = hinfnorm(Acl, Bcl, Ccl, Dcl)
@@ -416,12 +422,12 @@ glue_all({"robust_zeta": tuned["settings"].robust_zeta})
 
 # %% tags=["nbval-check-output"]
 diag = StaticGain(3, 3, symmetric=True, mask=np.eye(3, dtype=bool))
-start = -np.diag(np.diag(study.drf.gain("MFDRF")))  # u = K y, K = -D
+start = -np.diag(np.diag(study.drf.gain(scenario, Design.MFDRF)))  # u = K y, K = -D
 res = hinfstruct(*P, structure=diag, n_starts=1, init=start, margin=1e-3, maxit=150)
 D_d = -res.K
 print(f"diagonal gain: ||T_zw|| = {res.hinf:.2f}, "
       f"D = {np.round(np.diag(D_d), 3)} lb-s/in.")
-print(f"MFDRF's own gain: ||T_zw|| = {r.performance('MFDRF'):.2f}")
+print(f"MFDRF's own gain: ||T_zw|| = {r.performance(scenario, 'MFDRF'):.2f}")
 
 # %% [markdown]
 # **(b) The reduced LQG's order.** A 12-state controller tuned on the six-mode model with a
@@ -441,13 +447,13 @@ print(f"MFDRF's own gain: ||T_zw|| = {r.performance('MFDRF'):.2f}")
 # plant:
 
 # %% tags=["nbval-check-output"]
-wr = rd.robust_weight_rule(study, tuned["settings"].robust_zeta)
-Pb = rd.order_plant(study, wr)
+wr = rd.robust_weight_rule(scenario, tuned["settings"].robust_zeta)
+Pb = rd.order_plant(scenario, wr)
 o = tuned["order"]  # Ak, Bk, Ck, Dk (seconds), u = Ck xk + Dk y
 hb = hinfnorm(*rd.order_closed_loop(Pb, o))
 print(f"w_r = {wr:.1f} (in./s)/lb; stacked norm {hb.norm:.2f} "
       f"(stored {o['hinf']:.2f}); on the full plant: "
-      f"{'stable' if r.input_loop('H∞ 12-state').is_stable else 'unstable'}")
+      f"{'stable' if r.input_loop(scenario, 'H∞ 12-state').is_stable else 'unstable'}")
 
 # %% [markdown]
 # **Self-check.** (1) Why is the performance output the modal displacement scaled by
@@ -479,7 +485,7 @@ print(f"w_r = {wr:.1f} (in./s)/lb; stacked norm {hb.norm:.2f} "
 # delay, hold, filters):
 
 # %% tags=["nbval-check-output"]
-table = robust_table(study)
+table = robust_table(scenario)
 wide = robust_wide(table)
 show(wide.reset_index(), index="quantity",
      highlight={d: (lambda v: v in ("no", "inf")) for d in wide.columns})
@@ -492,7 +498,7 @@ disk, sgz = "multiloop disk margin", "small gain certifies from"
 glue_all({
     "ha_zeta": t[(ha, least)], "mf_zeta": t[(mf, least)], "hb_zeta": t[(hb_, least)],
     "ha_perf": t[(ha, perf)], "mf_perf": t[(mf, perf)], "hb_perf": t[(hb_, perf)],
-    "ha_gain": np.linalg.norm(D_h, 2) / np.linalg.norm(study.drf.gain(mf), 2),
+    "ha_gain": np.linalg.norm(D_h, 2) / np.linalg.norm(study.drf.gain(scenario, mf), 2),
     "ha_disk": t[(ha, disk)], "hb_disk": t[(hb_, disk)],
     "ha_sg": t[(ha, sgz)], "hb_sg": t[(hb_, sgz)],
 })
@@ -666,7 +672,7 @@ glue_all({"p_hinf": v["hinf"], "p_mf": v["mfdrf hinf"],
 #
 # The diagonal gain tuned above has three parameters against six. How much of the symmetric gain's
 # performance does it keep? Compute its disk margins and whether its sampled loop survives the delay
-# (build the loop with `loop_at_input((A, B, C), D)` from `r.controller("MFDRF")[0]`).
+# (build the loop with `loop_at_input((A, B, C), D)` from `r.controller(scenario, Design.MFDRF)[0]`).
 # ```
 #
 # ```{solution-start} ex-ch8-diagonal
@@ -674,9 +680,9 @@ glue_all({"p_hinf": v["hinf"], "p_mf": v["mfdrf hinf"],
 # ```
 
 # %%
-(A, B, C), _ = r.controller("MFDRF")
+(A, B, C), _ = r.controller(scenario, Design.MFDRF)
 loop_d = loop_at_input((A, B, C), D_d)
-dm_d = disk_margins(loop_d, r.grid(loop_d))
+dm_d = disk_margins(loop_d, r.grid(scenario, loop_d))
 print(f"diagonal: ||T_zw|| {res.hinf:.2f}, disk {dm_d.multiloop:.2f},"
       f" loops {np.round(dm_d.loops, 2)}")
 
@@ -689,7 +695,7 @@ print(f"diagonal: ||T_zw|| {res.hinf:.2f}, disk {dm_d.multiloop:.2f},"
 # ```{exercise} The 12-state controller above mode 6
 # :label: ex-ch8-order
 #
-# Show with `r.mode_by_mode("H∞ 12-state")` that the tuned 12-state controller moves every
+# Show with `r.mode_by_mode(scenario, "H∞ 12-state")` that the tuned 12-state controller moves every
 # unmodelled mode to the left, like a rate feedback, and compare $|b_k^TMb_k|$ with the reduced
 # LQG's. Why does the small-gain test still not certify it?
 # ```
@@ -699,10 +705,10 @@ print(f"diagonal: ||T_zw|| {res.hinf:.2f}, disk {dm_d.multiloop:.2f},"
 # ```
 
 # %%
-mo = r.mode_by_mode("H∞ 12-state")
+mo = r.mode_by_mode(scenario, "H∞ 12-state")
 print("every Re bMb > 0:", bool((mo["Re c M b"] > 0).all()))
 print("largest |bMb|, tuned vs LQG:", round(mo["|c M b|"].max(), 1),
-      round(r.mode_by_mode("LQG")["|c M b|"].max(), 1))
+      round(r.mode_by_mode(scenario, Design.LQG)["|c M b|"].max(), 1))
 
 # %% [markdown]
 # Its $|b_k^TMb_k|$ is larger than the LQG's: it acts strongly on the unmodelled modes, with the
@@ -763,7 +769,7 @@ glue_all({"plat_pd": ("positive definite" if lam_min > 0 else
 # :label: ex-ch8-delay
 #
 # Add a first-order Padé approximation of the 1.35-period delay (at 2000 samples/s) in series with
-# the actuators of `rd.rate_gain_plant(study)` and retune the symmetric rate gain with
+# the actuators of `rd.rate_gain_plant(scenario)` and retune the symmetric rate gain with
 # `hinfstruct`. Does the new gain survive the sampled loop (build it with
 # {func}`ssclib.digital.sampled.sampled_closed_loop` and
 # {meth}`ssclib.digital.pc1000.PC1000.from_rate_gain`, as chapter 4 does)? What happens to the
