@@ -16,7 +16,7 @@ from ssclib.digital import (
     zoh,
 )
 from ssclib.model import lab, paper
-from ssclib.study import Design, Scenario
+from ssclib.study import Design, Scenario, published
 from ssclib.study import digital as study_digital
 from ssclib.study import drf as study_drf
 from ssclib.study import lab as study_lab
@@ -116,7 +116,7 @@ def test_pole_check_fails_for_a_coarse_unscaled_series(scenario):
 def test_lqg_zoh_loop_modes_1_to_6_within_10_percent(scenario):
     ideal = study_digital.loop(scenario, "LQG", delay_steps=0.0, sensor_fc_hz=None, output_fc_hz=None)
     cont = study_lq.loop(scenario, "LQG").roots
-    pub = paper.table(4, wide=True)["LQG RP"].to_numpy(float)
+    pub = published.table(4, wide=True)["LQG RP"].to_numpy(float)
     re = ideal.roots.real[:6]
     np.testing.assert_allclose(re, cont.real[:6], rtol=0.10)
     np.testing.assert_allclose(re, pub[:6], rtol=0.10)

@@ -14,7 +14,7 @@ import ssclib.study.digital
 import ssclib.study.drf
 from ssclib.laws.performance import UnstableLoopError
 from ssclib.model import paper
-from ssclib.study import Design, Scenario, lab, lq
+from ssclib.study import Design, Scenario, lab, lq, published
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +62,7 @@ def test_filter_poles_near_minus_40_per_second(scenario):
     rp = t4.loc[t4.column == "LQG full filter RP", "model"].to_numpy()
     alpha_s = lq.kalman_alpha(scenario) / ssclib.core.TIME_UNIT_CS
     assert np.all(rp < -alpha_s)
-    published = paper.table(4, wide=True)["LQG full filter RP"].to_numpy()
+    published = published.table(4, wide=True)["LQG full filter RP"].to_numpy()
     # near the published -40 1/s: within 15 % of every published filter root
     assert _rel(rp, published).max() < 0.15
 
@@ -314,7 +314,7 @@ def test_paper_beside_model_keeps_the_published_values(scenario):
     from ssclib.study.lq import paper_beside_model
 
     wide = paper_beside_model(lq.table2(scenario), "design")
-    pub = paper.table(2, wide=True)
+    pub = published.table(2, wide=True)
     np.testing.assert_array_equal(wide["LQR, paper"], pub["LQR"].to_numpy())
     np.testing.assert_array_equal(wide["LQR, model"], lq.loop(scenario, "LQR").zeta[:6])
 
@@ -422,7 +422,7 @@ def test_spillover_classification_sorts_the_unmodelled_modes(scenario):
     cls = lq.spillover_classification(scenario, 0.05)
     n_r = scenario.n_modelled
     assert list(cls.index) == list(range(n_r + 1, 20)) and cls.attrs["clear"] == 0.05
-    pub4 = paper.table(4, wide=True)
+    pub4 = published.table(4, wide=True)
     rp = np.column_stack([lq.loop(scenario, "LQG").roots.real, pub4["LQG RP"],
                           lq.loop(scenario, "LQG 5-sensor").roots.real, pub4["LQG 5-sensor RP"]])[n_r:]
     np.testing.assert_array_equal(cls.iloc[:, :4].to_numpy(), rp)
@@ -456,7 +456,7 @@ def test_modelled_mode_shift_is_the_reduced_designs_own(scenario, models, monkey
     np.testing.assert_allclose(sh["reduced regulator RP (1/s)"], ev[np.argsort(ev.imag)].real / TIME_UNIT_CS,
                                rtol=1e-9)
     np.testing.assert_array_equal(sh["LQG RP, model (1/s)"], lq.loop(scenario, "LQG").roots.real[:6])
-    pub4 = paper.table(4, wide=True).loc[1:6]
+    pub4 = published.table(4, wide=True).loc[1:6]
     np.testing.assert_allclose(sh["LQG vs regulator, paper (%)"],
                                100 * _rel(pub4["LQG RP"], pub4["LQG full regulator RP"]), rtol=1e-12)
     # the chapter's claim: within 2 % of the reduced regulator, more than 10 % off the full one

@@ -17,7 +17,7 @@ from ssclib.experiment import (
     frf_theory,
     virtual_lab,
 )
-from ssclib.study import DIGITAL_DESIGNS, DRF_DESIGNS, VLAB_DESIGNS, Design, digital, drf, lq, vlab
+from ssclib.study import DIGITAL_DESIGNS, DRF_DESIGNS, VLAB_DESIGNS, Design, digital, drf, lq, published, vlab
 from ssclib.study import lab as study_lab
 
 
@@ -157,7 +157,7 @@ def fig5_features(scenario):
     from ssclib.model import paper
 
     comp = vlab.feature_comparison(scenario, "MFDRF", "w6", "single", drf_source="model").set_index("feature")
-    quoted = paper.fig5().pivot(index="feature", columns="quantity", values="paper")
+    quoted = published.fig5().pivot(index="feature", columns="quantity", values="paper")
     return comp, quoted
 
 
@@ -206,7 +206,7 @@ def test_fig5_table_and_criteria_agree_with_the_features(scenario, fig5_features
 
     comp, quoted = fig5_features
     t = vlab.fig5_table(scenario).set_index(["feature", "quantity"])
-    pub = paper.fig5().set_index(["feature", "quantity"])
+    pub = published.fig5().set_index(["feature", "quantity"])
     np.testing.assert_array_equal(t.loc[pub.index, "paper"], pub["paper"])
     for f in comp.index:
         assert t.loc[(f, "frequency"), "model"] == comp.loc[f, "theory f"]

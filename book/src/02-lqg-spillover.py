@@ -280,7 +280,7 @@ glue_all({"noise_alpha_pct": 100 * (a_noise.max() / a_noise.min() - 1),
 # reconstructed structure. {numref}`fig-ch2-filter` puts them beside the model's.
 
 # %% mystnb={"figure": {"caption": "Real parts of the full-order Kalman filter's roots per mode: the model's (plus signs), with the alpha shift set by the three-times rule, and the paper's Table 4 (crosses). Every filter pole lies left of the dotted line at -alpha; with little process noise the filter mirrors the lightly damped plant poles about it, which puts them near the dashed line at -2 alpha.", "name": "fig-ch2-filter"}} tags=["hide-input"]
-pub4 = paper.table(4, wide=True)
+pub4 = study.published.table(4, wide=True)
 fig, ax = plt.subplots(figsize=style.figsize(3.2))
 pflt = pub4["LQG full filter RP"]
 plots.plot_filter_real_parts(flt, pflt, alpha, ax=ax)
@@ -916,7 +916,7 @@ t5_alt = paper_beside_model(t5, "design", "lb·in·cs", labels=others)
 show(t5_alt, digits=1, index="mode")
 
 # %% tags=["nbval-check-output"]
-t5_pub = paper.table(5, wide=True)
+t5_pub = study.published.table(5, wide=True)
 J5 = t5.pivot(index="mode", columns="design", values="model")
 print("LQR index, model / paper:")
 for label in ("LQR", "LQR (R = 0.22 I)"):

@@ -615,7 +615,7 @@ glue_all({"lag_ms": 1e3 * (steps + HOLD_LAG_STEPS) * dt_drf, "f90": study.digita
 # ```
 
 # %% tags=["remove-input"]
-t4 = paper.table(4, wide=True)
+t4 = study.published.table(4, wide=True)
 t4_unst = np.flatnonzero(t4["LQG RP"].to_numpy(float) > 0) + 1
 u = {c: set(unstable.loc["LQG", c]) for c in cases}
 by_sampling = sorted(u["ideal"] - u["continuous"])

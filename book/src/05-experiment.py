@@ -394,7 +394,7 @@ glue_all({"n_period": int(n_period), "t_period": n_period / sc.drf_rate_hz})
 # {numref}`fig-ch5-probes` shows the other two probes.
 
 # %% mystnb={"figure": {"caption": "The paper's Fig. 5 recreated: magnitude of the DFRF at grid point 6 due to excitation at grid point 9 for the four loops, the virtual lab's single-period measurement on the left (a, c, e, g), the full-order continuous theory on the right (b, d, f, h). The crosses in c and d are the four MFDRF values the paper quotes from its experiment and its theory (Sec. V). Each loop has its colour and line style throughout the book.", "name": "fig-ch5-fig5"}} tags=["hide-input"]
-quoted = paper.fig5().pivot(index="feature", columns="quantity",
+quoted = study.published.fig5().pivot(index="feature", columns="quantity",
                             values="paper")
 plots.plot_dfrf_pairs(single, probe_index=sc.vlab_probes.index("w6"),
                       paper_marks={"MFDRF": quoted})
@@ -463,7 +463,7 @@ lam1 = min(lam[lam.imag > 0], key=abs)  # mode 1 under MFDRF, 1/s
 fn1, z1, f1q = abs(lam1) / (2 * np.pi), -lam1.real / abs(lam1), quoted.loc["first peak", "frequency"]
 models = study.lab.models(scenario)
 phi2 = models.modes.Phi[models.structure.index([f"w{g}" for g in range(1, 10)]), 1]
-t4 = paper.table(4)
+t4 = study.published.table(4)
 failed = crit.loc[~crit["pass"], "feature"].tolist()
 crit_fields = ("fig5_frequency_tol", "fig5_theory_tol", "fig5_measurement_tol", "fig5_bands",
                "vlab_feature_step_hz")

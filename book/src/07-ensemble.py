@@ -410,7 +410,7 @@ plt.show()
 # The paper adds $\zeta = 0.001$ to modes 7-19 for Table 3 and finds that it "stabilizes the
 # analytically unstable modes". Chapter 2 computes the smallest uniform damping of those modes
 # that stabilizes the loop,
-# {meth}`~ssclib.study.lq.LQDesigns.stabilizing_higher_mode_damping`; its distribution over the
+# {func}`~ssclib.study.lq.stabilizing_higher_mode_damping`; its distribution over the
 # members, and that of the quantity behind the largest disagreement with the paper, the ratio of
 # the reduced LQG's Table 5 index of mode 6 to the LQR's, are in {numref}`fig-ch7-damping-ratio`.
 

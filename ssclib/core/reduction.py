@@ -206,7 +206,7 @@ def retained_stiffness(structure: Structure, retained: Iterable[str], method: st
 
     Alternatives to the modal :func:`reduced_stiffness` for the energy weight of Eq. (36) on the
     reduced model (the paper does not say which it used; see
-    :meth:`ssclib.study.lq_table5.LQTable5.table5_readings`).
+    :func:`ssclib.study.lq.table5_readings`).
 
     Parameters
     ----------

@@ -61,7 +61,7 @@ class SignalChain(NamedTuple):
 
     The defaults are the ideal chain: unit gains, no filters, no delay (only the zero-order
     hold remains). The paper's chain (sensor amplifier 6, 100 Hz sensor filters, 200 Hz output
-    filters, a delay of 1.35 sampling periods) is :meth:`ssclib.study.vlab.VirtualLabStudy.chain`.
+    filters, a delay of 1.35 sampling periods) is :func:`ssclib.study.vlab.chain`.
 
     Fields (all documented below): the three gains, the two filter corners (``None``: no
     filter), the delay in sampling periods and where the excitation enters.
@@ -309,7 +309,7 @@ def virtual_lab(plant: SystemLike, C_probe: ArrayLike, controller: PC1000 | tupl
     chain : SignalChain, optional
         Hardware settings (default: the ideal chain,
         :meth:`ssclib.experiment.SignalChain.ideal`; the paper's is
-        :meth:`ssclib.study.vlab.VirtualLabStudy.chain`).
+        :func:`ssclib.study.vlab.chain`).
     probe_labels : sequence of str, optional
 
     Returns

@@ -94,7 +94,7 @@ def plot_decay_panels(decay: pd.DataFrame, key: str, axes: Sequence[Axes] | np.n
 
     ``decay`` is a long table with columns ``key`` (the setting: a filter corner in Hz, a
     sampling rate), ``design``, ``mode`` and ``percent`` (decay rate as a share of the
-    continuous loop's, :meth:`ssclib.study.digital.DigitalDesigns.sensor_filter_decay`). Each
+    continuous loop's, :func:`ssclib.study.digital.sensor_filter_decay`). Each
     design has its colour, marker and line style (``ssclib.style.design_style``); the
     continuous design (100 %) and the stability limit (0 %) are drawn as horizontal lines and a
     ``chosen`` value of the setting as a vertical dotted line. ``axes`` holds one axes per mode;
@@ -130,7 +130,7 @@ def plot_damping_needed(need: pd.DataFrame, ax: Axes | None = None, chosen: floa
     """The damping ratio modes 7-19 need for a stable loop against a setting, one line per design.
 
     ``need`` is a table indexed by the setting with one column per design (as
-    :meth:`ssclib.study.digital.DigitalDesigns.stabilizing_damping_vs_sensor_filter` returns);
+    :func:`ssclib.study.digital.stabilizing_damping_vs_sensor_filter` returns);
     each design in its ``ssclib.style.design_style``. ``reference`` (a damping ratio, e.g.
     the paper's low estimate 0.001) is a horizontal dashed line, ``chosen`` a vertical dotted one.
     """

@@ -49,7 +49,7 @@ def plot_damping_sweep(sweep: pd.DataFrame, thresholds: Mapping[str, float] | No
                        paper_damping: float | None = None, ax: Axes | None = None) -> Axes:
     """Largest real part of reduced LQG loops against the damping ratio of modes 7-19.
 
-    ``sweep`` is :meth:`ssclib.study.lq.LQDesigns.higher_mode_damping_sweep` (columns
+    ``sweep`` is :func:`ssclib.study.lq.higher_mode_damping_sweep` (columns
     ``damping``, ``design``, ``largest RP (1/s)``); each design in its style of
     ``ssclib.style.design_style``. ``thresholds`` maps a design to its smallest stabilizing
     damping (marked on the zero line); ``paper_damping`` (the paper's 0.001) is drawn as a

@@ -106,10 +106,10 @@ def plot_stability_sweep(sweep: pd.DataFrame, thresholds: pd.DataFrame | None = 
     Parameters
     ----------
     sweep : pandas.DataFrame
-        Long table of :meth:`ssclib.study.vlab.VirtualLabStudy.stability_sweep` (columns
+        Long table of :func:`ssclib.study.vlab.stability_sweep` (columns
         ``higher_modes``, ``design``, ``loop``, ``max real`` in 1/s).
     thresholds : pandas.DataFrame, optional
-        :meth:`ssclib.study.vlab.VirtualLabStudy.stability_thresholds` (columns ``design``,
+        :func:`ssclib.study.vlab.stability_thresholds` (columns ``design``,
         ``continuous``, ``virtual lab``): each threshold is drawn with the design's marker on the
         zero line of its panel (a threshold of 0, a loop stable without damping, is not drawn).
     marks : mapping, optional

@@ -49,7 +49,7 @@ from ..digital.sampled import sampled_closed_loop
 from ..digital.series import series_error
 from ..model import paper
 from ..model.lab import PAIRS
-from . import drf, lab, lq
+from . import drf, lab, lq, published
 from .cache import cached
 from .designs import DIGITAL_DESIGNS, DRF_DESIGNS, Design
 from .digital_roots import (
@@ -268,7 +268,7 @@ def roots_table(scenario: Scenario, drf_source: str = "model", higher_modes: flo
     ``imag`` (imaginary part, 1/s), ``aliased`` and ``stable loop``. Each law at the paper's
     sampling rate.
     """
-    t4 = paper.table(4, wide=True)
+    t4 = published.table(4, wide=True)
     pcol = {Design.MFDRF: "MFDRF RP", Design.LQDRF: "LQDRF RP", Design.LQG: "LQG RP"}
     rows = []
     for design in DIGITAL_DESIGNS:
@@ -556,7 +556,7 @@ def ideal_lqg_table(scenario: Scenario) -> pd.DataFrame:
     n6 = scenario.n_modelled
     ideal = loop(scenario, Design.LQG, delay_steps=0.0, sensor_fc_hz=None, output_fc_hz=None)
     cont = continuous_roots(scenario, Design.LQG)
-    pub = paper.table(4, wide=True)["LQG RP"].to_numpy(float)[:n6]
+    pub = published.table(4, wide=True)["LQG RP"].to_numpy(float)[:n6]
     df = pd.DataFrame({"mode": np.arange(1, n6 + 1), "paper RP": pub, "continuous RP": cont.real[:n6],
                        "sampled RP": ideal.roots.real[:n6], "continuous IP": cont.imag[:n6],
                        "sampled IP": ideal.roots.imag[:n6]})

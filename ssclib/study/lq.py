@@ -65,7 +65,7 @@ from ..core.reduction import reduced_stiffness, retained_stiffness
 from ..core.statespace import TIME_UNIT_CS
 from ..core.tracking import ModeTracking
 from ..model import paper
-from . import lab
+from . import lab, published
 from ._rows import extra_rows, paper_rows, per_mode, with_error
 from .cache import cached
 from .designs import LQ_DESIGNS, Design
@@ -482,7 +482,7 @@ def table2(scenario: Scenario) -> pd.DataFrame:
     designs = (Design.LQR, Design.LQG, Design.LQG_5_SENSOR)
     n_r = scenario.n_modelled
     vals = {d.label: loop(scenario, d).zeta for d in designs}
-    df = paper_rows(paper.table(2), "design", tuple(vals), vals)
+    df = paper_rows(published.table(2), "design", tuple(vals), vals)
     z = loop(scenario, Design.LQR, r="rule").zeta
     extra = extra_rows(per_mode("LQR (rule r)", z[:n_r]), "design")
     return with_error(pd.concat([df, extra], ignore_index=True))
@@ -516,7 +516,7 @@ def table3(scenario: Scenario) -> pd.DataFrame:
             vals[d.label] = np.full(n_r, np.nan)
             modes = ", ".join(str(k) for k in lp.unstable_modes)
             notes[d.label] = f"unstable with higher-mode damping {z3:g} (mode {modes})"
-    df = paper_rows(paper.table(3), "design", tuple(vals), vals)
+    df = paper_rows(published.table(3), "design", tuple(vals), vals)
     df["note"] = [notes[d] for d in df["design"]]
     zl = table3_lqg_damping(scenario)
     J = loop(scenario, Design.LQG, zl).index()
@@ -545,7 +545,7 @@ def table4(scenario: Scenario) -> pd.DataFrame:
         "LQG RP": loop(scenario, Design.LQG).roots.real,
         "LQG 5-sensor RP": loop(scenario, Design.LQG_5_SENSOR).roots.real,
     }
-    df = paper_rows(paper.table(4), "column", tuple(vals), vals)
+    df = paper_rows(published.table(4), "column", tuple(vals), vals)
     df["difference"] = df["model"] - df["paper"]
     return with_error(df)
 
@@ -655,7 +655,7 @@ def table5(scenario: Scenario) -> pd.DataFrame:
             return np.full(n_r, np.nan), f"unstable (mode {', '.join(str(k) for k in lp.unstable_modes)})"
 
     main = {label: indices(d, r_main) for label, d in names.items()}
-    df = paper_rows(paper.table(5), "design", tuple(names), {k: v[0] for k, v in main.items()})
+    df = paper_rows(published.table(5), "design", tuple(names), {k: v[0] for k, v in main.items()})
     df["note"] = [main[d][1] for d in df["design"]]
     extra = []
     for label, d in names.items():
@@ -729,7 +729,7 @@ def table5_readings(scenario: Scenario) -> pd.DataFrame:
 def _table5_margin_sweep(scenario: Scenario, margins: tuple) -> pd.DataFrame:
     n_r = scenario.n_modelled
     z = scenario.table5_higher_modes
-    lqr_paper = paper.table(5, wide=True)["LQR"].to_numpy()
+    lqr_paper = published.table(5, wide=True)["LQR"].to_numpy()
 
     def spill(r):
         return float(loop(scenario, Design.LQG, z, "energy", float(r)).roots.real[n_r:].max())
@@ -882,7 +882,7 @@ def spillover_summary(scenario: Scenario) -> pd.DataFrame:
     (real part >= 0; the paper's from its Table 4 columns, as text) and the largest real part
     of the roots of modes 7-19 (``largest RP of 7-19, model (1/s)``, ``... paper (1/s)``).
     """
-    pub4 = paper.table(4, wide=True)
+    pub4 = published.table(4, wide=True)
     n_r = scenario.n_modelled
     rows = []
     for d, col in ((Design.LQR, "LQG full regulator RP"), (Design.LQG, "LQG RP"),

@@ -47,7 +47,8 @@ from ..core._checks import check_count, check_in_range, check_positive, readonly
 from ..laws.modal import ModalPlant
 from ..laws.spillover import SpilloverScan, spillover_scan
 from ..optim._threads import one_blas_thread
-from .large import LargeSettings, large_mfdrf, large_modal_plant
+from .large import large_mfdrf, large_modal_plant
+from .large_rules import LargeSettings
 
 __all__ = ["PlatformHinfSettings", "PlatformHinf", "platform_performance_plant", "platform_hinf",
            "write_platform_hinf", "stored_platform_hinf"]

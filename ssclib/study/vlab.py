@@ -47,7 +47,7 @@ from ..experiment.vlab import (
 )
 from ..model import paper
 from ..model.lab import PAIRS
-from . import digital, drf, lq
+from . import digital, drf, lq, published
 from . import lab as study_lab
 from .cache import cached
 from .designs import DIGITAL_DESIGNS, VLAB_DESIGNS, Design
@@ -325,7 +325,7 @@ def fig5_table(scenario: Scenario, drf_source: str | None = None) -> pd.DataFram
     magnitude from the virtual lab's single-period measurement (:func:`feature_comparison`).
     """
     comp = feature_comparison(scenario, Design.MFDRF, "w6", "single", drf_source).set_index("feature")
-    pub = paper.fig5()
+    pub = published.fig5()
     col = {"frequency": "theory f", "theory magnitude": "theory |H|", "experiment magnitude": "measured |H|"}
     model = [float(comp.loc[r.feature, col[r.quantity]]) for r in pub.itertuples()]
     out = pub[["feature", "quantity", "paper"]].copy()
@@ -463,7 +463,7 @@ def fig5_by_damping(scenario: Scenario, zetas: ArrayLike, drf_source: str | None
     sc = scenario
     j = sc.vlab_probes.index("w6")
     fine = np.arange(*sc.vlab_band_hz, sc.vlab_feature_step_hz)
-    pub = paper.fig5()
+    pub = published.fig5()
     out = pub[["feature", "quantity", "unit", "paper"]].copy()
     for z in np.atleast_1d(np.asarray(zetas, dtype=float)):
         th = dfrf_features(scenario, fine, dfrf_theory(scenario, Design.MFDRF, fine, float(z), drf_source)[:, j])
