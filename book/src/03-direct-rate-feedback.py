@@ -37,7 +37,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ssclib import laws, plots, style
+from ssclib import laws, plots, study, style
 from ssclib.laws.performance import rate_feedback_index
 from ssclib.core import TIME_UNIT_CS
 from ssclib.model import paper
@@ -47,12 +47,12 @@ from scipy.optimize import nnls
 
 from ssclib.laws import DRFOptions
 from ssclib.notebook import below, glue_all, mode_numbers_text, show
-from ssclib.study import Study
+from ssclib.study import Design, LQDRFVariant, Scenario
 
 style.use_book_style()
-study = Study()
-sc = study.scenario  # the settings
-m0 = study.models(0.0)  # the paper's model: no damping in modes 7-19
+scenario = Scenario()
+sc = scenario  # the settings
+m0 = study.lab.models(scenario, 0.0)  # the paper's model: no damping in modes 7-19
 Phi, M, MODES = m0.modes.Phi, m0.structure.M, tuple(range(sc.n_m))
 print(f"{m0.structure.n} degrees of freedom, {m0.full.n_states} states, "
       f"pairs at {', '.join(m0.full.actuators)}")
@@ -65,7 +65,7 @@ print(f"{m0.structure.n} degrees of freedom, {m0.full.n_states} states, "
 # (this book's, with the reason). Every one can be changed ({ref}`sec-ch3-try-it`).
 
 # %% tags=["nbval-check-output", "hide-output"]
-show(study.drf.settings(), {"name": "setting", "value": "value", "unit": "unit",
+show(study.drf.settings(scenario), {"name": "setting", "value": "value", "unit": "unit",
                             "source": "source", "note": "where it comes from"})
 
 # %% [markdown]
@@ -278,26 +278,26 @@ glue_all({"n_m": sc.n_m, "zeta_l": sc.zeta_l, "n_f": sc.lqdrf_n_f, "q_lower": f"
 # ({func}`ssclib.laws.drfproblem.diagonal_gain_estimate`), the same with off-diagonal couplings
 # of all eight sign patterns, then seeded random perturbations; every start is screened with a
 # loose tolerance and the best are polished. Where the {glue:text}`mf_nstarts` starts end, before
-# polishing ({meth}`ssclib.study.drf.DRFDesigns.start_optima`), and what the solver did besides
+# polishing ({func}`ssclib.study.drf.start_optima`), and what the solver did besides
 # converging ({meth}`ssclib.laws.drfdesign.DRFDesign.fallback_summary`). The multistart solve
 # is `laws.mfdrf(m0.full, Phi, sc.zeta_l, MODES, M=M,
 # options=DRFOptions(n_starts=sc.mfdrf_starts))`; the study keeps its result (the tables of
 # the starts open on a click):
 
 # %% tags=["nbval-check-output", "hide-output"]
-mf = study.drf.design("MFDRF")  # the cached result of laws.mfdrf
-ENTRIES, upper = study.drf.entries, study.drf.free_entries  # d55, d57, ... of a gain
+mf = study.drf.design(scenario, Design.MFDRF)  # the cached result of laws.mfdrf
+ENTRIES, upper = study.drf.entries(scenario), study.drf.free_entries  # d55, d57, ... of a gain
 print(mf.fallback_summary())
-starts = study.drf.start_summary()
+starts = study.drf.start_summary(scenario)
 failed = starts[~starts.feasible]
 if len(failed):
     display(show(failed, {"start": "start", "message": "why it failed"}))
-show(study.drf.start_optima(),
+show(study.drf.start_optima(scenario),
      {"gamma": "γ at the end of the start (lb-s/in.)", "starts": "starts",
       "start numbers": "start numbers"}, digits=5)
 
 # %% tags=["remove-input"]
-optima = study.drf.start_optima()
+optima = study.drf.start_optima(scenario)
 best = [int(k) for k in optima["start numbers"][0].split(", ")]
 glue_all({"mf_nstarts": len(starts), "mf_noptima": len(optima), "mf_nbest": len(best),
           "mf_nbest10": sum(k < 10 for k in best), "mf_gamma": mf.gamma, "gamma_paper": paper.mfdrf_gamma(),
@@ -317,7 +317,7 @@ glue_all({"mf_nstarts": len(starts), "mf_noptima": len(optima), "mf_nbest": len(
 # $\|\nabla f - \sum_k \mu_k\nabla g_k\|/\|\nabla f\|$ with non-negative multipliers $\mu_k$ of
 # the active constraints; and a sampled neighbourhood: random perturbations of the gain at radii
 # $10^{-5}$ to $10^{-2}$ of its size, of which the feasible ones are checked for a smaller
-# objective ({meth}`ssclib.study.drf.DRFDesigns.evidence`). First what the method layer says
+# objective ({func}`ssclib.study.drf.evidence`). First what the method layer says
 # of the returned gain: one more SLSQP start from it, and its loop's roots:
 
 # %%
@@ -353,8 +353,8 @@ print(f"multipliers {np.round(mu, 2)}; KKT residual {below(res, 1e-6)}")
 # %% tags=["nbval-check-output", "hide-output"]
 ACTIVE = {"constraint": "active constraint", "meaning": "meaning",
           "multiplier": "multiplier"}
-display(show(study.drf.evidence("MFDRF")))
-show(study.drf.active_constraints("MFDRF"), ACTIVE, digits="g2")
+display(show(study.drf.evidence(scenario, Design.MFDRF)))
+show(study.drf.active_constraints(scenario, Design.MFDRF), ACTIVE, digits="g2")
 
 # %% tags=["remove-input"]
 eps = mf.info["abs_eps"]
@@ -362,7 +362,8 @@ kink = [e for e, v in zip(ENTRIES, upper(mf.D)) if abs(v) < eps]
 zero_pub = [(e, v) for e, v, p in zip(ENTRIES, upper(mf.D), upper(paper.table1("MFDRF"))) if p == 0]
 n_var = len(ENTRIES) + 1  # six gains and gamma
 SUB = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")  # d57 -> d₅₇: plain text, no LaTeX
-glue_all({"mf_nactive": len(mf.active), "mf_active": study.drf.active_text("MFDRF"), "mf_eps": eps,
+glue_all({"mf_nactive": len(mf.active), "mf_active": study.drf.active_text(scenario, Design.MFDRF),
+          "mf_eps": eps,
           "mf_kink": ", ".join(f"d{e[1:].translate(SUB)}" for e in kink) or "no entry",
           "mf_zero_pub": " and ".join(f"d{e[1:].translate(SUB)}" for e, _ in zero_pub),
           "mf_zero_model": " and ".join(f"{v:.5f}" for _, v in zero_pub),
@@ -426,7 +427,7 @@ print(f"{scales.size} scales; largest real part for s > 0: {worst:.3f} 1/s")
 # kept by the study):
 
 # %% tags=["nbval-check-output"]
-ex = study.drf.variant("LQDRF (exact optimum)")  # the cached result of laws.lqdrf
+ex = study.drf.variant(scenario, LQDRFVariant(exact=True))  # the cached result of laws.lqdrf
 print(f"beta = {ex.objective:.3f} at q = {ex.q:.0e}; J_i = {np.round(ex.J, 2)}")
 print(ex.fallback_summary().replace("; ", "\n"))
 
@@ -448,14 +449,14 @@ print(f"one more start: β = {again.objective:.3f}, q = {again.q:.0e}")
 # The design's evidence and active constraints:
 
 # %% tags=["nbval-check-output", "hide-output"]
-display(show(study.drf.evidence("LQDRF (exact optimum)")))
-show(study.drf.active_constraints("LQDRF (exact optimum)"), ACTIVE, digits="g2")
+display(show(study.drf.evidence(scenario, LQDRFVariant(exact=True))))
+show(study.drf.active_constraints(scenario, LQDRFVariant(exact=True)), ACTIVE, digits="g2")
 
 # %% tags=["remove-input"]
 J_effort = rate_feedback_index(m0.full, ex.D, np.eye(38), sc.lq_r * np.eye(3), m0.x0, 0.0)
 jmax = int(np.argmax(ex.J)) + 1
 glue_all({"q_share": 1 - J_effort[jmax - 1] / ex.J[jmax - 1], "ex_jmax": jmax,
-          "ex_active": study.drf.active_text("LQDRF (exact optimum)"), "ex_q": f"{ex.q:g}",
+          "ex_active": study.drf.active_text(scenario, LQDRFVariant(exact=True)), "ex_q": f"{ex.q:g}",
           "ex_q_at_bound": "the lower bound" if np.isclose(ex.q, sc.lqdrf_q_lower) else "inside the range"})
 
 # %% [markdown]
@@ -500,15 +501,15 @@ glue_all({"pub_beta_pct": 100 * (Jpub.max() / ex.objective - 1), "pub_zeta6": zp
 # path of barrier minimizers $z(r)$. We follow the path on a finer grid of $r$ than the method
 # visits: the standard schedule $r_0, 0.1\,r_0, \dots$ from $r_0$ = 0.1/{glue:text}`n_con` =
 # {glue:text}`r0:.2e` over {glue:text}`path_cycles` cycles, with {glue:text}`path_more` more
-# point(s) in each decade ({meth}`ssclib.study.drf.DRFDesigns.barrier_path`; $r$ is a fraction
+# point(s) in each decade ({func}`ssclib.study.drf.barrier_path`; $r$ is a fraction
 # of the objective at the start). {numref}`fig-ch3-path-gains` shows the six gains along it, {numref}`fig-ch3-path-beta`
 # how far $\beta$ is from the exact optimum.
 
 # %% tags=["remove-input"]
-fine = study.drf.barrier_path()
+fine = study.drf.barrier_path(scenario)
 r = np.array([c.r for c in fine.path])
-c = study.drf.path_closest_to_table1("log")
-ext_path = study.drf.barrier_path(penalty="extended")
+c = study.drf.path_closest_to_table1(scenario, "log")
+ext_path = study.drf.barrier_path(scenario, penalty="extended")
 from ssclib.study.drf import LQDRF_PENALTY_PATHS
 
 per_cycle, cycles = LQDRF_PENALTY_PATHS["log"]
@@ -584,34 +585,34 @@ glue_all({"slope_log": slope(fine.path), "slope_ext": slope(ext_path.path)})
 # Where does a SUMT stopping rule end this path? The standard schedule ($r_0 = 0.1/m$, factor
 # 0.1) visits every {glue:text}`path_every` point of the path; the table gives the cycle at which the rule
 # "relative change of $\beta$ at most tol" stops, for several tolerances
-# ({meth}`ssclib.study.drf.DRFDesigns.stopping_sensitivity`):
+# ({func}`ssclib.study.drf.stopping_sensitivity`):
 
 # %% tags=["nbval-check-output"]
 cols = {"tol": "tol", "cycle": "stops at cycle", "r": "r", "beta": "β (in.² cs)",
         "max |D - D_Table1|": "max |D - D_Table 1| (lb-s/in.)",
         **{f"zeta {k}": f"ζ{k}" for k in range(1, 7)}}
-show(study.drf.stopping_sensitivity(), cols,
+show(study.drf.stopping_sensitivity(scenario), cols,
      digits={"tol": "g1", "stops at cycle": 0, "r": "g2", "β (in.² cs)": 3})
 
 # %% [markdown]
 # The design itself runs the method with the standard tolerance: its own cycles, started each
 # from the previous one, are the path's points at the same $r$ (a barrier minimizer depends on
-# $r$ alone; {meth}`ssclib.study.drf.DRFDesigns.path_schedule_agreement` measures it).
+# $r$ alone; {func}`ssclib.study.drf.path_schedule_agreement` measures it).
 
 # %% tags=["nbval-check-output"]
-lq = study.drf.design("LQDRF")
-agree = study.drf.path_schedule_agreement()
+lq = study.drf.design(scenario, Design.LQDRF)
+agree = study.drf.path_schedule_agreement(scenario)
 print(f"{len(lq.path)} cycles, stopped at r = {lq.info['r']:.1e}; q = {lq.q:g}")
 print(f"beta = {lq.objective:.3f} "
       f"({100 * (lq.objective / ex.objective - 1):.3f} % above the exact optimum)")
 print(f"largest gain difference from the path: {below(agree['gain'], 1e-5)} lb-s/in.")
 print(lq.fallback_summary())
-show(study.drf.evidence("LQDRF"))
+show(study.drf.evidence(scenario, Design.LQDRF))
 
 # %% tags=["remove-input"]
 glue_all({"lq_dD": study.drf.gain_distance(lq.D), "lq_beta_pct": 100 * (lq.objective / ex.objective - 1),
           "lq_ex_dD": np.abs(lq.D - ex.D).max(), "lq_trials": lq.info["unstable_trials"],
-          "lq_ncycles": len(lq.path), "lq_active": study.drf.active_text("LQDRF")})
+          "lq_ncycles": len(lq.path), "lq_active": study.drf.active_text(scenario, Design.LQDRF)})
 
 # %% [markdown]
 # The interior point is strictly feasible: its only active constraint is {glue:text}`lq_active`,
@@ -636,11 +637,11 @@ glue_all({"lq_dD": study.drf.gain_distance(lq.D), "lq_beta_pct": 100 * (lq.objec
 # {glue:text}`slope_ext:.2f` against $r$, the log barrier's with {glue:text}`slope_log:.2f`.
 # Where each path comes closest to Table 1, and where each
 # method stops with the same standard settings
-# ({meth}`ssclib.study.drf.DRFDesigns.penalty_comparison`; $\beta$ against the exact optimum,
+# ({func}`ssclib.study.drf.penalty_comparison`; $\beta$ against the exact optimum,
 # gains against Table 1, damping of modes 1-6 against Table 2):
 
 # %% tags=["nbval-check-output"]
-pen = study.drf.penalty_comparison()
+pen = study.drf.penalty_comparison(scenario)
 show(pen, {"penalty": "penalty", "point": "point", "r": "r", "cycles": "cycles",
            "beta above optimum %": "β above the optimum (%)",
            "max |D - D_Table1|": "max |D - D_Table 1| (lb-s/in.)",
@@ -750,7 +751,7 @@ rng = np.random.default_rng(3)
 random_D = [X @ X.T + 1e-3 * np.eye(3) for X in 0.05 * rng.standard_normal((200, 3, 3))]
 rp = [np.linalg.eigvals(laws.closed_loop_matrix(m0.full, D)).real.max()
       / TIME_UNIT_CS for D in random_D]
-stable = study.drf.stability_table()
+stable = study.drf.stability_table(scenario)
 stable.loc[len(stable)] = (f"{len(random_D)} random gains D > 0", max(rp), np.nan,
                            max(rp) < 0)
 show(stable, {"gain": "gain", "largest real part": "largest real part (1/s)",
@@ -770,7 +771,7 @@ def real_parts(D):  # 1/s, of the 19 tracked modes under u = -D y (Eq. 31)
 
 margins = {"MFDRF": real_parts(mf.D), "LQDRF": real_parts(lq.D),
            "LQDRF (Table 1 gain)": real_parts(Dpub),
-           "LQG (reduced model, 3 sensors)": study.lq.loop("LQG").roots.real}
+           "LQG (reduced model, 3 sensors)": study.lq.loop(scenario, Design.LQG).roots.real}
 fig, ax = plt.subplots(figsize=style.figsize(4.0))
 plots.plot_stability_margins(margins, ax=ax, linthresh=1e-3,
                              styles={"LQDRF (Table 1 gain)": {"mfc": "none"}})
@@ -806,7 +807,7 @@ glue_all({"min_margin": drf_hi[weakest].min(), "min_margin_mode": int(7 + np.arg
 # minus paper is the difference of the models alone:
 
 # %% tags=["nbval-check-output"]
-show(study.drf.comparison(2), index="mode")
+show(study.drf.comparison(scenario, 2), index="mode")
 
 # %% tags=["remove-input"]
 def max_abs_diff(df, design):
@@ -814,12 +815,12 @@ def max_abs_diff(df, design):
     return float((x.model - x.paper).abs().max())
 
 
-t2 = study.drf.table2()
+t2 = study.drf.table2(scenario)
 glue_all({"t2_mf": max_abs_diff(t2, "MFDRF"), "t2_lq": max_abs_diff(t2, "LQDRF"),
           "t2_mfp": max_abs_diff(t2, "MFDRF (published D)"), "t2_lqp": max_abs_diff(t2, "LQDRF (published D)"),
           "t2_lq_mode": int(t2[t2.design == "LQDRF"].assign(d=lambda x: (x.model - x.paper).abs())
                             .sort_values("d")["mode"].iloc[-1]),
-          "t2_lq_floor": mode_numbers_text([k + 1 for k, z in enumerate(study.drf.tracking(lq.D).zeta[:6])
+          "t2_lq_floor": mode_numbers_text([k + 1 for k, z in enumerate(study.drf.tracking(scenario, lq.D).zeta[:6])
                                             if z < 1.05 * sc.zeta_l]),
           "pub_above": mode_numbers_text([k + 1 for k, z in enumerate(zpub) if z > 1.25 * sc.zeta_l])})
 
@@ -837,12 +838,12 @@ glue_all({"t2_mf": max_abs_diff(t2, "MFDRF"), "t2_lq": max_abs_diff(t2, "LQDRF")
 # design's $q$), with damping {glue:text}`z3` added to modes 7-19 (indices in in.² cs):
 
 # %% tags=["nbval-check-output"]
-show(study.drf.comparison(3, unit="in.² cs"), digits=1, index="mode")
+show(study.drf.comparison(scenario, 3, unit="in.² cs"), digits=1, index="mode")
 
 # %% tags=["remove-input"]
-t3 = study.drf.table3()
+t3 = study.drf.table3(scenario)
 J3 = t3.pivot(index="mode", columns="design", values="model")
-lq3 = study.lq.table3()
+lq3 = study.lq.table3(scenario)
 lqg_label = [d for d in lq3.design.unique() if d.startswith("LQG (higher")][0]
 Jlqg = lq3[lq3.design == lqg_label].model.to_numpy()
 t3p = paper.table(3, wide=True)
@@ -863,7 +864,8 @@ glue_all({"z3": sc.higher_mode_damping_table3, "j3_paper_ok": mode_numbers_text(
           "j3_lq_max": J3["LQDRF"].max(), "j3_lqg_max": Jlqg.max(), "j3_lq2": J3.loc[2, "LQDRF"],
           "j3_lqp2": J3.loc[2, "LQDRF (published D)"], "j3_paper2": t3p.loc[2, "LQDRF"],
           "j3_lq_vs_lqg": "below" if J3["LQDRF"].max() < Jlqg.max() else "above",
-          "j3_lqg_damping": study.lq.table3_lqg_damping(), "j3_pub_lo": e_pub.min(), "j3_pub_hi": e_pub.max()})
+          "j3_lqg_damping": study.lq.table3_lqg_damping(scenario), "j3_pub_lo": e_pub.min(),
+          "j3_pub_hi": e_pub.max()})
 
 # %% [markdown]
 # The paper finds LQDRF better than MFDRF in modes {glue:text}`j3_paper_ok`. Measured with
@@ -885,13 +887,13 @@ glue_all({"z3": sc.higher_mode_damping_table3, "j3_paper_ok": mode_numbers_text(
 # Real parts in 1/s (no damping in modes 7-19):
 
 # %% tags=["nbval-check-output"]
-show(study.drf.comparison(4, exact=False, unit="1/s"), digits="g3", index="mode")
+show(study.drf.comparison(scenario, 4, exact=False, unit="1/s"), digits="g3", index="mode")
 
 # %% [markdown]
 # The errors of the real parts against Table 4, gain by gain:
 
 # %% tags=["nbval-check-output", "hide-output"]
-errors = study.drf.root_errors()
+errors = study.drf.root_errors(scenario)
 show(errors, {"gain": "gain", "median 1-6": "median |error|, modes 1-6 (%)",
               "largest 1-6": "largest |error|, modes 1-6 (%)",
               "median 7-19": "median |error|, modes 7-19 (%)",
@@ -915,13 +917,13 @@ glue_all({"t4_mf_max": er.loc["MFDRF", "largest 1-6"], "t4_hi_lo": er["median 7-
 #
 # The paper repeated the LQDRF design with $n_f = 3$ and 9 and found "only small variations in
 # the damping ratios and performance indices". The exact optima for the three $n_f$
-# ({meth}`ssclib.study.drf.DRFDesigns.nf_sensitivity`; for $n_f = 3$ and 9, SLSQP started from
+# ({func}`ssclib.study.drf.nf_sensitivity`; for $n_f = 3$ and 9, SLSQP started from
 # the design's gain), beside the design itself (interior penalty, $n_f$ = {glue:text}`n_f`);
 # $\beta$ and the damping:
 
 # %% tags=["nbval-check-output"]
-design_row = study.drf.nf_sensitivity(["interior penalty"], n_f_values=[sc.lqdrf_n_f])
-nf = pd.concat([design_row, study.drf.nf_sensitivity(["exact optimum"])])
+design_row = study.drf.nf_sensitivity(scenario, ["interior penalty"], n_f_values=[sc.lqdrf_n_f])
+nf = pd.concat([design_row, study.drf.nf_sensitivity(scenario, ["exact optimum"])])
 show(nf, {"n_f": "n_f", "method": "method", "beta": "β (in.² cs)",
           **{f"zeta {k}": f"ζ{k}" for k in range(1, 7)}}, digits={"β (in.² cs)": 3})
 
@@ -942,7 +944,7 @@ glue_all({"nf_agree": 100 * abs(ip.loc[n6, "beta"] / exn.loc[n6, "beta"] - 1),
 
 # %% [markdown]
 # For $n_f$ = {glue:text}`n_f` the design and the exact optimum differ in $\beta$ by
-# {glue:text}`nf_agree:.3f` %, within the stopping tolerance (`study.drf.nf_sensitivity()`
+# {glue:text}`nf_agree:.3f` %, within the stopping tolerance (`study.drf.nf_sensitivity(scenario)`
 # computes the interior-penalty designs for the other $n_f$ too). $\beta$ is the largest index
 # over the design's own initial conditions, so it is not comparable between rows; with
 # $n_f = 9$ the high modes 7-9 enter and their control effort shapes the gains: mode 1's damping
@@ -959,19 +961,19 @@ glue_all({"nf_agree": 100 * abs(ip.loc[n6, "beta"] / exn.loc[n6, "beta"] - 1),
 # indices in in.² cs:
 
 # %% tags=["nbval-check-output"]
-show(study.drf.comparison(5, unit="in.² cs"), digits=1, index="mode")
+show(study.drf.comparison(scenario, 5, unit="in.² cs"), digits=1, index="mode")
 
 # %% tags=["remove-input"]
-t5 = study.drf.table5()
+t5 = study.drf.table5(scenario)
 e5 = t5.set_index(["design", "mode"])["error %"]
 t5p = paper.table(5, wide=True)
-lqr5 = study.lq.table5().query("design == 'LQR'").set_index("mode")["model"]
+lqr5 = study.lq.table5(scenario).query("design == 'LQR'").set_index("mode")["model"]
 pub5 = t5[t5.design == "LQDRF (published D)"].set_index("mode")["model"]
 glue_all({"t5_pub_lo": e5["LQDRF (published D)"].abs().min(), "t5_pub_hi": e5["LQDRF (published D)"].abs().max(),
           "t5_lq_lo": e5["LQDRF"].abs().min(), "t5_lq_hi": e5["LQDRF"].abs().max(),
           "t5_lq_mode": int(e5["LQDRF"].abs().idxmax()),
           "t5_paper_loss": 100 * (t5p["LQDRF"] / t5p["LQR"] - 1).abs().max(),
-          "t5_pub_loss": 100 * (pub5 / lqr5 - 1).max(), "t5_reading": study.scenario.describe("table5_r")})
+          "t5_pub_loss": 100 * (pub5 / lqr5 - 1).max(), "t5_reading": scenario.describe("table5_r")})
 
 # %% [markdown]
 # Against the paper's LQDRF column, the Table 1 gain on our model is off by
@@ -1019,11 +1021,11 @@ show(runs, {"design": "design", "nit": "iterations", "nfev": "evaluations",
 # Both methods spend most of their time in gradients. At the exact optimum, the gradients of the
 # six indices and of the six damping ratios with respect to the six free gains, exactly and by
 # central differences, which cost two evaluations per gain
-# ({meth}`ssclib.study.drf.DRFDesigns.gradient_check`; the times are this machine's and not
+# ({func}`ssclib.study.drf.gradient_check`; the times are this machine's and not
 # checked):
 
 # %% tags=["hide-output"]
-grad = study.drf.gradient_check()
+grad = study.drf.gradient_check(scenario)
 grad["agreement"] = [below(x, 1e-5) for x in grad["difference"]]
 show(grad, {"quantity": "gradient of", "exact (ms)": "exact (ms)",
             "finite differences (ms)": "finite differences (ms)",
@@ -1050,13 +1052,13 @@ glue_all({"fd_ratio_J": f"{speed.iloc[0]:.0f}", "fd_ratio_z": f"{speed.iloc[1]:.
 # (sec-ch3-try-it)=
 # ## Try it
 #
-# Every setting of the table at the top of the chapter is a field of the study's scenario, and
-# `study.with_changes(...)` gives a new study with a changed one, whose designs and tables are
-# computed afresh (its own cache); `study.scenario.describe(name)` says where a setting comes
-# from. For this chapter:
+# Every setting of the table at the top of the chapter is a field of the scenario, and
+# `scenario.replace(...)` gives a new scenario with a changed one, whose designs and tables are
+# computed afresh (each scenario has its own results in the cache); `scenario.describe(name)`
+# says where a setting comes from. For this chapter:
 #
 # * `zeta_l` and `n_m` (paper): the damping floor and the number of constrained modes, e.g.
-#   `study.with_changes(zeta_l=0.04).drf.design("MFDRF")` ({numref}`ex-ch3-floor`);
+#   `study.drf.design(scenario.replace(zeta_l=0.04), Design.MFDRF)` ({numref}`ex-ch3-floor`);
 # * `lqdrf_n_f` (paper) and `lqdrf_n_f_checks`: the initial conditions of LQDRF;
 # * `lqdrf_q_lower` (paper), `lqdrf_q_upper` (choice): the range searched for $q$ (the paper's
 #   0.0001 is read as the lower bound; {numref}`ex-ch3-q`);
@@ -1070,7 +1072,7 @@ glue_all({"fd_ratio_J": f"{speed.iloc[0]:.0f}", "fd_ratio_z": f"{speed.iloc[1]:.
 # The design functions can also be called directly, with the options of
 # {class}`ssclib.laws.DRFOptions` (starts, seed, tolerances, `symmetric=False` for a full
 # gain, `gradient="fd"`, `method`): `laws.mfdrf(m0.full, m0.modes.Phi, 0.03, range(6),
-# M=m0.structure.M, options=DRFOptions(n_starts=10))`, with `m0 = study.models(0.0)`.
+# M=m0.structure.M, options=DRFOptions(n_starts=10))`, with `m0 = study.lab.models(scenario, 0.0)`.
 #
 # ## Exercises
 #
@@ -1111,7 +1113,7 @@ print(f"largest real part: {rp.max():.3f} 1/s")
 # about proportional to the gain ($\zeta \approx g/2\omega$): predict the new gain as the MFDRF
 # gain scaled by 4/3, and its $\gamma$. Then let SLSQP correct the prediction: call
 # {func}`ssclib.laws.drf.mfdrf` with `DRFOptions(start=..., n_starts=1)`, one start at the
-# predicted gain (`study.with_changes(zeta_l=0.04).drf.design("MFDRF")` runs the whole
+# predicted gain (`study.drf.design(scenario.replace(zeta_l=0.04), Design.MFDRF)` runs the whole
 # multistart). Are the active constraints the same?
 # ```
 #
@@ -1157,7 +1159,7 @@ print("active:", ", ".join(high.active))
 # %%
 from ssclib.optim.sumt import SUMTOptions
 
-early = study.with_changes(lqdrf_sumt=SUMTOptions(tol=0.1)).drf.design("LQDRF")
+early = study.drf.design(scenario.replace(lqdrf_sumt=SUMTOptions(tol=0.1)), Design.LQDRF)
 print(f"{len(early.path)} cycles; largest gain difference from Table 1: "
       f"{study.drf.gain_distance(early.D):.4f} lb-s/in.")
 print("damping of modes 1-6:", np.round(early.zeta, 4))
@@ -1174,7 +1176,7 @@ print("Table 2, LQDRF:      ", paper.table(2, wide=True)["LQDRF"].to_numpy())
 # optimum $q$ ends, how $\beta$ changes, and how much the gains change (recall the share of
 # $q\,x^TQx$ in $\beta$). Then compute the exact optimum with {func}`ssclib.laws.drf.lqdrf`,
 # `q_bounds=(1e-3, 100)` and one start at the present exact optimum (or the whole design with
-# `study.with_changes(lqdrf_q_lower=1e-3)`).
+# `scenario.replace(lqdrf_q_lower=1e-3)`).
 # ```
 #
 # ```{solution-start} ex-ch3-q

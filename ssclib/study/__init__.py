@@ -4,10 +4,8 @@
   fitted;
 * :mod:`ssclib.study.study`: :class:`Study`, which owns the laboratory models and the cache of
   every result;
-* :mod:`ssclib.study.lq` (chapter 2),
-  :mod:`ssclib.study.drf` with :mod:`ssclib.study.drf_paths` and
-  :mod:`ssclib.study.drf_evidence` (chapter 3), :mod:`ssclib.study.digital` with
-  :mod:`ssclib.study.digital_roots` (chapter 4),
+* :mod:`ssclib.study.lq` (chapter 2), :mod:`ssclib.study.drf` (chapter 3),
+  :mod:`ssclib.study.digital` with :mod:`ssclib.study.digital_roots` (chapter 4),
   :mod:`ssclib.study.vlab` (chapter 5): the designs of each chapter, reached as ``study.lq``,
   ``study.drf``, ``study.digital``, ``study.vlab``;
 * :mod:`ssclib.study.large` with :mod:`ssclib.study.refinement`: the paper's methods beyond the
