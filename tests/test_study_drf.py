@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ssclib import laws
-from ssclib.study import DRF_DESIGNS, Design, LQDRFVariant, drf, lab
+from ssclib.study import DRF_DESIGNS, Design, LQDRFVariant, drf, lab, published
 from ssclib.laws.performance import rate_feedback_index
 from ssclib.model import paper
 
@@ -147,7 +147,7 @@ def test_evidence_and_active_constraints(scenario, mf):
 def test_comparison_tables_carry_the_paper_and_model_columns(scenario):
     t2 = drf.comparison(scenario, 2)
     assert list(t2.columns) == ["mode"] + list(drf.COMPARISON_COLUMNS)
-    np.testing.assert_array_equal(t2["MFDRF paper"], paper.table(2, wide=True)["MFDRF"].to_numpy())
+    np.testing.assert_array_equal(t2["MFDRF paper"], published.table(2, wide=True)["MFDRF"].to_numpy())
     tidy = drf.table2(scenario)
     np.testing.assert_array_equal(t2["LQDRF, Table 1 D"], tidy[tidy.design == "LQDRF (published D)"].model)
     t4 = drf.comparison(scenario, 4, exact=False)
@@ -210,7 +210,7 @@ def test_table_rows_follow_the_contract(scenario):
     assert t1[t1.design == "MFDRF"].paper.notna().all()
     t2 = drf.table2(scenario)
     assert {"MFDRF", "LQDRF", "MFDRF (published D)", "LQDRF (published D)"} <= set(t2.design)
-    pub = paper.table(2)
+    pub = published.table(2)
     for d in DRF_DESIGNS:
         got = t2[t2.design == f"{d} (published D)"].paper.to_numpy()
         np.testing.assert_array_equal(got, pub[pub.design == d].paper.to_numpy())

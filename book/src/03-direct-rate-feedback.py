@@ -47,7 +47,7 @@ from scipy.optimize import nnls
 
 from ssclib.laws import DRFOptions
 from ssclib.notebook import below, glue_all, mode_numbers_text, show
-from ssclib.study import Design, LQDRFVariant, Scenario
+from ssclib.study import Design, LQDRFVariant, Scenario, published
 
 style.use_book_style()
 scenario = Scenario()
@@ -544,7 +544,7 @@ print(f"r = {c.r:.1e}: "
       f"beta {100 * (c.beta / ex.objective - 1):.2f} % above the exact optimum")
 print(f"largest gain difference from Table 1: "
       f"{np.abs(c.D - Dpub).max():.4f} lb-s/in.")
-table2 = paper.table(2, wide=True)["LQDRF"].to_numpy()
+table2 = published.table(2, wide=True)["LQDRF"].to_numpy()
 closest = pd.DataFrame({"mode": range(1, 7), "path": c.zeta, "paper": table2})
 show(closest,
      {"mode": "mode", "path": "damping at that cycle", "paper": "Table 2, LQDRF"},
@@ -846,7 +846,7 @@ J3 = t3.pivot(index="mode", columns="design", values="model")
 lq3 = study.lq.table3(scenario)
 lqg_label = [d for d in lq3.design.unique() if d.startswith("LQG (higher")][0]
 Jlqg = lq3[lq3.design == lqg_label].model.to_numpy()
-t3p = paper.table(3, wide=True)
+t3p = published.table(3, wide=True)
 paper_ok = [k for k in (1, 2, 3, 4, 6) if t3p.loc[k, "LQDRF"] <= t3p.loc[k, "MFDRF"]]
 
 
@@ -966,7 +966,7 @@ show(study.drf.comparison(scenario, 5, unit="in.² cs"), digits=1, index="mode")
 # %% tags=["remove-input"]
 t5 = study.drf.table5(scenario)
 e5 = t5.set_index(["design", "mode"])["error %"]
-t5p = paper.table(5, wide=True)
+t5p = published.table(5, wide=True)
 lqr5 = study.lq.table5(scenario).query("design == 'LQR'").set_index("mode")["model"]
 pub5 = t5[t5.design == "LQDRF (published D)"].set_index("mode")["model"]
 glue_all({"t5_pub_lo": e5["LQDRF (published D)"].abs().min(), "t5_pub_hi": e5["LQDRF (published D)"].abs().max(),
@@ -1163,7 +1163,7 @@ early = study.drf.design(scenario.replace(lqdrf_sumt=SUMTOptions(tol=0.1)), Desi
 print(f"{len(early.path)} cycles; largest gain difference from Table 1: "
       f"{study.drf.gain_distance(early.D):.4f} lb-s/in.")
 print("damping of modes 1-6:", np.round(early.zeta, 4))
-print("Table 2, LQDRF:      ", paper.table(2, wide=True)["LQDRF"].to_numpy())
+print("Table 2, LQDRF:      ", published.table(2, wide=True)["LQDRF"].to_numpy())
 
 # %% [markdown]
 # ```{solution-end}

@@ -43,7 +43,7 @@ from ..laws.sensitivity import damping_and_gradient
 from ..model import paper
 from ..model.lab import PAIRS
 from ..optim.sumt import SUMTOptions
-from . import lab, lq
+from . import lab, lq, published
 from ._rows import extra_rows, paper_rows, per_mode, with_error
 from .cache import cached
 from .designs import DRF_DESIGNS, Design, LQDRFVariant, design_named
@@ -239,7 +239,7 @@ def _rows(table_no, key, labels, values, suffix=""):
     """Tidy rows of the DRF ``labels`` of a table (``suffix`` " RP" for Table 4): the paper's
     rows for its designs; extra rows with ``paper`` = the paper's value of the base design
     for a ``(published D)`` gain (same gain, the paper's model), blank for the others."""
-    pub = paper.table(table_no)
+    pub = published.table(table_no)
     base = [d for d in labels if d in DRF_DESIGNS]
     df = paper_rows(pub, key, [d + suffix for d in base], {d + suffix: values[d] for d in base})
     extra = []
@@ -368,7 +368,7 @@ def table1(scenario: Scenario) -> pd.DataFrame:
     ``LQDRF (exact optimum)`` (paper blank) is the KKT optimum of the same problem.
     ``difference`` = model - paper.
     """
-    pub = paper.table(1)
+    pub = published.table(1)
     grid = [int(lab_[1:]) for lab_ in PAIRS]
     rows = []
     for label, D in ((Design.MFDRF.label, design(scenario, Design.MFDRF).D),
@@ -772,7 +772,7 @@ def penalty_comparison(scenario: Scenario) -> pd.DataFrame:
     optimum %`` (against ``'LQDRF (exact optimum)'``), ``max |D - D_Table1|`` (lb-s/in.) and
     ``max |zeta - zeta_Table2|`` over modes 1-6.
     """
-    zp = paper.table(2, wide=True)["LQDRF"].to_numpy()
+    zp = published.table(2, wide=True)["LQDRF"].to_numpy()
     best = variant(scenario, _EXACT).objective
     rows = []
     for pen in LQDRF_PENALTY_PATHS:
