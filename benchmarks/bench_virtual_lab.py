@@ -3,7 +3,7 @@
 The MFDRF closed loop of the full 19-DOF lab structure under the emulated PC-1000 at 2000
 samples/s (1.35 dt delay, sensor and output RC filters; 50 states) and the LQG loop at 1000
 samples/s (62 states) are driven by band-limited random excitation at grid point 9 with probe
-noise, through study.vlab.lab and VirtualLab.run. The aim is at least 100 times real time.
+noise, through ssclib.study.vlab.lab and VirtualLab.run. The aim is at least 100 times real time.
 
 Run: python benchmarks/bench_virtual_lab.py [--seconds 120] [--repeat 3]
 """
@@ -13,13 +13,14 @@ from __future__ import annotations
 import argparse
 import time
 
-from ssclib.study import Study
+from ssclib import study
+from ssclib.study import Scenario
 from ssclib.experiment import band_limited_noise
 
 
-def bench(study, design, seconds, repeat):
-    sc = study.scenario
-    lab = study.vlab.lab(design)
+def bench(scenario, design, seconds, repeat):
+    sc = scenario
+    lab = study.vlab.lab(scenario, design)
     n = int(round(seconds * lab.fs))
     e = band_limited_noise(n, lab.fs, *sc.vlab_band_hz, sc.vlab_excitation_rms, seed=0, kind="random")
     best = float("inf")
@@ -35,9 +36,9 @@ def main():
     ap.add_argument("--seconds", type=float, default=120.0, help="simulated seconds per run")
     ap.add_argument("--repeat", type=int, default=3, help="runs per law (the best is reported)")
     args = ap.parse_args()
-    study = Study()
+    scenario = Scenario()
     for design in ("MFDRF", "LQG"):
-        lab, wall = bench(study, design, args.seconds, args.repeat)
+        lab, wall = bench(scenario, design, args.seconds, args.repeat)
         print(f"{design:6s} {lab.fs:6.0f} samples/s, {lab.Phi.shape[0]} states: "
               f"{args.seconds:.0f} s simulated in {wall:.3f} s wall = {args.seconds / wall:7.0f} x real time")
 

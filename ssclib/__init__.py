@@ -17,8 +17,8 @@ The subpackages follow the paper and the flow of data, each using only those bef
 * :mod:`ssclib.digital`: the PC-1000 and the sampled-data loop (Eqs. 37-42);
 * :mod:`ssclib.experiment`: frequency responses, simulation and the virtual laboratory
   (Sections IV-V);
-* :mod:`ssclib.study`: the paper's study as one object, :class:`ssclib.study.Study` of a
-  :class:`ssclib.study.Scenario`;
+* :mod:`ssclib.study`: the paper's study, every result a function of a
+  :class:`ssclib.study.Scenario` (``study.lq.loop(scenario, Design.LQG)``);
 * :mod:`ssclib.cli`: ``python -m ssclib reproduce``; :mod:`ssclib.fileio`: files written so that
   they are always complete.
 
@@ -38,7 +38,7 @@ _EXPORTS = {
     "Assembler": "core", "beam_element": "core", "hermite_shape": "core", "string_element": "core",
     "TIME_UNIT_CS": "core", "Plant": "core", "plant": "core", "reduced_plant": "core", "feedback": "core",
     "Modes": "core", "ReducedModel": "core", "Structure": "core", "modal_damping_matrix": "core",
-    "reduce_model": "core", "first_order": "core", "lab_structure": "model.lab", "Scenario": "study", "Study": "study",
+    "reduce_model": "core", "first_order": "core", "lab_structure": "model.lab", "Scenario": "study", "Design": "study",
     "hinfstruct": "robust", "hinfnorm": "robust",
 }
 _SUBPACKAGES = ("core", "model", "optim", "laws", "calibration", "digital", "experiment", "robust", "study", "cli",

@@ -2,8 +2,8 @@
 
 * ``cantilever``: a builder of small cantilever beams (analytic checks of the elements, the
   plant, the virtual lab);
-* ``study``: the book's :class:`ssclib.study.Study`, one for the whole session (its designs are
-  computed once);
+* ``scenario``: the book's :class:`ssclib.study.Scenario` (its results are computed once for the
+  session, in the study's one cache);
 * ``models``: its laboratory plants with the paper's zero higher-mode damping;
 * ``book_site``: the book built once per session into a temporary folder (its
   ``_build/html``), shared by the tests of the built book (``test_book_offline.py``,
@@ -22,7 +22,8 @@ from pathlib import Path
 import pytest
 
 from ssclib.core import Assembler, Structure, beam_element
-from ssclib.study import Scenario, Study
+from ssclib import study
+from ssclib.study import Scenario
 
 
 def build_cantilever(n=4, L=3.0, EI=2.0, rho=0.4, tip_mass=0.3, spring=None):
@@ -50,15 +51,9 @@ def cantilever():
 
 
 @pytest.fixture(scope="session")
-def study():
-    """The book's study, shared by every test of the session."""
-    return Study()
-
-
-@pytest.fixture(scope="session")
-def models(study):
+def models(scenario):
     """The lab plants of the paper (zero damping in modes 7-19)."""
-    return study.models(0.0)
+    return study.lab.models(scenario, 0.0)
 
 
 def _jupyter_book() -> str:

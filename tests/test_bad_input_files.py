@@ -894,7 +894,7 @@ def test_ensemble_results_refuse_bad_arguments(shipped, tmp_path):
         (lambda: E.compute_member(0, max_cost_ratio=-1), ValueError, "max_cost_ratio"),
         (lambda: E.compute_member(0, perturbation="x"), TypeError, "perturbation"),
         (lambda: ensemble_results.Ensemble(shipped.members, provenance=3), TypeError, "provenance"),
-        (lambda: E.ensemble_summary(study=3), TypeError, "study must be"),
+        (lambda: E.ensemble_summary(scenario=3), TypeError, "scenario must be"),
         (lambda: E.ensemble_summary(ensemble=3), TypeError, "ensemble must be"),
     ]
     for call, error, match in cases:

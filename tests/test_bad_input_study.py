@@ -1,7 +1,7 @@
-"""Bad input to ssclib.study: the scenario's fields and the arguments of the chapters' namespaces
+"""Bad input to ssclib.study: the scenario's fields and the arguments of the chapters' functions
 (``study.lq``, ``study.drf``, ``study.digital``, ``study.vlab``) raise specific errors naming the
 argument and, for options and labels, listing the allowed values. Every error here is raised
-before a design is computed (the book's study of the session fixture supplies the cached models)."""
+before a design is computed (the session's scenario supplies the cached models)."""
 
 import dataclasses
 
@@ -10,7 +10,8 @@ import pytest
 
 from ssclib.model.lab import lab_parameters
 from ssclib.optim.sumt import SUMTOptions
-from ssclib.study import Scenario, Study, mode_numbers_text
+from ssclib import study
+from ssclib.study import Scenario, mode_numbers_text
 
 # ---------------------------------------------------------------- the scenario
 
@@ -98,143 +99,145 @@ def test_scenario_accepts_changed_valid_settings_and_reports_them():
 
 @pytest.mark.parametrize("higher_modes, error", [("0", TypeError), (True, TypeError), ([0.1], TypeError),
                                                   (-0.1, ValueError), (1.5, ValueError), (np.nan, ValueError)])
-def test_higher_mode_damping(study, higher_modes, error):
-    for call in (study.structure, study.models, study.build_models):
+def test_higher_mode_damping(scenario, higher_modes, error):
+    for call in (study.lab.structure, study.lab.models, study.lab.build_models):
         with pytest.raises(error, match="higher_modes"):
-            call(higher_modes)
+            call(scenario, higher_modes)
 
 
-def test_study_needs_a_scenario():
-    with pytest.raises(TypeError, match="scenario"):
-        Study({})
+@pytest.mark.parametrize("call", [lambda x: study.lq.loop(x, "LQG"), lambda x: study.drf.design(x, "MFDRF"),
+                                  lambda x: study.tables.compute(x, "table1.csv"), study.lab.models])
+def test_the_study_needs_a_scenario(call):
+    with pytest.raises(TypeError, match="Scenario"):
+        call({})
 
 
 # ---------------------------------------------------------------- study.lq
 
 
 @pytest.mark.parametrize("call, error, match", [
-    (lambda s: s.lq.state_weight("unit", s.models()), ValueError, "weight must be one of 'identity', 'energy'"),
-    (lambda s: s.lq.state_weight("identity", "m"), TypeError, "models"),
-    (lambda s: s.lq.state_weight("identity", s.models(), reduced="yes"), TypeError, "reduced"),
-    (lambda s: s.lq.r_value(0.22, "unit"), ValueError, "weight"),
-    (lambda s: s.lq.r_value("0.22", "identity"), ValueError, "control weight r"),
-    (lambda s: s.lq.r_value(-1.0, "identity"), ValueError, "control weight r"),
-    (lambda s: s.lq.r_value(True, "identity"), ValueError, "control weight r"),
-    (lambda s: s.lq.regulator("half"), ValueError, "model must be one of 'full', 'reduced'"),
-    (lambda s: s.lq.regulator("full", higher_modes="0"), TypeError, "higher_modes"),
-    (lambda s: s.lq.kalman("reduced3"), ValueError, "model must be one of 'full', 'reduced', 'reduced5'"),
-    (lambda s: s.lq.loop("LQR2"), ValueError, "design must be one of 'LQR', 'LQG full', 'LQG', 'LQG 5-sensor'"),
-    (lambda s: s.lq.loop("LQR", weight="w"), ValueError, "weight"),
-    (lambda s: s.lq.loop("LQR", 1.5), ValueError, "higher_modes"),
-    (lambda s: s.lq.loop_matrices("LQR", "m"), TypeError, "models"),
-    (lambda s: s.lq.loop_matrices("LQR", s.models(), cached=1), TypeError, "cached"),
-    (lambda s: s.lq.stabilizing_higher_mode_damping("LQX"), ValueError, "design"),
-    (lambda s: s.lq.stabilizing_higher_mode_damping("LQG", upper=1.0), ValueError, "upper"),
-    (lambda s: s.lq.stabilizing_higher_mode_damping("LQG", xtol=0.0), ValueError, "xtol"),
-    (lambda s: s.lq.table5_margin_sweep("a"), ValueError, "margins"),
-    (lambda s: s.lq.table5_margin_sweep([-1.0]), ValueError, "margins"),
+    (lambda s: study.lq.state_weight(s, "unit", study.lab.models(s)), ValueError, "weight must be one of 'identity', 'energy'"),
+    (lambda s: study.lq.state_weight(s, "identity", "m"), TypeError, "models"),
+    (lambda s: study.lq.state_weight(s, "identity", study.lab.models(s), reduced="yes"), TypeError, "reduced"),
+    (lambda s: study.lq.r_value(s, 0.22, "unit"), ValueError, "weight"),
+    (lambda s: study.lq.r_value(s, "0.22", "identity"), ValueError, "control weight r"),
+    (lambda s: study.lq.r_value(s, -1.0, "identity"), ValueError, "control weight r"),
+    (lambda s: study.lq.r_value(s, True, "identity"), ValueError, "control weight r"),
+    (lambda s: study.lq.regulator(s, "half"), ValueError, "model must be one of 'full', 'reduced'"),
+    (lambda s: study.lq.regulator(s, "full", higher_modes="0"), TypeError, "higher_modes"),
+    (lambda s: study.lq.kalman(s, "reduced3"), ValueError, "model must be one of 'full', 'reduced', 'reduced5'"),
+    (lambda s: study.lq.loop(s, "LQR2"), ValueError, "design must be one of 'LQR', 'LQG full', 'LQG', 'LQG 5-sensor'"),
+    (lambda s: study.lq.loop(s, "LQR", weight="w"), ValueError, "weight"),
+    (lambda s: study.lq.loop(s, "LQR", 1.5), ValueError, "higher_modes"),
+    (lambda s: study.lq.loop_matrices(s, "LQR", "m"), TypeError, "models"),
+    (lambda s: study.lq.loop_matrices(s, "LQR", study.lab.models(s), cached=1), TypeError, "cached"),
+    (lambda s: study.lq.stabilizing_higher_mode_damping(s, "LQX"), ValueError, "design"),
+    (lambda s: study.lq.stabilizing_higher_mode_damping(s, "LQG", upper=1.0), ValueError, "upper"),
+    (lambda s: study.lq.stabilizing_higher_mode_damping(s, "LQG", xtol=0.0), ValueError, "xtol"),
+    (lambda s: study.lq.table5_margin_sweep(s, "a"), ValueError, "margins"),
+    (lambda s: study.lq.table5_margin_sweep(s, [-1.0]), ValueError, "margins"),
 ])
-def test_lq_arguments(study, call, error, match):
+def test_lq_arguments(scenario, call, error, match):
     with pytest.raises(error, match=match):
-        call(study)
+        call(scenario)
 
 
 # ---------------------------------------------------------------- study.drf
 
 
 @pytest.mark.parametrize("call, error, match", [
-    (lambda s: s.drf.gain("LQR"), KeyError, "DRF designs are"),
-    (lambda s: s.drf.gain("MFDRF", "table"), ValueError, "source must be one of 'model', 'paper'"),
-    (lambda s: s.drf.design("LQR"), KeyError, "MFDRF"),
-    (lambda s: s.drf.variant("LQDRF (n_f = 4)"), KeyError, "LQDRF \\(n_f = 3\\)"),
-    (lambda s: s.drf.gains("yes"), TypeError, "published"),
-    (lambda s: s.drf.tracking(np.eye(2)), ValueError, "rate gain D"),
-    (lambda s: s.drf.tracking(np.eye(3), -1.0), ValueError, "higher_modes"),
-    (lambda s: s.drf.index(np.eye(3), q=-1.0), ValueError, "state-weight scale q"),
-    (lambda s: s.drf.index(np.eye(3), q="1"), TypeError, "state-weight scale q"),
-    (lambda s: s.drf.index(np.eye(3), weight="x"), ValueError, "weight"),
-    (lambda s: s.drf.gain_distance(np.eye(2)), ValueError, "rate gain D must be 3 x 3"),
-    (lambda s: s.drf.gain_distance("x"), ValueError, "rate gain D"),
-    (lambda s: s.drf.barrier_path(per_cycle=0), ValueError, "per_cycle"),
-    (lambda s: s.drf.barrier_path(per_cycle=2.5), TypeError, "per_cycle"),
-    (lambda s: s.drf.barrier_path(cycles=0), ValueError, "cycles"),
-    (lambda s: s.drf.path_r_values(cycles=True), TypeError, "cycles"),
-    (lambda s: s.drf.barrier_path(penalty="quad"), ValueError, "penalty must be one of 'log', 'extended'"),
-    (lambda s: s.drf.path_closest_to_table1("quad"), ValueError, "penalty"),
-    (lambda s: s.drf.path_closest_to_table1("log", 0.0), ValueError, "step"),
-    (lambda s: s.drf.stopping_sensitivity([-1.0]), ValueError, "tols"),
-    (lambda s: s.drf.stopping_sensitivity("a"), ValueError, "tols"),
+    (lambda s: study.drf.gain(s, "LQR"), KeyError, "DRF designs are"),
+    (lambda s: study.drf.gain(s, "MFDRF", "table"), ValueError, "source must be one of 'model', 'paper'"),
+    (lambda s: study.drf.design(s, "LQR"), KeyError, "MFDRF"),
+    (lambda s: study.drf.variant(s, "LQDRF (n_f = 4)"), KeyError, "LQDRF \\(n_f = 3\\)"),
+    (lambda s: study.drf.gains(s, "yes"), TypeError, "published"),
+    (lambda s: study.drf.tracking(s, np.eye(2)), ValueError, "rate gain D"),
+    (lambda s: study.drf.tracking(s, np.eye(3), -1.0), ValueError, "higher_modes"),
+    (lambda s: study.drf.index(s, np.eye(3), q=-1.0), ValueError, "state-weight scale q"),
+    (lambda s: study.drf.index(s, np.eye(3), q="1"), TypeError, "state-weight scale q"),
+    (lambda s: study.drf.index(s, np.eye(3), weight="x"), ValueError, "weight"),
+    (lambda s: study.drf.gain_distance(np.eye(2)), ValueError, "rate gain D must be 3 x 3"),
+    (lambda s: study.drf.gain_distance("x"), ValueError, "rate gain D"),
+    (lambda s: study.drf.barrier_path(s, per_cycle=0), ValueError, "per_cycle"),
+    (lambda s: study.drf.barrier_path(s, per_cycle=2.5), TypeError, "per_cycle"),
+    (lambda s: study.drf.barrier_path(s, cycles=0), ValueError, "cycles"),
+    (lambda s: study.drf.path_r_values(s, cycles=True), TypeError, "cycles"),
+    (lambda s: study.drf.barrier_path(s, penalty="quad"), ValueError, "penalty must be one of 'log', 'extended'"),
+    (lambda s: study.drf.path_closest_to_table1(s, "quad"), ValueError, "penalty"),
+    (lambda s: study.drf.path_closest_to_table1(s, "log", 0.0), ValueError, "step"),
+    (lambda s: study.drf.stopping_sensitivity(s, [-1.0]), ValueError, "tols"),
+    (lambda s: study.drf.stopping_sensitivity(s, "a"), ValueError, "tols"),
 ])
-def test_drf_arguments(study, call, error, match):
+def test_drf_arguments(scenario, call, error, match):
     with pytest.raises(error, match=match):
-        call(study)
+        call(scenario)
 
 
 # ---------------------------------------------------------------- study.digital
 
 
 @pytest.mark.parametrize("call, error, match", [
-    (lambda s: s.digital.dt("LQR"), ValueError, "design must be one of 'MFDRF', 'LQDRF', 'LQG'"),
-    (lambda s: s.digital.pc1000("MFDRF", dt="0.001"), TypeError, "dt"),
-    (lambda s: s.digital.pc1000("MFDRF", method="pade"), ValueError, "method must be one of 'series', 'expm'"),
-    (lambda s: s.digital.pc1000("LQG", n_terms=2.5), TypeError, "n_terms"),
-    (lambda s: s.digital.matrix("MFDRF", "x"), ValueError, "source"),
-    (lambda s: s.digital.loop("MFDRF", delay_steps=-1.0), ValueError, "delay_steps"),
-    (lambda s: s.digital.loop("MFDRF", delay_steps=1e6), ValueError, "delay_steps"),
-    (lambda s: s.digital.loop("MFDRF", delay_steps="1.35"), TypeError, "delay_steps"),
-    (lambda s: s.digital.loop("MFDRF", sensor_fc_hz="100"), ValueError, "sensor_fc_hz"),
-    (lambda s: s.digital.loop("MFDRF", output_fc_hz="none"), ValueError, "output_fc_hz"),
-    (lambda s: s.digital.loop("MFDRF", output_fc_hz=0.0), ValueError, "output_fc_hz"),
-    (lambda s: s.digital.loop("MFDRF", higher_modes=-1.0), ValueError, "higher_modes"),
-    (lambda s: s.digital.sensor_filter_sensitivity([100.0], designs="MFDRF"), TypeError, "designs"),
-    (lambda s: s.digital.sensor_filter_sensitivity([100.0], designs=("X",)), ValueError, "designs entries"),
-    (lambda s: s.digital.sensor_filter_sensitivity([]), ValueError, "fc_values"),
-    (lambda s: s.digital.sampling_rate_sweep([0.0]), ValueError, "sampling rate"),
-    (lambda s: s.digital.stabilizing_higher_mode_damping("MFDRF", upper=-1.0), ValueError, "upper"),
-    (lambda s: s.digital.stabilizing_higher_mode_damping("MFDRF", xtol=-1.0), ValueError, "xtol"),
-    (lambda s: s.digital.phase_lag_deg([-1.0], 0.001), ValueError, "omega"),
-    (lambda s: s.digital.phase_lag_deg("a", 0.001), ValueError, "omega"),
-    (lambda s: s.digital.phase_lag_deg([1.0], 0.001, corners_hz="a"), ValueError, "corners_hz"),
-    (lambda s: s.digital.phase_lag_deg([1.0], 0.001, corners_hz=[0.0]), ValueError, "corner"),
-    (lambda s: s.digital.lag_crossing_hz(0.001, np.nan), ValueError, "lag_deg"),
+    (lambda s: study.digital.dt(s, "LQR"), ValueError, "design must be one of 'MFDRF', 'LQDRF', 'LQG'"),
+    (lambda s: study.digital.pc1000(s, "MFDRF", dt="0.001"), TypeError, "dt"),
+    (lambda s: study.digital.pc1000(s, "MFDRF", method="pade"), ValueError, "method must be one of 'series', 'expm'"),
+    (lambda s: study.digital.pc1000(s, "LQG", n_terms=2.5), TypeError, "n_terms"),
+    (lambda s: study.digital.matrix(s, "MFDRF", "x"), ValueError, "source"),
+    (lambda s: study.digital.loop(s, "MFDRF", delay_steps=-1.0), ValueError, "delay_steps"),
+    (lambda s: study.digital.loop(s, "MFDRF", delay_steps=1e6), ValueError, "delay_steps"),
+    (lambda s: study.digital.loop(s, "MFDRF", delay_steps="1.35"), TypeError, "delay_steps"),
+    (lambda s: study.digital.loop(s, "MFDRF", sensor_fc_hz="100"), ValueError, "sensor_fc_hz"),
+    (lambda s: study.digital.loop(s, "MFDRF", output_fc_hz="none"), ValueError, "output_fc_hz"),
+    (lambda s: study.digital.loop(s, "MFDRF", output_fc_hz=0.0), ValueError, "output_fc_hz"),
+    (lambda s: study.digital.loop(s, "MFDRF", higher_modes=-1.0), ValueError, "higher_modes"),
+    (lambda s: study.digital.sensor_filter_sensitivity(s, [100.0], designs="MFDRF"), TypeError, "designs"),
+    (lambda s: study.digital.sensor_filter_sensitivity(s, [100.0], designs=("X",)), ValueError, "designs entries"),
+    (lambda s: study.digital.sensor_filter_sensitivity(s, []), ValueError, "fc_values"),
+    (lambda s: study.digital.sampling_rate_sweep(s, [0.0]), ValueError, "sampling rate"),
+    (lambda s: study.digital.stabilizing_higher_mode_damping(s, "MFDRF", upper=-1.0), ValueError, "upper"),
+    (lambda s: study.digital.stabilizing_higher_mode_damping(s, "MFDRF", xtol=-1.0), ValueError, "xtol"),
+    (lambda s: study.digital.phase_lag_deg(s, [-1.0], 0.001), ValueError, "omega"),
+    (lambda s: study.digital.phase_lag_deg(s, "a", 0.001), ValueError, "omega"),
+    (lambda s: study.digital.phase_lag_deg(s, [1.0], 0.001, corners_hz="a"), ValueError, "corners_hz"),
+    (lambda s: study.digital.phase_lag_deg(s, [1.0], 0.001, corners_hz=[0.0]), ValueError, "corner"),
+    (lambda s: study.digital.lag_crossing_hz(s, 0.001, np.nan), ValueError, "lag_deg"),
 ])
-def test_digital_arguments(study, call, error, match):
+def test_digital_arguments(scenario, call, error, match):
     with pytest.raises(error, match=match):
-        call(study)
+        call(scenario)
 
 
 # ---------------------------------------------------------------- study.vlab
 
 
 @pytest.mark.parametrize("call, error, match", [
-    (lambda s: s.vlab.chain(bogus=1), ValueError, "bogus"),
-    (lambda s: s.vlab.chain(delay_steps="x"), TypeError, "delay_steps"),
-    (lambda s: s.vlab.lab("LQR"), ValueError, "design must be one of 'open loop', 'MFDRF', 'LQDRF', 'LQG'"),
-    (lambda s: s.vlab.lab("MFDRF", chain="x"), TypeError, "chain"),
-    (lambda s: s.vlab.lab("MFDRF", dt=0.0), ValueError, "dt"),
-    (lambda s: s.vlab.lab("MFDRF", drf_source="x"), ValueError, "source"),
-    (lambda s: s.vlab.theory_loop("x"), ValueError, "design"),
-    (lambda s: s.vlab.dfrf_features(np.linspace(0, 10, 11), np.ones(11), bands=5), TypeError, "bands"),
-    (lambda s: s.vlab.measurement("MFDRF", method="h2"), ValueError, "method must be one of 'single', 'h1'"),
-    (lambda s: s.vlab.measurement("X"), ValueError, "design"),
-    (lambda s: s.vlab.measurement("MFDRF", seed=1.5), TypeError, "seed"),
-    (lambda s: s.vlab.measurement("MFDRF", rms=-1.0), ValueError, "rms"),
-    (lambda s: s.vlab.measurement("MFDRF", probe_noise_rms=-1.0), ValueError, "probe_noise_rms"),
-    (lambda s: s.vlab.measurement("MFDRF", method="h1", n_averages=2.5), TypeError, "n_averages"),
-    (lambda s: s.vlab.measurement("MFDRF", settle_periods=2.5), TypeError, "settle_periods"),
-    (lambda s: s.vlab.feature_comparison(probe="w5"), KeyError, "probe must be one of"),
-    (lambda s: s.vlab.feature_comparison(f_step=0.0), ValueError, "f_step"),
-    (lambda s: s.vlab.stability_sweep([-1.0]), ValueError, "higher_modes"),
-    (lambda s: s.vlab.stability_sweep([0.01], designs=("X",)), ValueError, "designs entries"),
-    (lambda s: s.vlab.stability_sweep([], designs=("MFDRF",)), ValueError, "zetas"),
-    (lambda s: s.vlab.free_response(seconds=0.0), ValueError, "seconds"),
-    (lambda s: s.vlab.free_response(seconds=1e12), ValueError, "MAX_RECORD_SAMPLES"),
-    (lambda s: s.vlab.free_response(pulse_lb=np.nan), ValueError, "pulse_lb"),
-    (lambda s: s.tables.compute("table9.csv"), KeyError, "table1.csv"),
+    (lambda s: study.vlab.chain(s, bogus=1), ValueError, "bogus"),
+    (lambda s: study.vlab.chain(s, delay_steps="x"), TypeError, "delay_steps"),
+    (lambda s: study.vlab.lab(s, "LQR"), ValueError, "design must be one of 'open loop', 'MFDRF', 'LQDRF', 'LQG'"),
+    (lambda s: study.vlab.lab(s, "MFDRF", chain="x"), TypeError, "chain"),
+    (lambda s: study.vlab.lab(s, "MFDRF", dt=0.0), ValueError, "dt"),
+    (lambda s: study.vlab.lab(s, "MFDRF", drf_source="x"), ValueError, "source"),
+    (lambda s: study.vlab.theory_loop(s, "x"), ValueError, "design"),
+    (lambda s: study.vlab.dfrf_features(s, np.linspace(0, 10, 11), np.ones(11), bands=5), TypeError, "bands"),
+    (lambda s: study.vlab.measurement(s, "MFDRF", method="h2"), ValueError, "method must be one of 'single', 'h1'"),
+    (lambda s: study.vlab.measurement(s, "X"), ValueError, "design"),
+    (lambda s: study.vlab.measurement(s, "MFDRF", seed=1.5), TypeError, "seed"),
+    (lambda s: study.vlab.measurement(s, "MFDRF", rms=-1.0), ValueError, "rms"),
+    (lambda s: study.vlab.measurement(s, "MFDRF", probe_noise_rms=-1.0), ValueError, "probe_noise_rms"),
+    (lambda s: study.vlab.measurement(s, "MFDRF", method="h1", n_averages=2.5), TypeError, "n_averages"),
+    (lambda s: study.vlab.measurement(s, "MFDRF", settle_periods=2.5), TypeError, "settle_periods"),
+    (lambda s: study.vlab.feature_comparison(s, probe="w5"), KeyError, "probe must be one of"),
+    (lambda s: study.vlab.feature_comparison(s, f_step=0.0), ValueError, "f_step"),
+    (lambda s: study.vlab.stability_sweep(s, [-1.0]), ValueError, "higher_modes"),
+    (lambda s: study.vlab.stability_sweep(s, [0.01], designs=("X",)), ValueError, "designs entries"),
+    (lambda s: study.vlab.stability_sweep(s, [], designs=("MFDRF",)), ValueError, "zetas"),
+    (lambda s: study.vlab.free_response(s, seconds=0.0), ValueError, "seconds"),
+    (lambda s: study.vlab.free_response(s, seconds=1e12), ValueError, "MAX_RECORD_SAMPLES"),
+    (lambda s: study.vlab.free_response(s, pulse_lb=np.nan), ValueError, "pulse_lb"),
+    (lambda s: study.tables.compute(s, "table9.csv"), KeyError, "table1.csv"),
 ])
-def test_vlab_and_table_arguments(study, call, error, match):
+def test_vlab_and_table_arguments(scenario, call, error, match):
     with pytest.raises(error, match=match):
-        call(study)
+        call(scenario)
 
 
 def test_mode_numbers_text_refuses_fractions_not_whole_floats():

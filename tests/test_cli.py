@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from ssclib import study
 from ssclib import fileio
 from ssclib.cli import reproduce
 from ssclib.cli.main import main
@@ -216,12 +217,12 @@ def test_reproduce_module_imports_only_numpy_pandas_and_the_standard_library():
     assert not [n for n in tree.body if isinstance(n, ast.ImportFrom) and n.level > 0]
 
 
-def test_a_missing_design_section_is_an_error_not_half_a_table(monkeypatch, study):
-    from ssclib.study.drf import DRFDesigns
+def test_a_missing_design_section_is_an_error_not_half_a_table(monkeypatch, scenario):
+    import ssclib.study.drf
 
-    monkeypatch.delattr(DRFDesigns, "table2")
+    monkeypatch.delattr(ssclib.study.drf, "table2")
     with pytest.raises(AttributeError, match="table2"):
-        study.tables.table2()
+        study.tables.table2(scenario)
 
 
 # --- Safety of the output folder ---------------------------------------------------------------

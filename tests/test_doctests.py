@@ -21,7 +21,7 @@ MODULES = sorted(m.name for m in pkgutil.walk_packages(ssclib.__path__, prefix="
 
 def test_every_module_is_collected():
     # the walk finds the subpackages and their modules (not only the top level)
-    for name in ("ssclib.core._checks", "ssclib.core.structure", "ssclib.cli.reproduce", "ssclib.study.study"):
+    for name in ("ssclib.core._checks", "ssclib.core.structure", "ssclib.cli.reproduce", "ssclib.study.cache"):
         assert name in MODULES
 
 

@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from ssclib import study
 from ssclib.calibration import fit as calfit
 from ssclib.cli import reproduce
 from ssclib.cli.main import main
@@ -115,34 +116,34 @@ def test_the_fit_takes_the_perturbed_targets():
 
 # -- one member -------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def book_entries(study):
-    return E.member_entries(study)
+def book_entries(scenario):
+    return E.member_entries(scenario)
 
 
-def test_a_member_on_the_stored_parameters_reproduces_the_books_tables(study, book_entries):
+def test_a_member_on_the_stored_parameters_reproduces_the_books_tables(scenario, book_entries):
     got = book_entries.set_index("entry")["model"]
     assert not book_entries["entry"].duplicated().any()
-    freq = study.tables.frequencies()
+    freq = study.tables.frequencies(scenario)
     np.testing.assert_array_equal([got[f"frequency mode {k} (Hz)"] for k in freq["mode"]],
                                   freq["model"] / (2 * np.pi))
     for n, key in ((2, "design"), (3, "design"), (4, "column"), (5, "design")):
-        table = study.tables.compute(f"table{n}.csv")
+        table = study.tables.compute(scenario, f"table{n}.csv")
         for label in published.table(n)[key].unique():
             rows = table[table[key] == label]
             np.testing.assert_array_equal([got[f"table{n} {label} mode {m}"] for m in rows["mode"]], rows["model"])
-    t1 = study.tables.table1()
+    t1 = study.tables.table1(scenario)
     np.testing.assert_array_equal([got[f"table1 {r.design} actuator {r.actuator} sensor {r.sensor}"]
                                    for r in t1.itertuples()], t1["model"])
-    par = study.tables.parameters().set_index("name")["model"]
+    par = study.tables.parameters(scenario).set_index("name")["model"]
     assert got["parameter LQG stabilizing higher-mode damping"] == par["LQG stabilizing higher-mode damping"]
-    assert got["parameter MFDRF gamma"] == study.drf.design("MFDRF").gamma
-    f5 = study.vlab.fig5_table()
+    assert got["parameter MFDRF gamma"] == study.drf.design(scenario, "MFDRF").gamma
+    f5 = study.vlab.fig5_table(scenario)
     assert got["fig5 antiresonance experiment magnitude"] == float(
         f5[(f5.feature == "antiresonance") & (f5.quantity == "experiment magnitude")]["model"].iloc[0])
-    rd = study.lq.table5_readings().set_index(["Q_R", "R"])["LQG/LQR mode 6"]
+    rd = study.lq.table5_readings(scenario).set_index(["Q_R", "R"])["LQG/LQR mode 6"]
     np.testing.assert_equal(got["table5 reading Q_R modal, R 3 % rule: LQG/LQR mode 6"], rd[("modal", "3 % rule")])
     np.testing.assert_array_equal([got[f"LQG RP mode {k} (higher modes 0.001)"] for k in range(1, 20)],
-                                  study.lq.loop("LQG", 0.001).roots.real)
+                                  study.lq.loop(scenario, "LQG", 0.001).roots.real)
     # the paper column is the paper's
     p = book_entries.set_index("entry")["paper"]
     assert p["table5 LQG mode 6"] == 10675.0 and p["frequency mode 1 (Hz)"] == 12.0 / (2 * np.pi)
@@ -179,7 +180,7 @@ def test_failures_are_results_with_their_reason(monkeypatch):
     good = SimpleNamespace(parameters=stored, cost=E._stored_fit_cost(), nfev=5)
     monkeypatch.setattr(calfit, "fit_lab_parameters", lambda **kw: good)
 
-    def infeasible(study):
+    def infeasible(scenario):
         from ssclib.optim.multistart import OptimizationError
 
         raise OptimizationError("no start reached a feasible optimum")
@@ -338,9 +339,9 @@ def test_the_shipped_ensemble_answers_the_chapters_questions():
         ens.unstable_fraction(20)
 
 
-def test_reproduce_writes_the_ensemble_summary(study, book_entries, monkeypatch):
+def test_reproduce_writes_the_ensemble_summary(scenario, book_entries, monkeypatch):
     assert "ensemble.csv" in reproduce.load_all()
-    table = E.ensemble_summary(study)
+    table = E.ensemble_summary(scenario)
     assert list(table.columns)[:7] == ["entry", "paper", "model", "median", "low", "high", "members"]
     got = table.set_index("entry")
     ref = book_entries.set_index("entry")
@@ -377,7 +378,7 @@ def test_the_commands_help_states_the_books_defaults(capsys):
 
 def test_the_command_runs_and_resumes(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(E, "compute_member", fake_member)
-    monkeypatch.setattr(E, "member_entries", lambda study: pd.DataFrame(columns=["entry", "paper", "model", "paper ±"]))
+    monkeypatch.setattr(E, "member_entries", lambda scenario: pd.DataFrame(columns=["entry", "paper", "model", "paper ±"]))
     assert main(["ensemble", "--out", str(tmp_path), "--n", "3", "--n-jobs", "1"]) == 0
     err = capsys.readouterr().err
     assert "2 of 3 members converged, 1 failed" in err and "member 1 failed: fit: RuntimeError" in err

@@ -79,10 +79,9 @@ PRIVATE_ATTRIBUTES_ALLOWED: set = set()
 #: calibration's reports are record arrays.
 METHOD_IMPORTS_ALLOWED: set[tuple[str, str]] = set()
 
-#: The one circle left through lazy imports: the study's parts reach each other through
-#: Study (study.lq, study.drf, ...), which imports them when first asked. The study as plain
-#: functions of the scenario removes it; then empty this set.
-LAZY_CIRCLES_ALLOWED = {"ssclib.study"}
+#: Circles through lazy imports that are allowed: none (the study's results are functions of
+#: the scenario that import what they need, downwards).
+LAZY_CIRCLES_ALLOWED: set[str] = set()
 
 
 # --- the import graph ------------------------------------------------------------------------

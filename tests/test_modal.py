@@ -11,6 +11,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from ssclib import study
 from ssclib.laws import (
     DRFOptions,
     damping_and_gradient,
@@ -148,64 +149,64 @@ def test_rigid_body_mode_uses_a_shift():
 # -- the lab structure: the modal path with all modes gives the dense optima
 
 
-def test_lab_mfdrf_modal_equals_dense(study, models, lab_modal):
-    dense = study.drf.design("MFDRF")
+def test_lab_mfdrf_modal_equals_dense(scenario, models, lab_modal):
+    dense = study.drf.design(scenario, "MFDRF")
     eye = np.eye(lab_modal.size)
-    sc = study.scenario
-    modal = mfdrf(lab_modal.plant, eye, sc.zeta_l, study.drf.modes, M=eye, options=DRFOptions(n_starts=sc.mfdrf_starts))
+    sc = scenario
+    modal = mfdrf(lab_modal.plant, eye, sc.zeta_l, study.drf.modes(scenario), M=eye, options=DRFOptions(n_starts=sc.mfdrf_starts))
     assert abs(modal.gamma - dense.gamma) < 1e-8 * dense.gamma
     # the six entries of D are fixed by five active constraints only: independent solves end
     # ~1e-7 apart along the flat direction; started at the dense optimum the modal solve stays
-    from_dense = mfdrf(lab_modal.plant, eye, sc.zeta_l, study.drf.modes, M=eye,
+    from_dense = mfdrf(lab_modal.plant, eye, sc.zeta_l, study.drf.modes(scenario), M=eye,
                        options=DRFOptions(start=dense.D, n_starts=1))
     assert np.abs(from_dense.D - dense.D).max() < 1e-8 * np.abs(dense.D).max()
     assert abs(from_dense.gamma - dense.gamma) < 1e-8 * dense.gamma
     # one evaluation of the constraints agrees to rounding
-    z1, g1 = damping_and_gradient(models.full, dense.D, models.modes.Phi, study.drf.modes, M=models.structure.M)
-    z2, g2 = modal_damping_and_gradient(lab_modal, dense.D, study.drf.modes)
+    z1, g1 = damping_and_gradient(models.full, dense.D, models.modes.Phi, study.drf.modes(scenario), M=models.structure.M)
+    z2, g2 = modal_damping_and_gradient(lab_modal, dense.D, study.drf.modes(scenario))
     assert np.abs(z1 - z2).max() < 1e-11 and np.abs(g1 - g2).max() < 1e-10 * np.abs(g1).max()
 
 
-def test_lab_lqdrf_beta_modal_equals_dense(study, models, lab_modal):
-    sc = study.scenario
+def test_lab_lqdrf_beta_modal_equals_dense(scenario, models, lab_modal):
+    sc = scenario
     p = models.full
     opts = DRFOptions(method="SLSQP", n_starts=2, local_samples=0)
     R = sc.lq_r * np.eye(3)
-    dense = lqdrf(p, models.modes.Phi, sc.zeta_l, np.eye(38), R, study.drf.modes, x0=models.x0[:, : sc.lqdrf_n_f],
+    dense = lqdrf(p, models.modes.Phi, sc.zeta_l, np.eye(38), R, study.drf.modes(scenario), x0=models.x0[:, : sc.lqdrf_n_f],
                   q_bounds=(sc.lqdrf_q_lower, sc.lqdrf_q_upper), M=models.structure.M, options=opts)
     eye = np.eye(lab_modal.size)
     Qm = lab_modal.modal_weight(np.eye(38))
     x0m = lab_modal.modal_state(models.x0[:, : sc.lqdrf_n_f], models.structure.M)
-    modal = lqdrf(lab_modal.plant, eye, sc.zeta_l, Qm, R, study.drf.modes, x0=x0m,
+    modal = lqdrf(lab_modal.plant, eye, sc.zeta_l, Qm, R, study.drf.modes(scenario), x0=x0m,
                   q_bounds=(sc.lqdrf_q_lower, sc.lqdrf_q_upper), M=eye, options=opts)
     # beta is determined; D is not (the objective is flat along the gain): compare beta and q
     assert abs(modal.objective - dense.objective) < 1e-8 * dense.objective
     assert abs(modal.q - dense.q) < 1e-8 * dense.q
 
 
-def test_lab_lqg_scan_reproduces_the_study(study, models, lab_modal):
-    reg, kf = study.lq.regulator("reduced"), study.lq.kalman("reduced")
+def test_lab_lqg_scan_reproduces_the_study(scenario, models, lab_modal):
+    reg, kf = study.lq.regulator(scenario, "reduced"), study.lq.kalman(scenario, "reduced")
     scan = spillover_scan(lab_modal, observer_controller(models.reduced_plant, reg.F, kf.K), n_modes=19)
-    loop = study.lq.loop("LQG")
+    loop = study.lq.loop(scenario, "LQG")
     assert scan.unstable_modes == loop.unstable_modes == (9, 10, 12, 14, 17, 18, 19)
     ref = loop.tracking.roots / TIME_UNIT_CS
     assert np.max(np.abs(scan.roots - ref) / np.abs(ref)) < 1e-9
     assert scan.guaranteed is None and not scan.is_stable and "7 of the lowest 19" in scan.summary()
 
 
-def test_lab_rate_feedback_scan_is_guaranteed(study, lab_modal):
-    scan = spillover_scan(lab_modal, study.drf.design("MFDRF").D, n_modes=19)
+def test_lab_rate_feedback_scan_is_guaranteed(scenario, lab_modal):
+    scan = spillover_scan(lab_modal, study.drf.design(scenario, "MFDRF").D, n_modes=19)
     assert scan.guaranteed and scan.is_stable and scan.unstable_modes == ()
     assert not spillover_scan(lab_modal, -np.eye(3) * 0.01, n_modes=19).guaranteed
 
 
-def test_alpha_rule_on_the_lab_matches_the_study(study, models):
+def test_alpha_rule_on_the_lab_matches_the_study(scenario, models):
     p = models.full
-    sc = study.scenario
-    fastest = float(study.lq.regulator_tracking(0.0).roots.real.min())
+    sc = scenario
+    fastest = float(study.lq.regulator_tracking(scenario, 0.0).roots.real.min())
     a = kalman_alpha_for_ratio(p, sc.kalman_w * np.eye(38), sc.kalman_v * np.eye(3), fastest, sc.kalman_ratio,
                                slowest=lambda A_f: float(models.track(A_f).roots.real.max()))
-    assert a == study.lq.kalman_alpha()
+    assert a == study.lq.kalman_alpha(scenario)
 
 
 # -- a 400-DOF chain against the dense 2n loop
@@ -326,8 +327,8 @@ def test_platform_of_1000_dof_agrees_with_dense():
     assert np.max(np.abs(scan.roots[:100] - ref[:100]) / np.abs(ref[:100])) < 1e-6
 
 
-def test_scan_states_the_modes_it_covers(lab_modal, study):
-    scan = spillover_scan(lab_modal, study.drf.design("MFDRF").D, n_modes=10)
+def test_scan_states_the_modes_it_covers(lab_modal, scenario):
+    scan = spillover_scan(lab_modal, study.drf.design(scenario, "MFDRF").D, n_modes=10)
     lo, hi = scan.hz_range
     assert scan.n_modes == 10 and lo == pytest.approx(scan.omega[0] / (2 * np.pi))
     assert scan.coverage == f"the lowest 10 modes scanned ({lo:.3g}-{hi:.3g} Hz)"  # below 1 kHz

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from ssclib import study
 from ssclib.core import Structure
 from ssclib.laws.placement import check_dof_labels, modal_participation, propose_pairs, translation_dofs
 from ssclib.model.tower import tower_frame
@@ -21,8 +22,8 @@ def test_participation_is_zero_at_a_node_and_one_at_the_largest_motion():
     assert p[1] == pytest.approx(1.0)
 
 
-def test_lab_beam_pairs_reach_modes_1_to_6(study):
-    S = study.structure(0.0)
+def test_lab_beam_pairs_reach_modes_1_to_6(scenario):
+    S = study.lab.structure(scenario, 0.0)
     m = S.modes().lowest(6)
     for k in (3, 6):
         pairs = propose_pairs(m, k, 6, labels=S)

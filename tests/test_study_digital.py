@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
+from ssclib import study
 import ssclib
 from ssclib.core import TIME_UNIT_CS
 from ssclib.digital import (
@@ -53,8 +54,8 @@ def test_drf_matrix_default_is_the_project_gain(scenario, design):
 
 
 @pytest.mark.parametrize("design", ["MFDRF", "LQDRF", "LQG"])
-def test_registered_controller_files_are_the_matrices(scenario, study, design):
-    F = study.tables.compute(f"pc1000_{design}.csv")
+def test_registered_controller_files_are_the_matrices(scenario, design):
+    F = study.tables.compute(scenario, f"pc1000_{design}.csv")
     np.testing.assert_array_equal(F, study_digital.matrix(scenario, design))
 
 

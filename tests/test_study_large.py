@@ -10,7 +10,8 @@ import pytest
 
 from ssclib import plots
 from ssclib.model import grid
-from ssclib.study import large
+from ssclib import study
+from ssclib.study import large, large_rules, refinement
 
 
 @pytest.fixture(scope="module")
@@ -20,35 +21,35 @@ def example():
 
 @pytest.fixture(scope="module")
 def example_designs(example):
-    settings = large.LargeSettings(zeta=0.005, k_design=20, n_scan=60, n_starts=2)
+    settings = large_rules.LargeSettings(zeta=0.005, k_design=20, n_scan=60, n_starts=2)
     return large.large_designs(example, list(example.info["ports"].values()), settings)
 
 
-def test_refinement_of_one_is_the_books_model(study):
+def test_refinement_of_one_is_the_books_model(scenario):
     """n_sub = 1 is the paper's 19-DOF model: the LQG spillover of chapter 2 and the MFDRF optimum
     of chapter 3, now by the modal path."""
-    row = large.refinement(study, n_subs=(1,)).iloc[0]
+    row = refinement.refinement(scenario, n_subs=(1,)).iloc[0]
     assert row["dof"] == 19
-    assert row["LQG unstable modes"] == study.lq.loop("LQG").unstable_modes
-    assert row["MFDRF gamma"] == pytest.approx(study.drf.design("MFDRF").objective, rel=1e-6)
-    np.testing.assert_allclose([row[f"f{i}"] for i in range(1, 7)], study.models(0.0).modes.hz[:6],
+    assert row["LQG unstable modes"] == study.lq.loop(scenario, "LQG").unstable_modes
+    assert row["MFDRF gamma"] == pytest.approx(study.drf.design(scenario, "MFDRF").objective, rel=1e-6)
+    np.testing.assert_allclose([row[f"f{i}"] for i in range(1, 7)], study.lab.models(scenario, 0.0).modes.hz[:6],
                                rtol=1e-12)
     assert row["MFDRF unstable"] == 0
 
 
-def test_refined_study_refines_only_the_structure(study):
-    fine = large.refined_study(study, 2)
-    assert fine.structure().n == 2 * (8 * 2 + 1) + 1
-    assert fine.scenario.kalman_alpha == pytest.approx(study.lq.kalman_alpha())
+def test_refined_scenario_refines_only_the_structure(scenario):
+    fine = refinement.refined_scenario(scenario, 2)
+    assert study.lab.structure(fine).n == 2 * (8 * 2 + 1) + 1
+    assert fine.kalman_alpha == pytest.approx(study.lq.kalman_alpha(scenario))
     with pytest.raises(ValueError, match="n_sub"):
-        large.refined_study(study, 0)
+        refinement.refined_scenario(scenario, 0)
     with pytest.raises(TypeError, match="n_sub"):
-        large.refined_study(study, 1.5)
+        refinement.refined_scenario(scenario, 1.5)
 
 
-def test_lab_modal_plant_with_all_modes_has_the_dense_roots(study):
-    mp = large.lab_modal_plant(study)
-    dense = np.linalg.eigvals(study.models(0.0).full.A)
+def test_lab_modal_plant_with_all_modes_has_the_dense_roots(scenario):
+    mp = refinement.lab_modal_plant(scenario)
+    dense = np.linalg.eigvals(study.lab.models(scenario, 0.0).full.A)
     modal = np.linalg.eigvals(mp.plant.A)
     for part in (np.real, np.imag):  # the same spectrum: each part sorted alike
         np.testing.assert_allclose(np.sort(part(modal)), np.sort(part(dense)), rtol=1e-9, atol=1e-12)
@@ -78,14 +79,14 @@ def test_rescan_with_the_same_damping_gives_the_same_scans(example, example_desi
 
 def test_settings_are_checked():
     with pytest.raises(ValueError, match="zeta_floor"):
-        large.LargeSettings(zeta_floor=0.0)
+        large_rules.LargeSettings(zeta_floor=0.0)
     with pytest.raises(ValueError, match="k_design"):
-        large.LargeSettings(n_controlled=6, k_design=4)
+        large_rules.LargeSettings(n_controlled=6, k_design=4)
     with pytest.raises(TypeError, match="n_scan"):
-        large.LargeSettings(n_scan=2.5)
+        large_rules.LargeSettings(n_scan=2.5)
     with pytest.raises(ValueError, match="zeta_unmodelled"):
-        large.LargeSettings(zeta_unmodelled=-0.1)
-    np.testing.assert_array_equal(large.LargeSettings(zeta=0.01, zeta_unmodelled=0.0, n_controlled=2).damping(4),
+        large_rules.LargeSettings(zeta_unmodelled=-0.1)
+    np.testing.assert_array_equal(large_rules.LargeSettings(zeta=0.01, zeta_unmodelled=0.0, n_controlled=2).damping(4),
                                   [0.01, 0.01, 0.0, 0.0])
 
 
@@ -93,7 +94,7 @@ def test_large_designs_refuse_bad_input(example):
     with pytest.raises(KeyError):
         large.large_designs(example, ["no such dof"])
     with pytest.raises(ValueError, match="n_scan"):
-        large.large_designs(example, list(example.info["ports"].values()), large.LargeSettings(n_scan=400))
+        large.large_designs(example, list(example.info["ports"].values()), large_rules.LargeSettings(n_scan=400))
     with pytest.raises(TypeError, match="LargeSettings"):
         large.large_designs(example, list(example.info["ports"].values()), {"n_scan": 10})
 
@@ -144,7 +145,7 @@ _SMALL = dict(n_controlled=4, k_design=8, n_scan=12, n_starts=1, local_samples=2
 
 def test_modes_out_of_reach_are_left_out_and_said_so():
     s = _two_chains()
-    st = large.LargeSettings(zeta_unmodelled=0.0, **_SMALL)
+    st = large_rules.LargeSettings(zeta_unmodelled=0.0, **_SMALL)
     d = large.large_designs(s, ["a9", "a6"], st)
     out = d.reach.loc[d.reach["reached"] == "no", "mode"].tolist()
     assert out and all(d.reach["participation"].iloc[j - 1] < 1e-12 for j in out)
@@ -161,52 +162,52 @@ def test_modes_out_of_reach_are_left_out_and_said_so():
 
 def test_no_reached_mode_stops_with_the_participation():
     s = _two_chains()
-    with pytest.raises(large.DesignTargetError, match="no controlled mode is within reach") as err:
-        large.large_designs(s, "a0", large.LargeSettings(reach_tol=0.999, **_SMALL))
+    with pytest.raises(large_rules.DesignTargetError, match="no controlled mode is within reach") as err:
+        large.large_designs(s, "a0", large_rules.LargeSettings(reach_tol=0.999, **_SMALL))
     assert err.value.design == "pairs" and err.value.reach is not None and len(str(err.value)) < 600
 
 
 def test_unreachable_target_kept_stops_the_lqg_rule_with_an_explanation():
     s = _two_chains()
-    with pytest.raises(large.DesignTargetError, match="LQG: the control-weight rule") as err:
-        large.large_designs(s, ["a9"], large.LargeSettings(reach_tol=0.0, **_SMALL))
+    with pytest.raises(large_rules.DesignTargetError, match="LQG: the control-weight rule") as err:
+        large.large_designs(s, ["a9"], large_rules.LargeSettings(reach_tol=0.0, **_SMALL))
     assert "participation 0.0e+00" in str(err.value) and err.value.modes
 
 
 def test_drf_without_a_feasible_gain_drops_the_violated_floor_or_stops():
     s = _two_chains()
-    st = large.LargeSettings(reach_tol=0.0, max_dropped=2, **_SMALL)
+    st = large_rules.LargeSettings(reach_tol=0.0, max_dropped=2, **_SMALL)
     modes = s.modes().lowest(st.scan_basis)
     dm = large.large_modal_plant(s, modes, ["a9"], st, st.k_design)
-    reach = large.pair_reach(s, modes, ["a9"], st.n_controlled, st.reach_tol)
+    reach = large_rules.pair_reach(s, modes, ["a9"], st.n_controlled, st.reach_tol)
     out = [j for j in range(4) if reach["participation"].iloc[j] < 1e-12]
     notes = []
-    d = large.with_drops("MFDRF", lambda fl: large.large_mfdrf(dm, st, fl), list(range(4)), reach, st, notes)
+    d = large_rules.with_drops("MFDRF", lambda fl: large.large_mfdrf(dm, st, fl), list(range(4)), reach, st, notes)
     assert set(d.modes).isdisjoint(out) and len(notes) == len(out)
     assert all("was dropped" in n for n in notes)
-    with pytest.raises(large.DesignTargetError, match="MFDRF: no feasible gain.*least reached"):
-        large.with_drops("MFDRF", lambda fl: large.large_mfdrf(dm, st, fl), list(range(4)), reach,
-                          large.LargeSettings(reach_tol=0.0, max_dropped=0, **_SMALL), [])
+    with pytest.raises(large_rules.DesignTargetError, match="MFDRF: no feasible gain.*least reached"):
+        large_rules.with_drops("MFDRF", lambda fl: large.large_mfdrf(dm, st, fl), list(range(4)), reach,
+                          large_rules.LargeSettings(reach_tol=0.0, max_dropped=0, **_SMALL), [])
 
 
 def test_brackets_are_settings_and_widen_geometrically(example):
     ports = list(example.info["ports"].values())
     base = dict(zeta=0.005, k_design=12, n_scan=20, n_starts=1, local_samples=20)
-    d = large.large_designs(example, ports, large.LargeSettings(lq_r_bounds=(1e-3, 1e-1), alpha_bracket=(2.0, 3.0),
+    d = large.large_designs(example, ports, large_rules.LargeSettings(lq_r_bounds=(1e-3, 1e-1), alpha_bracket=(2.0, 3.0),
                                                                 **base))
     assert any("control weight" in n and "widened" in n for n in d.notes)
     assert any("alpha shift" in n and "widened" in n for n in d.notes)
-    with pytest.raises(large.DesignTargetError, match="control-weight rule"):
-        large.large_designs(example, ports, large.LargeSettings(lq_r_bounds=(1e-3, 1e-1), lq_r_widen_to=None, **base))
+    with pytest.raises(large_rules.DesignTargetError, match="control-weight rule"):
+        large.large_designs(example, ports, large_rules.LargeSettings(lq_r_bounds=(1e-3, 1e-1), lq_r_widen_to=None, **base))
     with pytest.raises(ValueError, match="lq_r_widen_to"):
-        large.LargeSettings(lq_r_bounds=(1e-4, 1e4), lq_r_widen_to=(1e-2, 1e8))
+        large_rules.LargeSettings(lq_r_bounds=(1e-4, 1e4), lq_r_widen_to=(1e-2, 1e8))
     with pytest.raises(ValueError, match="alpha_bracket"):
-        large.LargeSettings(alpha_bracket=(1.0, 0.1))
-    o = large.LargeSettings(maxiter=50, time_budget=5.0, tol=1e-10).drf_options()
+        large_rules.LargeSettings(alpha_bracket=(1.0, 0.1))
+    o = large_rules.LargeSettings(maxiter=50, time_budget=5.0, tol=1e-10).drf_options()
     assert (o.maxiter, o.time_budget, o.tol, o.accept_unpolished) == (50, 5.0, 1e-10, True)
-    assert large.LargeSettings(active_tol=1e-5).drf_options().active_tol == 1e-5
+    assert large_rules.LargeSettings(active_tol=1e-5).drf_options().active_tol == 1e-5
     with pytest.raises(ValueError, match="active_tol"):
-        large.LargeSettings(active_tol=0.0)
+        large_rules.LargeSettings(active_tol=0.0)
 
 
 def test_the_shift_of_the_modes_is_passed_through(example):
@@ -222,13 +223,13 @@ def test_the_shift_of_the_modes_is_passed_through(example):
             seen.append(sigma)
             return example.lowest_modes(k, sigma=sigma)
 
-    st = large.LargeSettings(zeta=0.005, k_design=12, n_scan=20, n_starts=1, local_samples=20, sigma=-1e-3)
+    st = large_rules.LargeSettings(zeta=0.005, k_design=12, n_scan=20, n_starts=1, local_samples=20, sigma=-1e-3)
     large.large_designs(Wrapped(), list(example.info["ports"].values()), st)
     assert seen == [-1e-3]
 
 
 def test_a_single_label_is_one_pair_and_unknown_labels_are_summarized(example):
-    st = large.LargeSettings(zeta=0.005, n_controlled=2, k_design=8, n_scan=12, n_starts=1, local_samples=20)
+    st = large_rules.LargeSettings(zeta=0.005, n_controlled=2, k_design=8, n_scan=12, n_starts=1, local_samples=20)
     d = large.large_designs(example, "w0_0", st)
     assert d.actuators == ("w0_0",)
     with pytest.raises(KeyError) as err:
@@ -253,7 +254,7 @@ def test_a_failed_polish_is_accepted_with_its_evidence_and_said_so(example, monk
 
     monkeypatch.setattr(multistart, "solve_local", polish_fails)
     ports = list(example.info["ports"].values())
-    st = large.LargeSettings(zeta=0.005, k_design=12, n_scan=20, n_starts=2, local_samples=20, feas_tol=1e-4)
+    st = large_rules.LargeSettings(zeta=0.005, k_design=12, n_scan=20, n_starts=2, local_samples=20, feas_tol=1e-4)
     d = large.large_designs(example, ports, st)
     for des in (d.mfdrf, d.lqdrf):
         assert des.info["polish"].startswith("not polished") and "Positive directional" in des.info["polish"]
@@ -262,13 +263,13 @@ def test_a_failed_polish_is_accepted_with_its_evidence_and_said_so(example, monk
     dm = large.large_modal_plant(example, d.modes, ports, st, st.k_design)
     from ssclib.optim.multistart import OptimizationError
     with pytest.raises(OptimizationError, match="polishing"):
-        large.large_mfdrf(dm, large.LargeSettings(zeta=0.005, k_design=12, n_scan=20, n_starts=2,
+        large.large_mfdrf(dm, large_rules.LargeSettings(zeta=0.005, k_design=12, n_scan=20, n_starts=2,
                                                   accept_unpolished=False))
 
 
 def test_a_time_budget_skips_the_remaining_starts(example):
     ports = list(example.info["ports"].values())
-    st = large.LargeSettings(zeta=0.005, k_design=12, n_scan=20, n_starts=3, local_samples=20, time_budget=1e-6)
+    st = large_rules.LargeSettings(zeta=0.005, k_design=12, n_scan=20, n_starts=3, local_samples=20, time_budget=1e-6)
     m = example.lowest_modes(st.scan_basis)
     d = large.large_mfdrf(large.large_modal_plant(example, m, ports, st, st.k_design), st)
     assert "2 start(s) skipped" in d.info["polish"]
@@ -292,16 +293,16 @@ def test_a_floor_beyond_what_rate_feedback_gives_is_dropped_by_the_ray_probe():
     n = 10
     K = 2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)
     s = Structure(np.eye(n), K, tuple(f"a{i}" for i in range(n)))
-    st = large.LargeSettings(n_controlled=3, k_design=8, n_scan=8, n_starts=1, local_samples=20, zeta_floor=0.1,
+    st = large_rules.LargeSettings(n_controlled=3, k_design=8, n_scan=8, n_starts=1, local_samples=20, zeta_floor=0.1,
                              max_dropped=1)
     modes = s.modes().lowest(st.scan_basis)
     dm = large.large_modal_plant(s, modes, ["a9"], st, st.k_design)
-    ray = large.ray_damping(dm, range(3), st.zeta_floor)
+    ray = large_rules.ray_damping(dm, range(3), st.zeta_floor)
     assert np.all((ray > 0.03) & (ray < 0.08))
-    reach = large.pair_reach(s, modes, ["a9"], 3)
+    reach = large_rules.pair_reach(s, modes, ["a9"], 3)
     notes = []
-    with pytest.raises(large.DesignTargetError, match="gets at most zeta"):
-        large.with_drops("MFDRF", lambda fl: large.large_mfdrf(dm, st, fl), [0, 1, 2], reach, st, notes,
-                          probe=lambda fl: large.ray_damping(dm, fl, st.zeta_floor))
+    with pytest.raises(large_rules.DesignTargetError, match="gets at most zeta"):
+        large_rules.with_drops("MFDRF", lambda fl: large.large_mfdrf(dm, st, fl), [0, 1, 2], reach, st, notes,
+                          probe=lambda fl: large_rules.ray_damping(dm, fl, st.zeta_floor))
     assert len(notes) == 1 and "along the diagonal gain's ray" in notes[0]
     assert f"mode {int(np.argmin(ray)) + 1} " in notes[0]

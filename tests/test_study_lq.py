@@ -62,9 +62,9 @@ def test_filter_poles_near_minus_40_per_second(scenario):
     rp = t4.loc[t4.column == "LQG full filter RP", "model"].to_numpy()
     alpha_s = lq.kalman_alpha(scenario) / ssclib.core.TIME_UNIT_CS
     assert np.all(rp < -alpha_s)
-    published = published.table(4, wide=True)["LQG full filter RP"].to_numpy()
+    pub = published.table(4, wide=True)["LQG full filter RP"].to_numpy()
     # near the published -40 1/s: within 15 % of every published filter root
-    assert _rel(rp, published).max() < 0.15
+    assert _rel(rp, pub).max() < 0.15
 
 
 def test_the_alpha_shift_follows_the_papers_three_times_rule(scenario):
@@ -483,12 +483,3 @@ def test_a_design_is_a_member_or_its_label(scenario):
         scenario, "LQG")
     with pytest.raises(ValueError, match="design must be one of 'LQR', 'LQG full', 'LQG', 'LQG 5-sensor'"):
         lq.loop(scenario, Design.MFDRF)
-
-
-def test_the_study_shim_reaches_the_same_functions(scenario):
-    """Until the shim goes, ``Study().lq.X(...)`` is ``lq.X(scenario, ...)`` (the other chapters use it)."""
-    from ssclib.study import Study
-
-    study = Study(scenario)
-    assert study.lq.loop("LQG") is lq.loop(scenario, Design.LQG)
-    assert study.lq._table5_r() == lq.table5_r(scenario) == (("rule", "3 % rule"), (None, "0.22 I"))

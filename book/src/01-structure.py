@@ -42,11 +42,11 @@ import ssclib
 from ssclib import calibration, plots, style
 from ssclib.model import lab, paper
 from ssclib.notebook import below, glue, glue_all, show
-from ssclib.study import Scenario, Study
+from ssclib import study
+from ssclib.study import Scenario
 
 style.use_book_style()
 sc = Scenario()  # the book's settings (each tagged paper / choice / fitted)
-study = Study(sc)  # the paper's tables, computed from them
 print(f"ssclib {ssclib.__version__}: inches, pounds, seconds")
 
 # %% [markdown]
@@ -184,8 +184,8 @@ print(f"fit cost {refit.cost:.4f}; largest change of a parameter on "
 import inspect
 
 STEP = inspect.signature(calibration.fit_sensitivity).parameters["rel_step"].default
-bounds = calibration.bounds_report(stored)
-sens = calibration.fit_sensitivity(stored).sort_values("jacobian norm", ascending=False)
+bounds = pd.DataFrame(calibration.bounds_report(stored))
+sens = pd.DataFrame(calibration.fit_sensitivity(stored)).sort_values("jacobian norm", ascending=False)
 on_bound = bounds.loc[bounds.at_bound != "", "parameter"].tolist()
 n_starts = inspect.signature(calibration.fit_lab_parameters).parameters["n_starts"]
 # the fields of LabParameters as a reader names them, with their units
@@ -262,7 +262,7 @@ glue_all({"xc": p.crosspiece_position, "xc_grid": round(grid_xc, 1), "f_cross": 
 # largest residual of each group of calibration quantities:
 
 # %% tags=["nbval-check-output"]
-report = calibration.fit_report(stored)
+report = pd.DataFrame(calibration.fit_report(stored))  # a record array, as a table
 largest = report.groupby("group", as_index=False)["error %"].agg(
     lambda e: np.abs(e).max())
 show(largest, {"group": "calibration quantities",
@@ -327,7 +327,7 @@ print("ΦᵀmΦ = I:", below(np.abs(Phi.T @ s.M @ Phi - np.eye(s.n)).max(), 1e-1
 # three significant figures ({numref}`fig-ch1-frequencies`):
 
 # %% tags=["nbval-check-output"]
-freq = study.tables.frequencies()
+freq = study.tables.frequencies(sc)
 show(freq, {"mode": "mode", "paper": "paper (rad/s)", "model": "model (rad/s)",
             "model Hz": "model (Hz)", "error %": "error (%)"},
      digits={"paper (rad/s)": 1, "model (rad/s)": 2, "model (Hz)": 3,
@@ -483,7 +483,7 @@ print("mode-shape residual ‖m⁻¹k Φ − Φ diag(ω²)‖ / ‖m⁻¹k‖ (r
 # assembles the model for any {class}`~ssclib.model.lab.LabParameters`; a changed copy is
 # `dataclasses.replace(lab.lab_parameters(), crosspiece_position=40.0)`. The same parameters
 # drive every later chapter through the study's scenario:
-# a study of `Scenario(lab=...)` (or `study.with_changes(lab=...)`) recomputes every design
+# `Scenario(lab=...)` (or `sc.replace(lab=...)`) is a study of its own: every design
 # and table for another structure. The bounds of the fit are
 # {data}`ssclib.calibration.fit.PARAMETER_BOUNDS`, and
 # `calibration.fit_lab_parameters(n_starts=8, seed=1)` repeats the fit from other starts in a few

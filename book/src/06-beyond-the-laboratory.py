@@ -46,11 +46,12 @@ from ssclib.model import grid
 from ssclib.model.lab import PAIRS
 from ssclib.model.tower import tower_frame
 from ssclib.notebook import glue_all, show
-from ssclib.study import Study, large
+from ssclib import study
+from ssclib.study import Scenario, large, large_rules, refinement
 
 style.use_book_style()
-study = Study()  # the book's scenario (chapters 1-5)
-n_lab = study.structure(0.0).n
+scenario = Scenario()  # the book's scenario (chapters 1-5)
+n_lab = study.lab.structure(scenario, 0.0).n
 print(f"the laboratory structure: {n_lab} DOF, pairs at {', '.join(PAIRS)}")
 
 # %% [markdown]
@@ -87,9 +88,10 @@ print(f"the laboratory structure: {n_lab} DOF, pairs at {', '.join(PAIRS)}")
 # refined to 64 elements, under the book's MFDRF gain (chapter 3):
 
 # %%
-fine = large.refined_study(study, 8)
-conv = {k: modal_convergence(fine.structure(0.0), fine.models(0.0).modes, PAIRS, PAIRS,
-                             0.0, study.drf.gain("MFDRF"), k=k)
+fine = refinement.refined_scenario(scenario, 8)
+fine_models = study.lab.models(fine, 0.0)
+conv = {k: modal_convergence(fine_models.structure, fine_models.modes, PAIRS, PAIRS,
+                             0.0, study.drf.gain(scenario, "MFDRF"), k=k)
         for k in (6, 12, 24)}
 for k, c in conv.items():
     print(f"{k:2d} -> {2 * k:2d} modes: roots of modes 1-6 move by "
@@ -131,7 +133,7 @@ for k, c in conv.items():
 # both loops over the lowest 200 modes, with no damping beyond mode 6, as in the paper's model:
 
 # %%
-ref = large.refinement(study, n_subs=(1, 2, 4, 8, 16, 32, 64))
+ref = refinement.refinement(scenario, n_subs=(1, 2, 4, 8, 16, 32, 64))
 print(f"{len(ref)} models of {ref['dof'].min()} to {ref['dof'].max():,} DOF")
 
 # %% tags=["remove-input"]
@@ -151,7 +153,7 @@ print(f"MFDRF gamma, {n_el.iloc[0]} -> {n_el.iloc[-1]} elements: "
 
 # %% tags=["remove-input"]
 first, last = ref.iloc[0], ref.iloc[-1]
-glue_all({"tag_bay": study.scenario.source("beam_elements_per_bay"),
+glue_all({"tag_bay": scenario.source("beam_elements_per_bay"),
           "el0": int(first["elements"]), "el1": int(last["elements"]),
           "n_u0": int(first["LQG unstable"]), "n_u1": int(last["LQG unstable"]),
           "dof0": int(first["dof"]), "dof1": int(last["dof"]),
@@ -240,7 +242,7 @@ print(textwrap.fill(platform.info["description"], 88))
 # As in the paper's analysis, the modes beyond the controlled ones get no inherent damping:
 
 # %%
-settings = large.LargeSettings(zeta=grid.GRID_ZETA, zeta_unmodelled=0.0,
+settings = large_rules.LargeSettings(zeta=grid.GRID_ZETA, zeta_unmodelled=0.0,
                                n_starts=2)  # two starts reach the optimum of four here
 designs = large.large_designs(platform, ports, settings)
 print(designs.report())
@@ -377,7 +379,7 @@ print(f"{mine.n} DOF from the files; f1-f6 (Hz):",
 
 # %% tags=["nbval-check-output"]
 pairs = propose_pairs(low, 3, target_modes=6, labels=mine)
-reach = large.pair_reach(mine, low, pairs, n_modes=6)
+reach = large_rules.pair_reach(mine, low, pairs, n_modes=6)
 print("proposed pairs:", ", ".join(pairs))
 print(f"least participation of modes 1-6 at them: {reach['participation'].min():.2f}")
 
@@ -395,7 +397,7 @@ plt.show()
 # damping of the lowest {glue:text}`t_scan` modes under each design:
 
 # %%
-tower_settings = large.LargeSettings(k_design=20, n_scan=60, n_starts=2)
+tower_settings = large_rules.LargeSettings(k_design=20, n_scan=60, n_starts=2)
 ours = large.large_designs(mine, pairs, tower_settings)
 print(ours.report())
 
@@ -421,7 +423,7 @@ plt.show()
 # The control-weight rule gives $r$ = {glue:text}`t_r:.2e`, MFDRF a largest row sum of
 # {glue:text}`t_gamma:.3g` lb-s/in.; under the reduced LQG, {glue:text}`t_lqg_u` of the 60
 # scanned modes are unstable. Every bracket and tolerance the rules use is a setting of
-# {class}`~ssclib.study.large.LargeSettings` (the book's values by default): the bracket of
+# {class}`~ssclib.study.large_rules.LargeSettings` (the book's values by default): the bracket of
 # $r$ and how far it may widen (`lq_r_bounds`, `lq_r_widen_to`), the same for the alpha
 # shift, the modes' shift `sigma`, the iteration cap `maxiter` and a `time_budget` of the
 # optimizations. Their cost depends on the number of modes kept, not on the DOF.
@@ -433,10 +435,10 @@ plt.show()
 
 # %%
 roof = ["w30_0", "w30_3"]
-show(large.pair_reach(mine, low, roof, n_modes=6), digits={"Hz": 3, "participation": 3})
+show(large_rules.pair_reach(mine, low, roof, n_modes=6), digits={"Hz": 3, "participation": 3})
 try:
     large.large_designs(mine, roof, tower_settings)
-except large.DesignTargetError as err:
+except large_rules.DesignTargetError as err:
     print(textwrap.fill(str(err), 88))
 
 # %% [markdown]
@@ -512,16 +514,16 @@ plt.show()
 #
 # ## Try it
 #
-# * `large.refinement(study, n_subs=..., n_scan=..., k_design=...)`: other refinements. The
+# * `refinement.refinement(scenario, n_subs=..., n_scan=..., k_design=...)`: other refinements. The
 #   scenario's `beam_elements_per_bay` refines every chapter's lab model:
-#   `study.with_changes(beam_elements_per_bay=4)` (the dense chapters grow slow beyond about 8).
-# * `large.LargeSettings(...)`: the number of controlled modes `n_controlled`, the floor
+#   `scenario.replace(beam_elements_per_bay=4)` (the dense chapters grow slow beyond about 8).
+# * `large_rules.LargeSettings(...)`: the number of controlled modes `n_controlled`, the floor
 #   `zeta_floor`, the damping `zeta` and `zeta_unmodelled`, the bases `k_design` and `n_scan`,
 #   the time unit `time_unit`, the control weight `lq_r` (None: the paper's rule); the
 #   rules' brackets and tolerances (`lq_r_bounds`, `alpha_bracket` and their `..._widen_to`
 #   limits, `reach_tol`, `max_dropped`, `maxiter`, `time_budget`) and the modes' shift `sigma`.
 # * `propose_pairs(modes, k_pairs, target_modes, labels=structure)` and
-#   `large.pair_reach(structure, modes, pairs)`: pairs for other target modes, and how well
+#   `large_rules.pair_reach(structure, modes, pairs)`: pairs for other target modes, and how well
 #   any pairs reach the modes.
 # * `grid.space_grid(nx, ny, suspension_hz=...)`: the platform at other sizes
 #   (`grid.bays_for_dof(n)`); its `info["ports"]` names the six pairs, and any subset of its
@@ -589,7 +591,7 @@ print(f"largest change of the 30 damping ratios: {np.abs(z[60] - z[30]).max():.1
 # The refined beam's reduced LQG makes many modes unstable without damping beyond mode 6, but
 # the least damped needs only about {glue:text}`z1:.4f`. Predict how many of the refined beam's
 # modes stay unstable with a damping of 0.002 in every mode beyond the sixth. Check with
-# `large.lab_modal_plant(st, 200, higher_modes=0.002)` and `spillover_scan`.
+# `refinement.lab_modal_plant(st, 200, higher_modes=0.002)` and `spillover_scan`.
 # ```
 #
 # ```{solution-start} ex-ch6-damping
@@ -597,9 +599,9 @@ print(f"largest change of the 30 damping ratios: {np.abs(z[60] - z[30]).max():.1
 # ```
 
 # %%
-st = large.refined_study(study, 16)
-mp = large.lab_modal_plant(st, 200, higher_modes=0.002)
-scan = spillover_scan(mp, st.digital.lqg_controller().controller, 200)
+st = refinement.refined_scenario(scenario, 16)
+mp = refinement.lab_modal_plant(st, 200, higher_modes=0.002)
+scan = spillover_scan(mp, study.digital.lqg_controller(st).controller, 200)
 print(textwrap.fill(scan.summary(), 88))
 
 # %% [markdown]

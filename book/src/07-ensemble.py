@@ -41,13 +41,13 @@ from ssclib.model import lab, paper
 from ssclib.study import published
 from ssclib.notebook import glue_all, mode_numbers_text, show
 from ssclib.plots import ensemble as figures
-from ssclib.study import Study, ensemble, ensemble_results, ensemble_targets
+from ssclib.study import Scenario, ensemble, ensemble_results, ensemble_targets
 from ssclib.study.ensemble_results import outside_mark, paper_layout, paper_rows
 
 style.use_book_style()
 ens = ensemble_results.load_ensemble()
-study = Study()
-book = ensemble.member_entries(study)  # the book's own values, by the chapters' code
+scenario = Scenario()
+book = ensemble.member_entries(scenario)  # the book's own values, by the chapters' code
 summary = ens.summary(reference=book).set_index("entry")
 print(f"{ens.size} members, {len(ens.ok)} converged, "
       f"{len(ens.entries)} quantities each")
@@ -126,7 +126,7 @@ show(uncertainty, {"targets": "targets (unit)", "n": "number",
 # (the member number's child of one `numpy.random.SeedSequence`, so a member does not depend on
 # the size of the ensemble), the fit of chapter 1 warm-started from the stored parameters
 # (`fit_lab_parameters(n_starts=0, x0=stored, data=targets)`, same bounds and weights), then
-# every result of the book on `Study(Scenario(lab=fitted))`:
+# every result of the book on `Scenario(lab=fitted)`:
 # {func}`~ssclib.study.ensemble.member_entries` calls the same methods the chapters call. A
 # member *fails*, and is counted with its reason, when the fit raises, when it ends above
 # {glue:text}`max_cost:.0f` times the stored fit's cost, or when a design of the study raises.
@@ -168,7 +168,7 @@ else:
 
 # %% mystnb={"figure": {"caption": "The fitted parameters of the converged members relative to the stored fit: the central 95 % of the members (line), the middle half (box) and the median (tick). The order is that of chapter 1's sensitivity table, most sharply determined first.", "name": "fig-ch7-parameters"}} tags=["hide-input"]
 sens = calibration.fit_sensitivity(lab.lab_parameters())
-names = list(sens.sort_values("jacobian norm", ascending=False)["parameter"])
+names = list(pd.DataFrame(sens).sort_values("jacobian norm", ascending=False)["parameter"])
 stored = {n: getattr(lab.lab_parameters(), n) for n in names}
 figures.plot_parameter_spread(ok, stored, names)
 plt.show()
@@ -223,7 +223,7 @@ def in_full(table, unit="", digits="g4"):
 missing = sorted({" ".join(e.split()[:2]) for e in no_value.index})
 missing = [m.replace("table", "Table ") for m in missing]
 glue_all({"no_value": ", ".join(missing) or "none",
-          "z3": study.scenario.higher_mode_damping_table3})
+          "z3": scenario.higher_mode_damping_table3})
 
 # %% tags=["nbval-check-output"]
 show(counts, {"table": "table", "design": "design or column",
@@ -348,7 +348,7 @@ glue_all({
 
 # %% tags=["remove-input"]
 spill_rows = []
-z3 = study.scenario.higher_mode_damping_table3
+z3 = scenario.higher_mode_damping_table3
 for k in range(7, 20):
     f0, f3 = ens.unstable_fraction(k), ens.unstable_fraction(k, z3)
     f5 = ens.fraction(f"table4 LQG 5-sensor RP mode {k} >= 0")

@@ -88,11 +88,11 @@
 
 # %%
 from ssclib.notebook import glue, show
-from ssclib.study import Study
+from ssclib.study import Scenario
 from ssclib.study.findings import findings
 
-study = Study()
-found = findings(study)
+scenario = Scenario()
+found = findings(scenario)
 show(found.assign(reproduced=found["reproduced"].map({True: "yes", False: "no"})),
      {"result": "result", "paper": "paper", "model": "model", "criterion": "criterion",
       "reproduced": "reproduced", "chapter": "chapter"})
@@ -122,7 +122,7 @@ glue("missed", "; ".join(f"{r.result} (paper: {r.paper}; model: {r.model})"
 from ssclib.study import ensemble, ensemble_results
 
 ens = ensemble_results.load_ensemble()
-inside = ensemble_results.inside_counts(ens.summary(reference=ensemble.member_entries(study)))
+inside = ensemble_results.inside_counts(ens.summary(reference=ensemble.member_entries(scenario)))
 always = [k for k in range(7, 20) if ens.unstable_fraction(k).value >= 0.995]
 ratio = ens.values("table5 LQG mode 6") / ens.values("table5 LQR mode 6")
 glue("ens_n", int(len(ens.ok)))
@@ -195,4 +195,4 @@ glue("ens_ratio", f"{ratio.min():.2f} to {ratio.max():.2f}")
 # * Grid points are numbered 1 (top of the beam) to 9 (bottom), 10 in. apart; the sensor and
 #   actuator pairs are at grid points 5, 7 and 9.
 # * Every setting of the study is a field of {class}`ssclib.study.scenario.Scenario`, tagged as
-#   the paper's value, the book's choice or fitted; `study.scenario.table()` lists them all.
+#   the paper's value, the book's choice or fitted; `scenario.table()` lists them all.

@@ -222,7 +222,7 @@ class DRFDesign:
         The penalty cycles of the interior-penalty method (empty for the other methods).
 
     The arrays (``D``, ``zeta``, ``roots``, ``row_forces``, ``J`` and those in ``info``) are
-    read-only copies: a design is a result, and :class:`ssclib.study.Study` caches it.
+    read-only copies: a design is a result, and the study (:mod:`ssclib.study.cache`) caches it.
     """
 
     kind: str

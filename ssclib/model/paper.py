@@ -168,8 +168,8 @@ def column(n: int, label: str) -> np.ndarray:
     --------
     >>> column(4, "open loop IP").shape
     (19,)
-    >>> float(column(2, "MFDRF")[0])
-    0.03
+    >>> column(2, "MFDRF").size, modes(2).tolist() == list(range(1, 7))
+    (6, True)
     """
     data = _table_data(n)
     _check_name(label, "column label")

@@ -72,7 +72,7 @@ def plot_spillover_damping(scans: Mapping[str, Any], n_controlled: int, ax: Axes
 
 
 def plot_refinement(table: pd.DataFrame, axes: Sequence[Axes] | None = None) -> Sequence[Axes]:
-    """The lab beam refined (:func:`ssclib.study.large.refinement`): the reduced LQG's unstable
+    """The lab beam refined (:func:`ssclib.study.refinement.refinement`): the reduced LQG's unstable
     modes, and the damping they need and the MFDRF optimum relative to the 19-DOF model's.
 
     Parameters

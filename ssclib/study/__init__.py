@@ -1,42 +1,51 @@
-"""The paper's study on the laboratory structure: its settings and every result of the chapters.
+"""The paper's study on the laboratory structure: its settings and every result of the chapters,
+each a function of the scenario.
 
 * :mod:`ssclib.study.scenario`: :class:`Scenario`, the settings, each tagged paper, choice or
   fitted;
-* :mod:`ssclib.study.study`: :class:`Study`, which owns the laboratory models and the cache of
-  every result;
+* :mod:`ssclib.study.cache`: the one cache of every result, keyed by (function, scenario,
+  arguments); :mod:`ssclib.study.designs`: the names of the designs (:class:`Design`,
+  :class:`LQDRFVariant`);
+* :mod:`ssclib.study.lab`: the laboratory structure and plants of a scenario (chapter 1);
+  :mod:`ssclib.study.published`: the paper's tables as DataFrames;
 * :mod:`ssclib.study.lq` (chapter 2), :mod:`ssclib.study.drf` (chapter 3),
   :mod:`ssclib.study.digital` with :mod:`ssclib.study.digital_roots` (chapter 4),
-  :mod:`ssclib.study.vlab` (chapter 5): the designs of each chapter, reached as ``study.lq``,
-  ``study.drf``, ``study.digital``, ``study.vlab``;
-* :mod:`ssclib.study.large` with :mod:`ssclib.study.refinement`: the paper's methods beyond the
-  laboratory, the lab beam refined and the three designs on a structure of any size by the
-  modal path (chapter 6);
+  :mod:`ssclib.study.vlab` (chapter 5): the results of each chapter, ``f(scenario, ...)``;
+* :mod:`ssclib.study.large` with :mod:`ssclib.study.large_rules` and
+  :mod:`ssclib.study.refinement`: the paper's methods beyond the laboratory, the lab beam
+  refined and the three designs on a structure of any size by the modal path (chapter 6);
 * :mod:`ssclib.study.robust` with :mod:`ssclib.study.robust_designs` and
   :mod:`ssclib.study.robust_large` (chapter 8): today's robustness measures of the book's designs
-  and of two tuned by structured H-infinity, functions of the scenario;
-* :mod:`ssclib.study.tables`: the tables of the reproduction contract (``study.tables``);
+  and of two tuned by structured H-infinity;
+* :mod:`ssclib.study.tables`: the tables of the reproduction contract;
+  :mod:`ssclib.study.findings`: each of the paper's results beside the model's, with a verdict;
 * :mod:`ssclib.study.ensemble` with :mod:`ssclib.study.ensemble_targets`,
   :mod:`ssclib.study.ensemble_files` and :mod:`ssclib.study.ensemble_results`: an ensemble of
-  plausible laboratory models, each a study of its own, and the spread of every result over it
-  (chapter 7);
+  plausible laboratory models, each a scenario of its own, and the spread of every result over
+  it (chapter 7);
 * :mod:`ssclib.study.text`: computed numbers as prose.
+
+A result is asked for with the scenario it belongs to; the first call computes it, every later
+call (with an equal scenario and arguments) returns the same object.
 
 Examples
 --------
->>> from ssclib.study import Study
->>> study = Study()
->>> study.drf.design("MFDRF").D.shape
+>>> from ssclib import study
+>>> from ssclib.study import Design, Scenario
+>>> scenario = Scenario()
+>>> study.drf.design(scenario, Design.MFDRF).D.shape
 (3, 3)
+>>> study.lq.loop(scenario, "LQG") is study.lq.loop(Scenario(), Design.LQG)
+True
 """
 
-from . import cache, designs, lab, scenario
+from . import cache, designs, lab, published, scenario
 from .cache import clear_cache
 from .designs import DIGITAL_DESIGNS, DRF_DESIGNS, LQ_DESIGNS, VLAB_DESIGNS, Design, LQDRFVariant
 from .digital import DigitalRoots, LQGControllerDesign
 from .lab import LabModels
 from .lq import LQ_WEIGHTS, TABLE5_REDUCED_WEIGHTS, LQLoop
 from .scenario import SOURCES, Scenario
-from .study import Study
 from .tables import CONTRACT_TABLES
 from .text import mode_numbers_text
 from .vlab import TheoryLoop, VlabMeasurement
@@ -48,7 +57,6 @@ __all__ = [
     "Design",
     "LQDRFVariant",
     "clear_cache",
-    "Study",
     "LabModels",
     "LQLoop",
     "LQ_DESIGNS",

@@ -113,7 +113,7 @@ def _check_design(design) -> Design:
 
 def _check_models(m):
     if not isinstance(m, LabModels):
-        raise TypeError(f"models must be an ssclib.study.LabModels (from study.models), got {type(m).__name__}.")
+        raise TypeError(f"models must be an ssclib.study.LabModels (from ssclib.study.lab.models), got {type(m).__name__}.")
     return m
 
 
@@ -1008,6 +1008,3 @@ def modelled_mode_shift(scenario: Scenario) -> pd.DataFrame:
     out["LQG vs regulator, paper (%)"] = 100 * (lqg_p / out["regulator RP, paper (1/s)"] - 1).abs()
     out["LQG vs reduced regulator (%)"] = 100 * (lqg / out["reduced regulator RP (1/s)"] - 1).abs()
     return out
-
-
-_table5_r = table5_r  # removed with the Study shim

@@ -116,7 +116,7 @@ class Scenario:
         "source": "paper", "unit": "1/cs",
         "note": "None: set by the paper's rule (the slowest real part of the full-order filter is "
                 "kalman_ratio times the fastest of the full-order regulator, "
-                "study.lq.kalman_alpha()); a number overrides the rule"})
+                "ssclib.study.lq.kalman_alpha); a number overrides the rule"})
     kalman_w: float = _choice(1e-4, "1 (times I)", "process-noise intensity on every state; the paper: "
                               "'the noise matrices had an insignificant influence'")
     kalman_v: float = _choice(1.0, "1 (times I)", "measurement-noise intensity")
