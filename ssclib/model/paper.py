@@ -213,7 +213,7 @@ def fact(name: str) -> dict:
     Parameters
     ----------
     name : str
-        One of the names listed by :func:`facts` (e.g. ``'LQR R'``, ``'LQDRF q'``).
+        One of the names listed by :func:`fact_names` (e.g. ``'LQR R'``, ``'LQDRF q'``).
 
     Raises
     ------
@@ -243,7 +243,7 @@ def value(name: str) -> float | int | str | bool | tuple:
     ----------
     name : str
         Fact name, e.g. ``'LQR R'`` (0.22, with Q = I, time unit 0.01 s), ``'LQDRF q'``,
-        ``'zeta_L'``, ``'LQG sampling period'`` (s), ``'beam length'`` (in). See :func:`facts`
+        ``'zeta_L'``, ``'LQG sampling period'`` (s), ``'beam length'`` (in). See :func:`fact_names`
         for all names with their units and the sentence they come from.
 
     Returns

@@ -33,7 +33,7 @@ def plot_dfrf_pairs(rows: Mapping[str, Any], probe_index: int = 1, axes: np.ndar
     (``ssclib.style.design_style``); ``probe_index`` selects the probe (1: grid point 6).
     ``paper_marks`` maps a law's label to a table indexed by feature with columns
     ``frequency`` (Hz), ``experiment magnitude`` and ``theory magnitude`` (in./lb), the values
-    the paper quotes (the pivot of :func:`ssclib.model.paper.fig5`): drawn in the paper's style
+    the paper quotes (the pivot of :func:`ssclib.study.published.fig5`): drawn in the paper's style
     on the measurement and on the theory panel of that law, with a legend. Returns the axes
     array.
 

@@ -13,7 +13,7 @@ numbers and a design several tables share is computed once.
 * Results are frozen dataclasses with read-only arrays; tables (DataFrames) are copied, with
   their ``attrs``, on every hand-out, so a caller that edits a table does not edit the cache.
 
-Why not :func:`functools.lru_cache`: it keys by the arguments' hashes, and neither a NumPy array
+Why not ``functools.lru_cache``: it keys by the arguments' hashes, and neither a NumPy array
 nor a float given as ``0`` and ``0.0`` (equal, one key wanted) is handled as wanted; nor can it
 evict by scenario.
 """

@@ -9,7 +9,7 @@ uncertainty, and every result of the book recomputed on it with the chapters' ow
 over the members says how far it depends on the choice of the reconstruction.
 
 Perturbed targets (:class:`~ssclib.study.ensemble_targets.Perturbation`)
-------------------------------------------
+------------------------------------------------------------------------
 The uncertainty of the targets: the rounding of the published numbers (Tables 1, 2 and 4) to
 their last printed digit and a residual bootstrap of the stored fit's misfit, drawn for every
 member from its own seed (:mod:`ssclib.study.ensemble_targets`).
@@ -38,9 +38,10 @@ backend: ``with joblib.parallel_config(backend="dask"):`` around :func:`run_ense
 ``dask.distributed.Client`` connected (README, "The ensemble of plausible models").
 
 The results (:class:`~ssclib.study.ensemble_results.Ensemble`)
--------------------------------
+--------------------------------------------------------------
 The ensemble of the book ships as ``ssclib/data/ensemble.csv`` with ``ensemble.json``
-(:func:`~ssclib.study.ensemble_results.load_ensemble`). :meth:`~ssclib.study.ensemble_results.Ensemble.summary` gives every entry's median and central 95 %
+(:func:`~ssclib.study.ensemble_results.load_ensemble`).
+:meth:`~ssclib.study.ensemble_results.Ensemble.summary` gives every entry's median and central 95 %
 band beside the paper and the book's model; :meth:`~ssclib.study.ensemble_results.Ensemble.fraction` answers a new question of
 the members in one call (:mod:`ssclib.study.ensemble_results`).
 

@@ -452,7 +452,7 @@ def stability_by_damping(scenario: Scenario, zetas: ArrayLike, designs: Sequence
 def fig5_by_damping(scenario: Scenario, zetas: ArrayLike, drf_source: str | None = None) -> pd.DataFrame:
     """The Fig. 5 features (MFDRF, grid point 6) for candidate dampings of modes 7-19.
 
-    Rows as :func:`ssclib.model.paper.fig5` (``feature``, ``quantity``, ``unit``, ``paper``),
+    Rows as :func:`ssclib.study.published.fig5` (``feature``, ``quantity``, ``unit``, ``paper``),
     then one column per damping ratio (named ``f"{zeta:g}"``): the frequency and the theory
     magnitude from the continuous theory (Eq. 31) with that damping, and for the experiment
     magnitude the virtual lab's exact DFRF (:meth:`ssclib.experiment.vlab.VirtualLab.frf`,
