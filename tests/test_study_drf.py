@@ -137,8 +137,13 @@ def test_evidence_and_active_constraints(scenario, mf):
     act = drf.active_constraints(scenario, "MFDRF")
     assert tuple(act["constraint"]) == mf.active and (act["multiplier"] >= 0).all()
     assert drf.active_text(scenario, "MFDRF").startswith("the damping floors of modes ")
-    assert drf.constraint_text("row w7 force") == "force bound of the actuator at grid point 7"
-    assert drf.constraint_text("J mode 6") == "index of mode 6 equal to β"
+    assert drf.constraint_text(("force", "w7")) == "force bound of the actuator at grid point 7"
+    assert drf.constraint_text(("index", 5)) == "index of mode 6 equal to β"
+    with pytest.raises(ValueError, match="unknown constraint kind"):
+        drf.constraint_text(("row", "w7"))
+    # every constraint has its kind, the damping floors with their mode numbers
+    assert set(mf.constraint_kinds) == set(mf.constraints)
+    assert [k for c, (kind, k) in mf.constraint_kinds.items() if kind == "damping"] == [m + 1 for m in mf.modes]
     ip = drf.evidence(scenario, "LQDRF").set_index("check")["result"]  # the interior point has no active set
     assert "perturbed KKT residual" in ip.index and "KKT residual" not in ip.index
     assert drf.active_text(scenario, "LQDRF") == "q at its lower bound"

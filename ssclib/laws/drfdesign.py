@@ -183,6 +183,11 @@ class DRFDesign:
         Every constraint ``g >= 0`` scaled to O(1): damping ``zeta_j / zeta_L - 1``, ``D > 0``
         ``(lambda_min - eps_pd)/d_scale``, rows ``(gamma - f_i)/d_scale``, indices
         ``(beta - J_i)/beta_scale``, bounds of ``log10 q``.
+    constraint_kinds : dict
+        What each constraint of ``constraints`` is: ``name -> (kind, what)``, kind ``'damping'``
+        (what: the mode number), ``'definite'`` (``None``), ``'force'`` (the actuator's DOF
+        label), ``'index'`` (the column ``i`` of the initial conditions; with ``x0 = n_f`` mode
+        shapes, mode ``i + 1``) or ``'q bound'`` (``'lower'`` or ``'upper'``).
     active : tuple of str
         Constraints with ``|g| <= active_tol`` at the optimum.
     multipliers : dict
@@ -237,6 +242,7 @@ class DRFDesign:
     gamma: float
     J: np.ndarray | None
     constraints: dict
+    constraint_kinds: dict
     active: tuple
     multipliers: dict
     max_violation: float

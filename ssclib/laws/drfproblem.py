@@ -161,11 +161,21 @@ class DRFProblem:
         self.n_var = self.P + (1 if kind == "MFDRF" else 2)
         self.obj_index = self.P
         names = [f"zeta mode {m + 1}" for m in modes] + ["D > 0"]
+        kinds = [("damping", int(m) + 1) for m in modes] + [("definite", None)]
         if kind == "MFDRF":
             names += [f"row {a} force" for a in plant.actuators]
+            kinds += [("force", a) for a in plant.actuators]
         else:
             names += [f"J {nm}" for nm in x0_names]
+            kinds += [("index", i) for i in range(len(x0_names))]
         self.names = names
+        #: What each constraint is, by name: ``(kind, what)`` with kind ``'damping'`` (the mode
+        #: number), ``'definite'`` (``None``), ``'force'`` (the actuator's DOF label),
+        #: ``'index'`` (the column of ``x0``) or ``'q bound'`` (``'lower'``, ``'upper'``),
+        #: so that a caller never reads a constraint's name to learn what it is.
+        self.kinds = dict(zip(names, kinds))
+        if kind == "LQDRF":
+            self.kinds.update({"log10 q lower bound": ("q bound", "lower"), "log10 q upper bound": ("q bound", "upper")})
         self.nfev = 0
         self.njev = 0
         #: Trial points (line-search evaluations without gradient) whose loop was unstable, so
@@ -456,6 +466,7 @@ def finish_design(kind: Literal["MFDRF", "LQDRF"], plant: Plant, problem: DRFPro
         gamma=float(rows.max()),
         J=J,
         constraints=ev["constraints"],
+        constraint_kinds={c: problem.kinds[c] for c in ev["constraints"]},
         active=ev["active"],
         multipliers=ev["multipliers"],
         max_violation=ev["max_violation"],

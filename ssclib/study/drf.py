@@ -41,7 +41,7 @@ from ..laws.performance import rate_feedback_index, rate_feedback_index_and_grad
 from ..laws.ratefb import closed_loop_matrix
 from ..laws.sensitivity import damping_and_gradient
 from ..model import paper
-from ..model.lab import PAIRS
+from ..model.lab import PAIRS, grid_points
 from ..optim.sumt import SUMTOptions
 from . import lab, lq, published
 from ._rows import extra_rows, paper_rows, per_mode, with_error
@@ -481,20 +481,23 @@ def start_summary(scenario: Scenario) -> pd.DataFrame:
     return df
 
 
-def constraint_text(name: str) -> str:
-    """A constraint of a :class:`~ssclib.laws.drfdesign.DRFDesign` in words
-    (``'zeta mode 2'`` -> ``'damping of mode 2 at its floor'``)."""
-    if name.startswith("zeta mode "):
-        return f"damping of mode {name.split()[-1]} at its floor"
-    if name.startswith("row w") and name.endswith(" force"):
-        return f"force bound of the actuator at grid point {name.split()[1][1:]}"
-    if name.startswith("J mode "):
-        return f"index of mode {name.split()[-1]} equal to β"
-    if name == "D > 0":
+def constraint_text(kind: tuple) -> str:
+    """A constraint of a :class:`~ssclib.laws.drfdesign.DRFDesign` in words, from its kind
+    (:attr:`~ssclib.laws.drfdesign.DRFDesign.constraint_kinds`): ``('damping', 2)`` ->
+    ``'damping of mode 2 at its floor'``. The designs of the study have the mode shapes as
+    initial conditions (``x0 = n_f``): index ``i`` is mode ``i + 1``."""
+    what, key = kind
+    if what == "damping":
+        return f"damping of mode {key} at its floor"
+    if what == "force":
+        return f"force bound of the actuator at grid point {grid_points([key])[0]}"
+    if what == "index":
+        return f"index of mode {key + 1} equal to β"
+    if what == "definite":
         return "smallest eigenvalue of D at its floor"
-    if name.startswith("log10 q "):
-        return f"q at its {name.split()[2]} bound"
-    return name
+    if what == "q bound":
+        return f"q at its {key} bound"
+    raise ValueError(f"unknown constraint kind {kind!r}")
 
 
 def active_constraints(scenario: Scenario, name: DesignName) -> pd.DataFrame:
@@ -503,7 +506,8 @@ def active_constraints(scenario: Scenario, name: DesignName) -> pd.DataFrame:
     ``constraint`` (the solver's name), ``meaning`` (:func:`constraint_text`),
     ``multiplier``."""
     d = variant(scenario, name)
-    return pd.DataFrame([(c, constraint_text(c), float(d.multipliers.get(c, np.nan))) for c in d.active],
+    return pd.DataFrame([(c, constraint_text(d.constraint_kinds[c]), float(d.multipliers.get(c, np.nan)))
+                         for c in d.active],
                         columns=["constraint", "meaning", "multiplier"])
 
 
@@ -511,9 +515,10 @@ def active_text(scenario: Scenario, name: DesignName) -> str:
     """The active constraints of ``name`` as prose: ``'the damping floors of modes 2, 4 and
     6 and the force bounds of the actuators at grid points 5 and 7'``."""
     d = variant(scenario, name)
-    modes_ = [int(c.split()[-1]) for c in d.active if c.startswith("zeta mode ")]
-    rows = [int(c.split()[1][1:]) for c in d.active if c.startswith("row w")]
-    J = [int(c.split()[-1]) for c in d.active if c.startswith("J mode ")]
+    kinds = [d.constraint_kinds[c] for c in d.active]
+    modes_ = [k for what, k in kinds if what == "damping"]
+    rows = grid_points([k for what, k in kinds if what == "force"])
+    J = [k + 1 for what, k in kinds if what == "index"]
     parts = []
     if modes_:
         parts.append(f"the damping floor{'s' if len(modes_) > 1 else ''} of mode{'s' if len(modes_) > 1 else ''} "
@@ -523,8 +528,7 @@ def active_text(scenario: Scenario, name: DesignName) -> str:
                      f"at grid point{'s' if len(rows) > 1 else ''} {mode_numbers_text(rows)}")
     if J:
         parts.append(f"the index bound of mode{'s' if len(J) > 1 else ''} {mode_numbers_text(J)}")
-    parts += [constraint_text(c) for c in d.active
-              if not c.startswith(("zeta mode ", "row w", "J mode "))]
+    parts += [constraint_text(k) for k in kinds if k[0] not in ("damping", "force", "index")]
     if not parts:
         return "no constraint"
     return parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1]

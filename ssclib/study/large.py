@@ -38,6 +38,7 @@ from ..laws.modal import ModalPlant, check_modal, modal_plant
 from ..laws.placement import check_dof_labels, modal_participation
 from ..laws.spillover import ReducedLQG, SpilloverScan, first_modes, reduced_modal_lqg, spillover_scan
 from ..optim._threads import one_blas_thread
+from .designs import Design
 from .large_rules import (
     DesignTargetError,
     check_modes_given,
@@ -55,7 +56,8 @@ __all__ = ["LARGE_DESIGNS", "LargeDesigns", "large_designs", "large_modal_plant"
            "large_lqdrf", "stored_benchmark", "benchmark_facts"]
 
 #: The designs of :func:`large_designs`, in the order of the book's tables.
-LARGE_DESIGNS = ("LQG", "MFDRF", "LQDRF")
+#: The designs of chapter 6, in the tables' order (the paper's three; the tables add the open loop).
+LARGE_DESIGNS = (Design.LQG, Design.MFDRF, Design.LQDRF)
 
 
 
@@ -121,9 +123,9 @@ class LargeDesigns:
 
     def gain(self, design: str) -> np.ndarray:
         """The rate gain ``D`` (lb-s/in.) of ``'MFDRF'`` or ``'LQDRF'``."""
-        if design not in ("MFDRF", "LQDRF"):
+        if design not in (Design.MFDRF, Design.LQDRF):
             raise KeyError(f"rate gains are those of 'MFDRF' and 'LQDRF', got {design!r}.")
-        return (self.mfdrf if design == "MFDRF" else self.lqdrf).D
+        return (self.mfdrf if design == Design.MFDRF else self.lqdrf).D
 
     def report(self, width: int = 88) -> str:
         """What the designs did besides meeting their targets as set (one paragraph per rule
@@ -169,11 +171,11 @@ class LargeDesigns:
         missing = [d for d in ("open loop",) + LARGE_DESIGNS if not isinstance(scans.get(d), SpilloverScan)]
         if missing:
             raise KeyError(f"scans must hold a SpilloverScan for 'open loop', 'LQG', 'MFDRF' and 'LQDRF' (those of "
-                           f"rescan()); missing or not a scan: {', '.join(map(repr, missing))}.")
+                           f"rescan()); missing or not a scan: {', '.join(repr(str(d)) for d in missing)}.")
         rows = []
         for d in ("open loop",) + LARGE_DESIGNS:
             s = scans[d]
-            rows.append({"design": d, "controlled zeta min": float(s.zeta[:n_c].min()),
+            rows.append({"design": str(d), "controlled zeta min": float(s.zeta[:n_c].min()),
                          "unmodelled zeta min": float(s.zeta[n_c:].min()) if s.n_modes > n_c else np.nan,
                          "unstable": len(s.unstable_modes), "scanned": s.n_modes,
                          "max real part": s.max_real_part_scanned,
@@ -186,8 +188,8 @@ class LargeDesigns:
 
 def _scans(model: ModalPlant, n: int, lqg: ReducedLQG, D_mf: np.ndarray, D_lq: np.ndarray) -> dict:
     zero = np.zeros((len(model.plant.actuators), len(model.plant.sensors)))
-    return {"open loop": spillover_scan(model, zero, n), "LQG": spillover_scan(model, lqg.controller, n),
-            "MFDRF": spillover_scan(model, D_mf, n), "LQDRF": spillover_scan(model, D_lq, n)}
+    return {Design.OPEN_LOOP.label: spillover_scan(model, zero, n), Design.LQG.label: spillover_scan(model, lqg.controller, n),
+            Design.MFDRF.label: spillover_scan(model, D_mf, n), Design.LQDRF.label: spillover_scan(model, D_lq, n)}
 
 
 def _settings(settings: LargeSettings | None) -> LargeSettings:
