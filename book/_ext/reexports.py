@@ -3,11 +3,8 @@
 The API pages document every object once, in the module that defines it
 (``ssclib.laws.drf.mfdrf``, ...), while each subpackage re-exports the public names of its
 modules and docstrings may refer to them by the subpackage's name (``ssclib.laws.mfdrf``), or
-by a bare name from another module of the same subpackage. Some modules re-export the names of
-the modules split from them (``ssclib.study.ensemble.Ensemble``, defined in
-``ssclib.study.ensemble_results``), and a class may take methods from a mixin of another module
-(``ssclib.study.drf.DRFDesigns.barrier_path``, documented as
-``ssclib.study.drf_paths.DRFPaths.barrier_path``). Sphinx finds no object of such a name; this
+by a bare name from another module of the same subpackage; a class may take a method from a
+base class of another module (documented there). Sphinx finds no object of such a name; this
 resolves the reference to the object documented where it is defined. Any other missing
 reference is left to Sphinx, so ``-n`` still reports it.
 """
@@ -73,23 +70,6 @@ def _defining_class(target: str) -> str | None:
     return None
 
 
-def _in_subclasses(module_name: str, class_name: str, attr: str) -> list:
-    """``module.Class.attr`` of the classes that take the mixin ``module_name.class_name`` as a
-    base (``ssclib.study.drf.DRFDesigns.design`` for ``design`` inside ``DRFPaths``)."""
-    try:
-        cls = getattr(importlib.import_module(module_name), class_name, None)
-    except (ImportError, ValueError):
-        return []
-    if not inspect.isclass(cls):
-        return []
-    out, todo = [], list(cls.__subclasses__())
-    while todo:
-        sub = todo.pop(0)
-        out.append(f"{sub.__module__}.{sub.__qualname__}.{attr}")
-        todo += sub.__subclasses__()
-    return out
-
-
 def _resolve_reexport(app, env, node, contnode):
     if node.get("refdomain") != "py":
         return None
@@ -99,10 +79,8 @@ def _resolve_reexport(app, env, node, contnode):
     domain = env.get_domain("py")
     names = list(_candidates(target, context))
     if klass and "." not in target:
-        # a bare name inside a class: a method of one of its bases or, inside a mixin, of a class
-        # that takes the mixin as a base
+        # a bare name inside a class: a method of the class or of one of its bases
         names.append(f"{context}.{klass}.{target}")
-        names += _in_subclasses(context, klass, target)
     for name in list(names) + [target]:
         owner = _defining_class(name)
         if owner is not None:
