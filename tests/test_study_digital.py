@@ -19,6 +19,7 @@ from ssclib.digital import (
 from ssclib.model import lab, paper
 from ssclib.study import Design, Scenario, published
 from ssclib.study import digital as study_digital
+from ssclib.study.digital_roots import HOLD_LAG_STEPS
 from ssclib.study import drf as study_drf
 from ssclib.study import lab as study_lab
 from ssclib.study import lq as study_lq
@@ -159,7 +160,7 @@ def test_emulator_reproduces_the_loop_matrix(scenario):
 def test_delay_readings_order_the_lag_of_the_top_modes(scenario):
     kw = dict(sensor_fc_hz=None, output_fc_hz=None, drf_source="paper")
     ideal = study_digital.loop(scenario, "MFDRF", delay_steps=0.0, **kw).roots.real
-    alt = study_digital.loop(scenario, "MFDRF", delay_steps=scenario.pc1000_delay_steps - study_digital.HOLD_LAG_STEPS,
+    alt = study_digital.loop(scenario, "MFDRF", delay_steps=scenario.pc1000_delay_steps - HOLD_LAG_STEPS,
                                **kw).roots.real
     full = study_digital.loop(scenario, "MFDRF", **kw).roots.real
     top = slice(15, 19)
@@ -194,7 +195,7 @@ def test_stabilizing_damping_is_a_threshold(scenario, source):
 def test_phase_lag_is_delay_hold_and_filters(scenario):
     dt, fc = 1e-3, 50.0
     w = 2 * np.pi * fc
-    steps = scenario.pc1000_delay_steps + study_digital.HOLD_LAG_STEPS
+    steps = scenario.pc1000_delay_steps + HOLD_LAG_STEPS
     assert study_digital.phase_lag_deg(scenario, w, dt) == pytest.approx(np.degrees(w * steps * dt))
     # an RC filter adds 45 degrees at its corner
     assert study_digital.phase_lag_deg(scenario, w, dt, corners_hz=[fc]) - study_digital.phase_lag_deg(scenario, w, dt) \
@@ -204,7 +205,7 @@ def test_phase_lag_is_delay_hold_and_filters(scenario):
 
 def test_lag_crossing_of_a_pure_delay_is_analytic(scenario):
     dt = 1 / scenario.drf_rate_hz
-    steps = scenario.pc1000_delay_steps + study_digital.HOLD_LAG_STEPS
+    steps = scenario.pc1000_delay_steps + HOLD_LAG_STEPS
     for deg in (90.0, 270.0):
         assert study_digital.lag_crossing_hz(scenario, dt, deg) == pytest.approx(deg / 360 / (steps * dt), rel=1e-9)
     corners = (scenario.sensor_filter_hz, scenario.output_filter_hz)
@@ -360,7 +361,7 @@ def test_lag_table_is_the_lag_formula(scenario):
     t = study_digital.lag_table(scenario)
     dt, steps = study_digital.dt(scenario, "MFDRF"), scenario.pc1000_delay_steps
     omega = 2 * np.pi * t["frequency"].to_numpy()
-    np.testing.assert_allclose(t["lag delay"], np.degrees(omega * (steps + study_digital.HOLD_LAG_STEPS) * dt))
+    np.testing.assert_allclose(t["lag delay"], np.degrees(omega * (steps + HOLD_LAG_STEPS) * dt))
     assert (t["lag filters"] > t["lag delay"]).all()
     feeds = np.cos(np.radians(t["lag filters"])) < 0
     assert ((t["rule"] == "feeds") == feeds).all()

@@ -53,7 +53,7 @@ def _candidates(target: str, context: str):
 
 def _defining_class(target: str) -> str | None:
     """``module.Base.attr`` for a target ``module.Class.attr`` whose class takes ``attr`` from a
-    base class (a mixin) of another module; None for any other target."""
+    base class of another module; None for any other target."""
     class_path, _, attr = target.rpartition(".")
     module_name, _, class_name = class_path.rpartition(".")
     if not module_name.startswith("ssclib"):

@@ -76,7 +76,7 @@ show(settings, {"name": "setting", "value": "value", "unit": "unit",
 
 # %% tags=["remove-input"]
 from ssclib.model.lab import grid_points
-from ssclib.study.digital import HOLD_LAG_STEPS
+from ssclib.study.digital_roots import HOLD_LAG_STEPS
 
 n6, steps = sc.n_modelled, sc.pc1000_delay_steps
 glue_all({
@@ -405,7 +405,7 @@ glue_all({"check_digits": int(np.floor(min(chk.min_digits_parts, CAP))),
 # ({func}`ssclib.core.tracking.associate_roots`) and mapped to the s plane on the branch of
 # $\ln z / \Delta t$ nearest each mode's continuous root; the real part $\ln|z|/\Delta t$ does
 # not depend on the branch. {func}`ssclib.study.digital.loop` assembles this loop
-# for each law and returns the root of every mode ({class}`ssclib.study.digital.DigitalRoots`).
+# for each law and returns the root of every mode ({class}`ssclib.study.digital_roots.DigitalRoots`).
 #
 # The hold first, in sight: {func}`ssclib.digital.discretize.zoh` against
 # {func}`scipy.signal.cont2discrete`, and the two input blocks of the delayed hold

@@ -64,7 +64,7 @@ print(f"virtual lab: probes at {', '.join(sc.vlab_probes)}, excitation at "
       f"{sc.vlab_excitation}, modes 7-19 damped {sc.vlab_higher_mode_damping:g}")
 
 # %% tags=["remove-input"]
-from ssclib.study.digital import HOLD_LAG_STEPS
+from ssclib.study.digital_roots import HOLD_LAG_STEPS
 
 n_dof, n_R = int(paper.value("n")), sc.n_modelled
 zeta_ol = paper.open_loop_damping()[:n_R]  # measured damping of modes 1-6 (Table 4)

@@ -42,7 +42,7 @@ True
 from . import cache, designs, lab, published, scenario
 from .cache import clear_cache
 from .designs import DIGITAL_DESIGNS, DRF_DESIGNS, LQ_DESIGNS, VLAB_DESIGNS, Design, LQDRFVariant
-from .digital import DigitalRoots, LQGControllerDesign
+from .digital_roots import DigitalRoots, LQGControllerDesign
 from .lab import LabModels
 from .lq import LQ_WEIGHTS, TABLE5_REDUCED_WEIGHTS, LQLoop
 from .scenario import SOURCES, Scenario

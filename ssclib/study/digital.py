@@ -18,8 +18,9 @@ Every result is a function of a :class:`~ssclib.study.scenario.Scenario`
 Settings from the scenario: ``drf_rate_hz``, ``lqg_dt``, ``pc1000_delay_steps``,
 ``output_filter_hz``, ``sensor_filter_hz``, ``series_terms``. A design is a
 :class:`~ssclib.study.designs.Design` of :data:`~ssclib.study.designs.DIGITAL_DESIGNS` or its
-label; the tables show the labels. The results of the loops (:class:`DigitalRoots`,
-:class:`LQGControllerDesign`) are in :mod:`ssclib.study.digital_roots` and importable from here.
+label; the tables show the labels. The results of the loops
+(:class:`~ssclib.study.digital_roots.DigitalRoots`,
+:class:`~ssclib.study.digital_roots.LQGControllerDesign`) are in :mod:`ssclib.study.digital_roots`.
 Real parts in 1/s, frequencies in Hz or rad/s as named, gains in lb-s/in.
 """
 
@@ -65,7 +66,6 @@ from .digital_roots import (
 from .scenario import Scenario
 
 __all__ = [
-    "HOLD_LAG_STEPS", "LQGControllerDesign", "DigitalRoots",
     "cases", "dt", "lqg_controller", "pc1000", "matrix", "pole_check", "continuous_roots", "loop",
     "roots_table", "sensor_filter_sensitivity", "sampling_rate_sweep", "stabilizing_higher_mode_damping",
     "phase_lag_deg", "lag_crossing_hz", "rate_feedback_destabilized",

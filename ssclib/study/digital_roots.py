@@ -6,7 +6,7 @@ controller, and the checks of the laws' names and the loop settings (Sec. IV; Eq
 PC-1000 per structural mode, unfolded from ``z`` to the s plane (1/s);
 :class:`LQGControllerDesign` the reduced LQG controller the PC-1000 runs (Eqs. 11-13, 21).
 Made by the functions of :mod:`ssclib.study.digital` (:func:`ssclib.study.digital.loop`,
-:func:`ssclib.study.digital.lqg_controller`), which also re-exports the result classes. The
+:func:`ssclib.study.digital.lqg_controller`). The
 three laws are :data:`ssclib.study.designs.DIGITAL_DESIGNS`.
 """
 
