@@ -611,14 +611,7 @@ def test_lowest_modes_refuses_by_name_or_answers(grid, k, sigma, rtol, sturm):
 # ------------------------------------------------------------------ ssclib.study.large: the lab beam refined
 
 
-@pytest.fixture(scope="module")
-def study():
-    from ssclib.study import Scenario
-
-    return Scenario()
-
-
-def test_refinement_functions_refuse_what_is_not_a_scenario(study):
+def test_refinement_functions_refuse_what_is_not_a_scenario(scenario):
     from ssclib.study.refinement import lab_modal_plant, refined_scenario, refinement
 
     # once: AttributeError ('str' object has no attribute 'with_changes')
@@ -631,7 +624,7 @@ def test_refinement_functions_refuse_what_is_not_a_scenario(study):
 @given(n_subs=st.one_of(_junk, st.just(()), st.lists(st.one_of(st.integers(-1, 3), st.floats(0, 3)), max_size=3)),
        n_scan=st.one_of(st.just(10), _junk), k_design=st.one_of(st.just(8), _junk),
        progress=st.one_of(st.just(False), _junk))
-def test_refinement_refuses_its_arguments_before_any_design(study, n_subs, n_scan, k_design, progress):
+def test_refinement_refuses_its_arguments_before_any_design(scenario, n_subs, n_scan, k_design, progress):
     from ssclib.study.refinement import refinement
 
     valid = (isinstance(n_subs, (list, tuple)) and bool(n_subs) and all(_count(s, 1) for s in n_subs)
@@ -640,22 +633,22 @@ def test_refinement_refuses_its_arguments_before_any_design(study, n_subs, n_sca
         return
     # once: an int n_subs raised "'int' object is not iterable", () returned an empty table, a
     # bad entry was found only after the designs of the entries before it
-    _outcome(lambda: refinement(study, n_subs, n_scan, k_design, progress), False,
+    _outcome(lambda: refinement(scenario, n_subs, n_scan, k_design, progress), False,
              "n_subs", "n_scan", "k_design", "progress")
 
 
 @_FEW
 @given(k=st.one_of(st.none(), _junk, st.integers(1, 19)), hm=st.one_of(st.just(0.0), _junk, st.floats(0, 0.9)),
        n_sub=st.one_of(_junk, st.integers(1, 3)))
-def test_lab_modal_plant_and_refined_scenario_refuse_by_name(study, k, hm, n_sub):
+def test_lab_modal_plant_and_refined_scenario_refuse_by_name(scenario, k, hm, n_sub):
     from ssclib.study.refinement import lab_modal_plant, refined_scenario
 
-    out = _outcome(lambda: lab_modal_plant(study, k, hm), (k is None or _count(k, 1)) and _in(hm, 0, 1, high_open=True),
+    out = _outcome(lambda: lab_modal_plant(scenario, k, hm), (k is None or _count(k, 1)) and _in(hm, 0, 1, high_open=True),
                    "k must", "higher_modes")
     if out is not None:
         assert out.n_retained == (19 if k is None else min(k, 19))
     if not _count(n_sub, 1):
-        _outcome(lambda: refined_scenario(study, n_sub), False, "n_sub")
+        _outcome(lambda: refined_scenario(scenario, n_sub), False, "n_sub")
 
 
 # ------------------------------------------------------------------ LargeDesigns: its methods' arguments

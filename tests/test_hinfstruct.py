@@ -14,6 +14,7 @@ import slycot
 
 import ssclib
 
+from ssclib import study
 from ssclib.optim.multistart import OptimizationError
 from ssclib.robust.hinfstruct import (
     Order,
@@ -367,10 +368,10 @@ def test_compleib_ac4_stays_above_the_full_order_hinfsyn_optimum():
 
 
 @pytest.mark.slow
-def test_lab_size_colocated_design(study):
+def test_lab_size_colocated_design(scenario):
     # the laboratory's size: 19 modes (38 states), 3 colocated force actuators and velocity
     # sensors; w = forces at the actuators, z = the displacements there and the weighted forces
-    P = study.models(0.02).full
+    P = study.lab.models(scenario, 0.02).full
     A, B, C = np.array(P.A), np.array(P.B), np.array(P.C)
     Cd = np.array(P.displacement_rows(["w5", "w7", "w9"]))
     open_loop = hinfnorm(A, B, Cd).norm

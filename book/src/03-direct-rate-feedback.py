@@ -286,7 +286,8 @@ glue_all({"n_m": sc.n_m, "zeta_l": sc.zeta_l, "n_f": sc.lqdrf_n_f, "q_lower": f"
 
 # %% tags=["nbval-check-output", "hide-output"]
 mf = study.drf.design(scenario, Design.MFDRF)  # the cached result of laws.mfdrf
-ENTRIES, upper = study.drf.entries(scenario), study.drf.free_entries  # d55, d57, ... of a gain
+ENTRIES = study.drf.entries(scenario)  # d55, d57, ... of a gain
+upper = study.drf.free_entries
 print(mf.fallback_summary())
 starts = study.drf.start_summary(scenario)
 failed = starts[~starts.feasible]
@@ -427,7 +428,8 @@ print(f"{scales.size} scales; largest real part for s > 0: {worst:.3f} 1/s")
 # kept by the study):
 
 # %% tags=["nbval-check-output"]
-ex = study.drf.variant(scenario, LQDRFVariant(exact=True))  # the cached result of laws.lqdrf
+EXACT = LQDRFVariant(exact=True)
+ex = study.drf.variant(scenario, EXACT)  # the cached result of laws.lqdrf
 print(f"beta = {ex.objective:.3f} at q = {ex.q:.0e}; J_i = {np.round(ex.J, 2)}")
 print(ex.fallback_summary().replace("; ", "\n"))
 
@@ -449,14 +451,14 @@ print(f"one more start: β = {again.objective:.3f}, q = {again.q:.0e}")
 # The design's evidence and active constraints:
 
 # %% tags=["nbval-check-output", "hide-output"]
-display(show(study.drf.evidence(scenario, LQDRFVariant(exact=True))))
-show(study.drf.active_constraints(scenario, LQDRFVariant(exact=True)), ACTIVE, digits="g2")
+display(show(study.drf.evidence(scenario, EXACT)))
+show(study.drf.active_constraints(scenario, EXACT), ACTIVE, digits="g2")
 
 # %% tags=["remove-input"]
 J_effort = rate_feedback_index(m0.full, ex.D, np.eye(38), sc.lq_r * np.eye(3), m0.x0, 0.0)
 jmax = int(np.argmax(ex.J)) + 1
 glue_all({"q_share": 1 - J_effort[jmax - 1] / ex.J[jmax - 1], "ex_jmax": jmax,
-          "ex_active": study.drf.active_text(scenario, LQDRFVariant(exact=True)), "ex_q": f"{ex.q:g}",
+          "ex_active": study.drf.active_text(scenario, EXACT), "ex_q": f"{ex.q:g}",
           "ex_q_at_bound": "the lower bound" if np.isclose(ex.q, sc.lqdrf_q_lower) else "inside the range"})
 
 # %% [markdown]
@@ -771,7 +773,8 @@ def real_parts(D):  # 1/s, of the 19 tracked modes under u = -D y (Eq. 31)
 
 margins = {"MFDRF": real_parts(mf.D), "LQDRF": real_parts(lq.D),
            "LQDRF (Table 1 gain)": real_parts(Dpub),
-           "LQG (reduced model, 3 sensors)": study.lq.loop(scenario, Design.LQG).roots.real}
+           "LQG (reduced model, 3 sensors)":
+               study.lq.loop(scenario, Design.LQG).roots.real}
 fig, ax = plt.subplots(figsize=style.figsize(4.0))
 plots.plot_stability_margins(margins, ax=ax, linthresh=1e-3,
                              styles={"LQDRF (Table 1 gain)": {"mfc": "none"}})
@@ -887,7 +890,8 @@ glue_all({"z3": sc.higher_mode_damping_table3, "j3_paper_ok": mode_numbers_text(
 # Real parts in 1/s (no damping in modes 7-19):
 
 # %% tags=["nbval-check-output"]
-show(study.drf.comparison(scenario, 4, exact=False, unit="1/s"), digits="g3", index="mode")
+show(study.drf.comparison(scenario, 4, exact=False, unit="1/s"), digits="g3",
+     index="mode")
 
 # %% [markdown]
 # The errors of the real parts against Table 4, gain by gain:
@@ -922,7 +926,8 @@ glue_all({"t4_mf_max": er.loc["MFDRF", "largest 1-6"], "t4_hi_lo": er["median 7-
 # $\beta$ and the damping:
 
 # %% tags=["nbval-check-output"]
-design_row = study.drf.nf_sensitivity(scenario, ["interior penalty"], n_f_values=[sc.lqdrf_n_f])
+design_row = study.drf.nf_sensitivity(scenario, ["interior penalty"],
+                                      n_f_values=[sc.lqdrf_n_f])
 nf = pd.concat([design_row, study.drf.nf_sensitivity(scenario, ["exact optimum"])])
 show(nf, {"n_f": "n_f", "method": "method", "beta": "β (in.² cs)",
           **{f"zeta {k}": f"ζ{k}" for k in range(1, 7)}}, digits={"β (in.² cs)": 3})
@@ -1159,7 +1164,8 @@ print("active:", ", ".join(high.active))
 # %%
 from ssclib.optim.sumt import SUMTOptions
 
-early = study.drf.design(scenario.replace(lqdrf_sumt=SUMTOptions(tol=0.1)), Design.LQDRF)
+coarse = scenario.replace(lqdrf_sumt=SUMTOptions(tol=0.1))
+early = study.drf.design(coarse, Design.LQDRF)
 print(f"{len(early.path)} cycles; largest gain difference from Table 1: "
       f"{study.drf.gain_distance(early.D):.4f} lb-s/in.")
 print("damping of modes 1-6:", np.round(early.zeta, 4))

@@ -435,7 +435,8 @@ plt.show()
 
 # %%
 roof = ["w30_0", "w30_3"]
-show(large_rules.pair_reach(mine, low, roof, n_modes=6), digits={"Hz": 3, "participation": 3})
+show(large_rules.pair_reach(mine, low, roof, n_modes=6),
+     digits={"Hz": 3, "participation": 3})
 try:
     large.large_designs(mine, roof, tower_settings)
 except large_rules.DesignTargetError as err:

@@ -168,7 +168,8 @@ else:
 
 # %% mystnb={"figure": {"caption": "The fitted parameters of the converged members relative to the stored fit: the central 95 % of the members (line), the middle half (box) and the median (tick). The order is that of chapter 1's sensitivity table, most sharply determined first.", "name": "fig-ch7-parameters"}} tags=["hide-input"]
 sens = calibration.fit_sensitivity(lab.lab_parameters())
-names = list(pd.DataFrame(sens).sort_values("jacobian norm", ascending=False)["parameter"])
+names = list(pd.DataFrame(sens).sort_values("jacobian norm",
+                                            ascending=False)["parameter"])
 stored = {n: getattr(lab.lab_parameters(), n) for n in names}
 figures.plot_parameter_spread(ok, stored, names)
 plt.show()
