@@ -132,6 +132,14 @@ class VlabMeasurement:
         return frf_error(self.H, ref)
 
 
+def _probe_index(scenario: Scenario, probe: str) -> int:
+    """The column of ``probe`` among the scenario's probes; ``KeyError`` naming them otherwise."""
+    probes = scenario.vlab_probes
+    if probe not in probes:
+        raise KeyError(f"probe must be one of {probes}, got {probe!r}.")
+    return probes.index(probe)
+
+
 def _defaults(scenario, higher_modes, drf_source):
     sc = scenario
     if drf_source is not None:
@@ -295,10 +303,7 @@ def feature_comparison(scenario: Scenario, design: str = Design.MFDRF, probe: st
     errors of the measurement against theory and against the exact DFRF (%).
     """
     sc = scenario
-    probes = sc.vlab_probes
-    if probe not in probes:
-        raise KeyError(f"probe must be one of {probes}, got {probe!r}.")
-    j = probes.index(probe)
+    j = _probe_index(scenario, probe)
     _, drf_source = _defaults(scenario, None, drf_source)
     f_step = sc.vlab_feature_step_hz if f_step is None else check_positive(f_step, "f_step (Hz)")
     meas = measurement(scenario, design, method, drf_source=drf_source, **kw)
@@ -529,10 +534,7 @@ def estimator_errors(scenario: Scenario, designs: Sequence[str] = VLAB_DESIGNS,
     :meth:`VlabMeasurement.error`), ``median vs theory %`` (the same against the continuous
     theory) and ``median |H| vs theory %`` (the magnitude alone against theory), at ``probe``.
     """
-    probes = scenario.vlab_probes
-    if probe not in probes:
-        raise KeyError(f"probe must be one of {probes}, got {probe!r}.")
-    j = probes.index(probe)
+    j = _probe_index(scenario, probe)
     rows = []
     for d in designs:
         for method in methods:
@@ -554,10 +556,7 @@ def settling_errors(scenario: Scenario, settle_periods: Sequence[int] = (0, 1, 4
     Columns ``settling periods`` (``k``, or ``'steady state'`` in the last row), ``settling
     s`` (``k`` times the period, s; NaN for the steady state) and ``median vs exact %``.
     """
-    probes = scenario.vlab_probes
-    if probe not in probes:
-        raise KeyError(f"probe must be one of {probes}, got {probe!r}.")
-    j = probes.index(probe)
+    j = _probe_index(scenario, probe)
     rows = []
     for k in settle_periods:
         if isinstance(k, bool) or int(k) != k or k < 0:
