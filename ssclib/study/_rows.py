@@ -1,5 +1,5 @@
 """Tidy rows of the reproduced tables: the paper's rows with the model's values, extra rows, the
-relative error. Shared by the chapters' namespaces of :mod:`ssclib.study`."""
+relative error. Shared by the chapters' modules of :mod:`ssclib.study`."""
 
 from __future__ import annotations
 
