@@ -76,3 +76,35 @@ def test_helpers_refuse_what_they_cannot_compare():
     with pytest.raises(ValueError, match="must pin one version"):
         pins(["numpy>=1.26"])
     assert requirements(["# comment", "-e .", "SciPy>=1.11.1,<2  # why"])["scipy"].specifier.contains("1.11.1")
+
+
+def import_names(environment) -> set[str]:
+    """The top-level import names of the environment's distributions (from their installed
+    metadata; the distribution's name with ``-`` as ``_`` when it is not installed)."""
+    from importlib.metadata import PackageNotFoundError, distribution
+
+    names = set()
+    for name in environment:
+        try:
+            top = distribution(name).read_text("top_level.txt")
+        except PackageNotFoundError:
+            top = None
+        names |= set(top.split()) if top else {name.replace("-", "_")}
+    return names
+
+
+def shadowing(modules, names) -> list[str]:
+    """The ssclib modules whose last name part is an import name of the environment."""
+    return sorted(m for m in modules if m.rsplit(".", 1)[-1] in names)
+
+
+def test_no_module_of_ssclib_is_named_like_a_dependency(environment):
+    import pkgutil
+
+    import ssclib
+
+    names = import_names(environment)
+    assert {"control", "numpy", "pandas", "joblib"} <= names
+    modules = [m.name for m in pkgutil.walk_packages(ssclib.__path__, "ssclib.")]
+    assert shadowing(modules, names) == []
+    assert shadowing(["ssclib.control", "ssclib.laws.lq"], names) == ["ssclib.control"]  # the check can fail
