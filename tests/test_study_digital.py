@@ -129,7 +129,7 @@ def test_lqg_zoh_loop_modes_1_to_6_within_10_percent(scenario):
 @pytest.mark.parametrize("design", ["MFDRF", "LQDRF"])
 def test_drf_ideal_loop_close_to_continuous_and_stable(scenario, design, source):
     ideal = study_digital.loop(scenario, design, delay_steps=0.0, sensor_fc_hz=None, output_fc_hz=None,
-                                 drf_source=source)
+                               drf_source=source)
     cont = study_digital.continuous_roots(scenario, design, source)
     assert ideal.is_stable
     np.testing.assert_allclose(ideal.roots.real[:6], cont.real[:6], rtol=0.02)
@@ -161,7 +161,7 @@ def test_delay_readings_order_the_lag_of_the_top_modes(scenario):
     kw = dict(sensor_fc_hz=None, output_fc_hz=None, drf_source="paper")
     ideal = study_digital.loop(scenario, "MFDRF", delay_steps=0.0, **kw).roots.real
     alt = study_digital.loop(scenario, "MFDRF", delay_steps=scenario.pc1000_delay_steps - HOLD_LAG_STEPS,
-                               **kw).roots.real
+                             **kw).roots.real
     full = study_digital.loop(scenario, "MFDRF", **kw).roots.real
     top = slice(15, 19)
     assert np.all(ideal[top] < alt[top]) and np.all(alt[top] < full[top])

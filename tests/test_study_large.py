@@ -194,7 +194,7 @@ def test_brackets_are_settings_and_widen_geometrically(example):
     ports = list(example.info["ports"].values())
     base = dict(zeta=0.005, k_design=12, n_scan=20, n_starts=1, local_samples=20)
     d = large.large_designs(example, ports, large_rules.LargeSettings(lq_r_bounds=(1e-3, 1e-1), alpha_bracket=(2.0, 3.0),
-                                                                **base))
+                                                                      **base))
     assert any("control weight" in n and "widened" in n for n in d.notes)
     assert any("alpha shift" in n and "widened" in n for n in d.notes)
     with pytest.raises(large_rules.DesignTargetError, match="control-weight rule"):
@@ -264,7 +264,7 @@ def test_a_failed_polish_is_accepted_with_its_evidence_and_said_so(example, monk
     from ssclib.optim.multistart import OptimizationError
     with pytest.raises(OptimizationError, match="polishing"):
         large.large_mfdrf(dm, large_rules.LargeSettings(zeta=0.005, k_design=12, n_scan=20, n_starts=2,
-                                                  accept_unpolished=False))
+                                                        accept_unpolished=False))
 
 
 def test_a_time_budget_skips_the_remaining_starts(example):
@@ -294,7 +294,7 @@ def test_a_floor_beyond_what_rate_feedback_gives_is_dropped_by_the_ray_probe():
     K = 2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)
     s = Structure(np.eye(n), K, tuple(f"a{i}" for i in range(n)))
     st = large_rules.LargeSettings(n_controlled=3, k_design=8, n_scan=8, n_starts=1, local_samples=20, zeta_floor=0.1,
-                             max_dropped=1)
+                                   max_dropped=1)
     modes = s.modes().lowest(st.scan_basis)
     dm = large.large_modal_plant(s, modes, ["a9"], st, st.k_design)
     ray = large_rules.ray_damping(dm, range(3), st.zeta_floor)

@@ -66,7 +66,7 @@ print(f"{m0.structure.n} degrees of freedom, {m0.full.n_states} states, "
 
 # %% tags=["nbval-check-output", "hide-output"]
 show(study.drf.settings(scenario), {"name": "setting", "value": "value", "unit": "unit",
-                            "source": "source", "note": "where it comes from"})
+                                    "source": "source", "note": "where it comes from"})
 
 # %% [markdown]
 # ## Formulation

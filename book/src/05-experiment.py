@@ -395,7 +395,7 @@ glue_all({"n_period": int(n_period), "t_period": n_period / sc.drf_rate_hz})
 
 # %% mystnb={"figure": {"caption": "The paper's Fig. 5 recreated: magnitude of the DFRF at grid point 6 due to excitation at grid point 9 for the four loops, the virtual lab's single-period measurement on the left (a, c, e, g), the full-order continuous theory on the right (b, d, f, h). The crosses in c and d are the four MFDRF values the paper quotes from its experiment and its theory (Sec. V). Each loop has its colour and line style throughout the book.", "name": "fig-ch5-fig5"}} tags=["hide-input"]
 quoted = study.published.fig5().pivot(index="feature", columns="quantity",
-                            values="paper")
+                                      values="paper")
 plots.plot_dfrf_pairs(single, probe_index=sc.vlab_probes.index("w6"),
                       paper_marks={"MFDRF": quoted})
 plt.tight_layout()
@@ -1064,7 +1064,7 @@ for dt in (sc.lqg_dt, sc.lqg_dt / 2):
 
 # %%
 noisy = study.vlab.feature_comparison(scenario, Design.MFDRF, "w6",
-                                     probe_noise_rms=1e-3)
+                                      probe_noise_rms=1e-3)
 show(noisy, {"feature": "feature",
              "measured vs exact %": "measured vs exact (%)"}, digits=1)
 

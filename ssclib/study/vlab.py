@@ -519,7 +519,7 @@ def stability_thresholds(scenario: Scenario, designs: Sequence[str] = DIGITAL_DE
             else:
                 cont = float(brentq(worst, 0.0, upper, xtol=xtol))
         in_lab = digital.stabilizing_higher_mode_damping(scenario, d, drf_source=drf_source, upper=upper,
-                                                          xtol=xtol)
+                                                         xtol=xtol)
         rows.append((str(d), float(cont), float(in_lab)))
     return pd.DataFrame(rows, columns=["design", "continuous", "virtual lab"])
 
