@@ -39,7 +39,7 @@ Examples
 True
 """
 
-from . import cache, designs, lab, published, scenario
+from . import cache, designs, digital, drf, lab, lq, published, robust, scenario, tables, vlab
 from .cache import clear_cache
 from .designs import DIGITAL_DESIGNS, DRF_DESIGNS, LQ_DESIGNS, VLAB_DESIGNS, Design, LQDRFVariant
 from .digital_roots import DigitalRoots, LQGControllerDesign
@@ -49,7 +49,6 @@ from .scenario import SOURCES, Scenario
 from .tables import CONTRACT_TABLES
 from .text import mode_numbers_text
 from .vlab import TheoryLoop, VlabMeasurement
-from . import digital, drf, lq, robust, tables, vlab  # noqa: E402  the chapters' results
 
 __all__ = [
     "Scenario",

@@ -32,7 +32,7 @@ import pandas as pd
 
 from .scenario import Scenario
 
-__all__ = ["MAX_SCENARIOS", "cached", "clear_cache", "cache_size", "key_value", "remember"]
+__all__ = ["MAX_SCENARIOS", "cached", "clear_cache", "cache_size"]
 
 #: How many scenarios' results are kept (the least recently used scenario is dropped first).
 MAX_SCENARIOS = 8
@@ -42,7 +42,7 @@ _STORE: OrderedDict = OrderedDict()  # scenario -> {(function, args, kwargs): re
 F = TypeVar("F", bound=Callable)
 
 
-def key_value(v: object) -> object:
+def _key_value(v: object) -> object:
     """A hashable, value-normalized form of a cache key argument."""
     if isinstance(v, enum.Enum):
         v = v.value
@@ -57,7 +57,7 @@ def key_value(v: object) -> object:
     if isinstance(v, np.ndarray):
         return ("array", v.dtype.str, v.shape, v.tobytes())
     if isinstance(v, (tuple, list)):
-        return tuple(key_value(x) for x in v)
+        return tuple(_key_value(x) for x in v)
     return v
 
 
@@ -85,10 +85,9 @@ def cached(func: F) -> F:
                             f"got {type(scenario).__name__}.")
         bound = sig.bind(scenario, *args, **kwargs)
         bound.apply_defaults()
-        key = (name, tuple((k, key_value(v)) for k, v in list(bound.arguments.items())[1:]))
-        return remember(scenario, key, lambda: func(scenario, *args, **kwargs))
+        key = (name, tuple((k, _key_value(v)) for k, v in list(bound.arguments.items())[1:]))
+        return _remember(scenario, key, lambda: func(scenario, *args, **kwargs))
 
-    wrapper.uncached = func  # the computation itself, for a timing or a check
     return wrapper  # type: ignore[return-value]
 
 
@@ -108,9 +107,9 @@ def cache_size(scenario: object = None) -> int:
     return len(_STORE.get(scenario, {}))
 
 
-def remember(scenario: object, key: object, compute: Callable[[], object]) -> object:
-    """The result stored for ``scenario`` under ``key``, computed by ``compute()`` the first time
-    (the store of :func:`cached`, for callers that build their own key)."""
+def _remember(scenario: object, key: object, compute: Callable[[], object]) -> object:
+    """The result stored for ``scenario`` under ``key``, computed by ``compute()`` the first
+    time; the least recently used scenarios beyond :data:`MAX_SCENARIOS` are dropped."""
     try:
         results = _STORE[scenario]
         _STORE.move_to_end(scenario)

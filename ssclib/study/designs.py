@@ -21,8 +21,10 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
+from ..core._checks import check_choice
+
 __all__ = ["Design", "LQDRFVariant", "LQ_DESIGNS", "DRF_DESIGNS", "DIGITAL_DESIGNS", "VLAB_DESIGNS",
-           "design_named"]
+           "labels", "check_design", "design_named"]
 
 
 class Design(enum.StrEnum):
@@ -52,16 +54,24 @@ DIGITAL_DESIGNS = (Design.MFDRF, Design.LQDRF, Design.LQG)
 VLAB_DESIGNS = (Design.OPEN_LOOP,) + DIGITAL_DESIGNS
 
 
-def design_named(design: str, allowed: tuple, what: str = "design") -> Design:
-    """``design`` (a :class:`Design` or its label) as a member of ``allowed``; ``KeyError`` naming
-    the allowed labels otherwise."""
+def labels(designs: tuple) -> tuple[str, ...]:
+    """The labels of ``designs`` (members or labels), in order."""
+    return tuple(str(d) for d in designs)  # a Design's str() is its label
+
+
+def check_design(design: Design | str, allowed: tuple, name: str = "design") -> Design:
+    """``design`` (a :class:`Design` of ``allowed`` or its label) as the member; ``ValueError``
+    naming the argument ``name`` and the allowed labels otherwise."""
+    check_choice(design, name, labels(allowed))
+    return Design(design)
+
+
+def design_named(design: Design | str, allowed: tuple, what: str = "design") -> Design:
+    """:func:`check_design` for a look-up: ``KeyError`` naming the allowed labels."""
     try:
-        d = Design(design)
+        return check_design(design, allowed)
     except (ValueError, TypeError):
-        d = None
-    if d is None or d not in allowed:
-        raise KeyError(f"{what}s are {tuple(a.label for a in allowed)}; got {design!r}.")
-    return d
+        raise KeyError(f"{what}s are {labels(allowed)}; got {design!r}.") from None
 
 
 @dataclass(frozen=True)

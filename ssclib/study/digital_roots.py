@@ -19,12 +19,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..laws.lq import observer_controller
-from ..core._checks import check_choice, check_in_range, check_positive, readonly
+from ..core._checks import check_in_range, check_positive, readonly
 from ..core.closedloop import Controller
 from ..core.statespace import Plant
 from ..digital.discretize import MAX_DELAY_STEPS
 from ..digital.sampled import SampledClosedLoop
-from .designs import DIGITAL_DESIGNS, Design
+from .designs import DIGITAL_DESIGNS, Design, check_design, labels
 
 __all__ = ["HOLD_LAG_STEPS", "LQGControllerDesign", "DigitalRoots"]
 
@@ -33,27 +33,19 @@ __all__ = ["HOLD_LAG_STEPS", "LQGControllerDesign", "DigitalRoots"]
 HOLD_LAG_STEPS = 0.5
 
 
-def _labels(designs: Sequence) -> tuple[str, ...]:
-    return tuple(str(d) for d in designs)  # a Design's str() is its label
-
-
 def check_digital_design(design: Design | str) -> Design:
     """``design`` (one of :data:`~ssclib.study.designs.DIGITAL_DESIGNS` or its label) as a
     :class:`~ssclib.study.designs.Design`; ``ValueError`` naming the three laws otherwise."""
-    check_choice(design, "design", _labels(DIGITAL_DESIGNS))
-    return Design(design)
+    return check_design(design, DIGITAL_DESIGNS)
 
 
 def check_designs(designs: Sequence, allowed: Sequence = DIGITAL_DESIGNS) -> tuple:
     """A sequence of designs (members or labels of ``allowed``) as a tuple of
     :class:`~ssclib.study.designs.Design` members (a single name is refused: it would be read
     letter by letter)."""
-    labels = _labels(allowed)
     if isinstance(designs, str) or not isinstance(designs, Sequence):
-        raise TypeError(f"designs must be a sequence of design names from {labels}, got {designs!r}.")
-    for d in designs:
-        check_choice(d, "designs entries", labels)
-    return tuple(Design(d) for d in designs)
+        raise TypeError(f"designs must be a sequence of design names from {labels(allowed)}, got {designs!r}.")
+    return tuple(check_design(d, allowed, "designs entries") for d in designs)
 
 
 def check_corner(value: Any, default: float | None, name: str) -> float | None:

@@ -68,7 +68,7 @@ from ..model import paper
 from . import lab, published
 from ._rows import extra_rows, paper_rows, per_mode, with_error
 from .cache import cached
-from .designs import LQ_DESIGNS, Design
+from .designs import LQ_DESIGNS, Design, check_design, labels
 from .lab import LabModels
 from .scenario import Scenario
 from .text import mode_numbers_text
@@ -98,17 +98,8 @@ TABLE5_REDUCED_WEIGHTS = ("modal", "partition", "Guyan", "identity")
 #: (the paper's 3 % rule, :func:`control_weight_rule`) or None (the scenario's ``lq_r``).
 ControlWeight = float | str | None
 
-_LQ_LABELS = tuple(d.label for d in LQ_DESIGNS)
-
-
 def _check_weight(weight):
     check_choice(weight, "weight", LQ_WEIGHTS)
-
-
-def _check_design(design) -> Design:
-    """``design`` (a :class:`Design` of :data:`LQ_DESIGNS` or its label) as the member."""
-    check_choice(design, "design", _LQ_LABELS)
-    return Design(design)
 
 
 def _check_models(m):
@@ -343,7 +334,7 @@ def loop_matrices(scenario: Scenario, design: Design | str, m: LabModels, weight
     (:func:`stabilizing_higher_mode_damping`) passes False and they are designed anew. The
     reduced-model controller never depends on ``m``.
     """
-    design = _check_design(design)
+    design = check_design(design, LQ_DESIGNS)
     _check_models(m)
     cached = check_bool(cached, "cached")
     rv = r_value(scenario, r, weight)
@@ -370,7 +361,7 @@ def loop_matrices(scenario: Scenario, design: Design | str, m: LabModels, weight
         R = rv * np.eye(p.B.shape[1])
         A_E, Q_E = reduced_lqg_matrices(p, pr, reg.F, kf.K, Q, R)
         return A_E, Q_E, reduced_lqg_x0(m.x0, pr.n_states)
-    raise ValueError(f"design must be one of {_LQ_LABELS}, got {design!r}.")
+    raise ValueError(f"design must be one of {labels(LQ_DESIGNS)}, got {design!r}.")
 
 
 @cached
@@ -400,7 +391,7 @@ def loop(scenario: Scenario, design: Design | str, higher_modes: float = 0.0, we
     >>> loop.design.label, loop.A_cl.shape, loop.unstable_modes
     ('LQR', (38, 38), ())
     """
-    design = _check_design(design)
+    design = check_design(design, LQ_DESIGNS)
     _check_weight(weight)
     m = lab.models(scenario, higher_modes)
     A_cl, Q_cl, x0 = loop_matrices(scenario, design, m, weight, r)
@@ -456,7 +447,7 @@ def stabilizing_higher_mode_damping(scenario: Scenario, design: Design | str = D
         If the loop is still unstable at ``upper`` (a damping ratio in (0, 1)), or a bad
         ``design``, ``weight``, ``r``, ``xtol``.
     """
-    design = _check_design(design)
+    design = check_design(design, LQ_DESIGNS)
     _check_weight(weight)
     upper = check_in_range(upper, "upper (damping ratio)", 0.0, 1.0, low_open=True, high_open=True)
     xtol = check_positive(xtol, "xtol")
@@ -610,9 +601,9 @@ def higher_mode_damping_sweep(scenario: Scenario, dampings: ArrayLike | None = N
     z = np.linspace(0.0, 0.003, 7) if dampings is None else np.atleast_1d(np.asarray(dampings, float))
     if z.size == 0 or not np.all(np.isfinite(z)) or np.any(z < 0):
         raise ValueError(f"dampings must be finite and >= 0, got {dampings!r}.")
-    bad = [d for d in designs if d not in _LQ_LABELS]
+    bad = [d for d in designs if d not in LQ_DESIGNS]
     if bad:
-        raise ValueError(f"designs must be among {_LQ_LABELS}, got {bad}.")
+        raise ValueError(f"designs must be among {labels(LQ_DESIGNS)}, got {bad}.")
     rows = []
     for d in designs:
         d = Design(d)

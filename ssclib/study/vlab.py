@@ -50,7 +50,7 @@ from ..model.lab import PAIRS
 from . import digital, drf, lq, published
 from . import lab as study_lab
 from .cache import cached
-from .designs import DIGITAL_DESIGNS, VLAB_DESIGNS, Design
+from .designs import DIGITAL_DESIGNS, VLAB_DESIGNS, Design, check_design, labels
 from .lab import check_higher_modes
 from .scenario import Scenario
 
@@ -58,16 +58,6 @@ __all__ = ["TheoryLoop", "VlabMeasurement", "chain", "lab", "theory_loop", "dfrf
            "measurement", "feature_comparison", "fig5_table", "fig5_criteria", "stability_sweep",
            "free_response", "damping_multiples", "stability_by_damping", "fig5_by_damping",
            "stability_thresholds", "estimator_errors", "settling_errors"]
-
-_VLAB_LABELS = tuple(d.label for d in VLAB_DESIGNS)
-_DIGITAL_LABELS = tuple(d.label for d in DIGITAL_DESIGNS)
-
-
-def _check_vlab_design(design: str) -> Design:
-    """``design`` (a :data:`~ssclib.study.designs.VLAB_DESIGNS` member or its label) as a member."""
-    check_choice(design, "design", _VLAB_LABELS)
-    return Design(design)
-
 
 @dataclass(frozen=True)
 class TheoryLoop:
@@ -189,7 +179,7 @@ def lab(scenario: Scenario, design: str, higher_modes: float | None = None, chai
     2000 samples/s), probes at grid points 4, 6, 8 and the excitation added to the command
     of the actuator at grid point 9 (:func:`ssclib.experiment.vlab.virtual_lab`).
     """
-    design = _check_vlab_design(design)
+    design = check_design(design, VLAB_DESIGNS)
     higher_modes, drf_source = _defaults(scenario, higher_modes, drf_source)
     p = study_lab.models(scenario, higher_modes).full.in_time_unit(1.0)
     Cd = p.displacement_rows(scenario.vlab_probes)
@@ -217,7 +207,7 @@ def theory_loop(scenario: Scenario, design: str, higher_modes: float | None = No
     Open loop: the plant; DRF: ``A - B D C`` (Eq. 31); LQG: ``A_E`` of Eq. (21), the full
     plant with the reduced-model observer controller. All in the design unit cs.
     """
-    design = _check_vlab_design(design)
+    design = check_design(design, VLAB_DESIGNS)
     higher_modes, drf_source = _defaults(scenario, higher_modes, drf_source)
     p = study_lab.models(scenario, higher_modes).full
     k = _excitation_index(scenario)
@@ -266,7 +256,7 @@ def measurement(scenario: Scenario, design: str, method: str = "single", seed: i
     :func:`ssclib.experiment.vlab.dfrf_h1_averaged` (Gaussian noise, Hann window,
     ``n_averages`` segments with ``vlab_h1_overlap`` overlap, same resolution).
     """
-    design = _check_vlab_design(design)
+    design = check_design(design, VLAB_DESIGNS)
     check_choice(method, "method", ("single", "h1"))
     sc = scenario
     higher_modes, drf_source = _defaults(scenario, higher_modes, drf_source)
@@ -377,7 +367,7 @@ def stability_sweep(scenario: Scenario, zetas: ArrayLike, designs: Sequence[str]
     with the chain of :func:`chain`; ``'continuous'``: Eqs. 21/31), ``max real`` (1/s; the
     virtual lab's is ``ln(max |z|) / dt``) and ``stable``.
     """
-    designs = digital.check_designs(designs, _VLAB_LABELS)
+    designs = digital.check_designs(designs, VLAB_DESIGNS)
     zetas = as_vector(zetas, "zetas (damping ratios of modes 7-19)", allow_empty=False)
     rows = []
     for z in zetas:
@@ -440,7 +430,7 @@ def stability_by_damping(scenario: Scenario, zetas: ArrayLike, designs: Sequence
     virtual lab's sampled loop, ``ln(max |z|) / dt`` (negative: stable); and ``unstable``,
     the designs whose loop is unstable (``''`` if none).
     """
-    designs = [_check_vlab_design(d).label for d in designs]
+    designs = [check_design(d, VLAB_DESIGNS).label for d in designs]
     rows = []
     for z in np.atleast_1d(np.asarray(zetas, dtype=float)):
         mult = damping_multiples(scenario, z)
@@ -503,7 +493,7 @@ def stability_thresholds(scenario: Scenario, designs: Sequence[str] = DIGITAL_DE
     rows = []
     for d in designs:
         if d not in DIGITAL_DESIGNS:
-            raise ValueError(f"design must be one of {_DIGITAL_LABELS}, got {d!r}.")
+            raise ValueError(f"design must be one of {labels(DIGITAL_DESIGNS)}, got {d!r}.")
         d = Design(d)
         if d is Design.LQG:
             cont = lq.stabilizing_higher_mode_damping(scenario, Design.LQG, upper=upper, xtol=xtol)
